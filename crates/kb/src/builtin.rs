@@ -1,0 +1,332 @@
+//! The built-in predicates: equality, comparison, arithmetic in the paper's
+//! argument order, list membership, clock times and `isa` through `genls`.
+//!
+//! Built-ins work on whatever their arguments are bound to when they are
+//! reached; they are evaluated by the prover, not stored as facts.
+
+use crate::error::KbError;
+use crate::symbol::Symbol;
+use crate::term::{Decimal, Term};
+
+/// A built-in predicate.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Builtin {
+    /// `(= a b)`: a and b unify.
+    Equal,
+    /// `(different a b …)`: no two of the (bound) arguments are the same.
+    Different,
+    /// `(< a b)` and the other numeric comparisons.
+    Compare(Comparison),
+    /// `(difference a b c)`, `(sum a b c)`, `(product a b c)`, `(quotient a b c)`:
+    /// c = a op b, with any two arguments bound.
+    Arithmetic(Operation),
+    /// `(member x list)`: x is an item of the bound list.
+    Member,
+    /// `(isa x class)`: an `isa` fact or rule, closed upward through `genls`.
+    Isa,
+    /// `(clockHour "1pm" h)`: h is the hour of the day a clock time names, 0 to 24.
+    ClockHour,
+}
+
+/// A numeric comparison.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Comparison {
+    /// `<`
+    Less,
+    /// `<=`
+    LessOrEqual,
+    /// `>`
+    Greater,
+    /// `>=`
+    GreaterOrEqual,
+}
+
+/// An arithmetic relation between three numbers.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Operation {
+    /// c = a − b
+    Difference,
+    /// c = a + b
+    Sum,
+    /// c = a × b
+    Product,
+    /// c = a ÷ b
+    Quotient,
+}
+
+const BUILTINS: &[(&str, Option<usize>, Builtin)] = &[
+    ("=", Some(2), Builtin::Equal),
+    ("different", None, Builtin::Different),
+    ("<", Some(2), Builtin::Compare(Comparison::Less)),
+    ("<=", Some(2), Builtin::Compare(Comparison::LessOrEqual)),
+    (">", Some(2), Builtin::Compare(Comparison::Greater)),
+    (">=", Some(2), Builtin::Compare(Comparison::GreaterOrEqual)),
+    (
+        "difference",
+        Some(3),
+        Builtin::Arithmetic(Operation::Difference),
+    ),
+    ("sum", Some(3), Builtin::Arithmetic(Operation::Sum)),
+    ("product", Some(3), Builtin::Arithmetic(Operation::Product)),
+    (
+        "quotient",
+        Some(3),
+        Builtin::Arithmetic(Operation::Quotient),
+    ),
+    ("member", Some(2), Builtin::Member),
+    ("isa", Some(2), Builtin::Isa),
+    ("clockHour", Some(2), Builtin::ClockHour),
+];
+
+impl Builtin {
+    /// The built-in called `name`, if there is one, checking its arity.
+    ///
+    /// Names made only of punctuation (`!=`, `=<`) are reserved for built-ins,
+    /// so a misspelt operator is an error rather than a predicate with no facts.
+    pub fn lookup(name: Symbol, arity: usize, call: &Term) -> Result<Option<Builtin>, KbError> {
+        let text = name.as_str();
+        if let Some((_, expected, builtin)) = BUILTINS.iter().find(|(n, _, _)| *n == text) {
+            return match expected {
+                Some(n) if *n != arity => Err(KbError::BuiltinArity {
+                    call: call.to_string(),
+                    builtin: text.to_string(),
+                    expected: *n,
+                    got: arity,
+                }),
+                None if arity < 2 => Err(KbError::BuiltinArity {
+                    call: call.to_string(),
+                    builtin: text.to_string(),
+                    expected: 2,
+                    got: arity,
+                }),
+                _ => Ok(Some(*builtin)),
+            };
+        }
+        if text.chars().all(|c| c.is_ascii_punctuation()) {
+            return Err(KbError::UnknownBuiltin {
+                call: call.to_string(),
+                name: text.to_string(),
+                known: BUILTINS
+                    .iter()
+                    .map(|(n, _, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            });
+        }
+        Ok(None)
+    }
+}
+
+/// A number, kept whole while it can be.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Number {
+    Int(i64),
+    Dec(f64),
+}
+
+impl Number {
+    pub(crate) fn of(term: &Term) -> Option<Number> {
+        match term {
+            Term::Int(i) => Some(Number::Int(*i)),
+            Term::Dec(d) => Some(Number::Dec(d.get())),
+            _ => None,
+        }
+    }
+
+    fn float(self) -> f64 {
+        match self {
+            Number::Int(i) => i as f64,
+            Number::Dec(d) => d,
+        }
+    }
+
+    pub(crate) fn to_term(self) -> Option<Term> {
+        match self {
+            Number::Int(i) => Some(Term::Int(i)),
+            Number::Dec(d) => Decimal::new(d).map(Term::Dec),
+        }
+    }
+
+    pub(crate) fn equals(self, other: Number) -> bool {
+        match (self, other) {
+            (Number::Int(a), Number::Int(b)) => a == b,
+            (a, b) => a.float() == b.float(),
+        }
+    }
+
+    pub(crate) fn compare(self, other: Number, how: Comparison) -> bool {
+        let ordering = match (self, other) {
+            (Number::Int(a), Number::Int(b)) => a.cmp(&b),
+            (a, b) => match a.float().partial_cmp(&b.float()) {
+                Some(o) => o,
+                None => return false,
+            },
+        };
+        match how {
+            Comparison::Less => ordering.is_lt(),
+            Comparison::LessOrEqual => ordering.is_le(),
+            Comparison::Greater => ordering.is_gt(),
+            Comparison::GreaterOrEqual => ordering.is_ge(),
+        }
+    }
+
+    fn add(self, o: Number) -> Option<Number> {
+        match (self, o) {
+            (Number::Int(a), Number::Int(b)) => a.checked_add(b).map(Number::Int),
+            (a, b) => Some(Number::Dec(a.float() + b.float())),
+        }
+    }
+
+    fn sub(self, o: Number) -> Option<Number> {
+        match (self, o) {
+            (Number::Int(a), Number::Int(b)) => a.checked_sub(b).map(Number::Int),
+            (a, b) => Some(Number::Dec(a.float() - b.float())),
+        }
+    }
+
+    fn mul(self, o: Number) -> Option<Number> {
+        match (self, o) {
+            (Number::Int(a), Number::Int(b)) => a.checked_mul(b).map(Number::Int),
+            (a, b) => Some(Number::Dec(a.float() * b.float())),
+        }
+    }
+
+    /// Division; whole when exact. `None` on division by zero.
+    fn div(self, o: Number) -> Option<Number> {
+        if o.float() == 0.0 {
+            return None;
+        }
+        match (self, o) {
+            (Number::Int(a), Number::Int(b)) if a.checked_rem(b) == Some(0) => {
+                a.checked_div(b).map(Number::Int)
+            }
+            (a, b) => Some(Number::Dec(a.float() / b.float())),
+        }
+    }
+}
+
+/// What an arithmetic call works out from its bound arguments.
+pub(crate) enum Solved {
+    /// Argument `index` must equal the value.
+    Bind(usize, Number),
+    /// All three were bound; whether the relation holds.
+    Check(bool),
+    /// The relation has no solution (division by zero, overflow).
+    Fails,
+}
+
+/// Solves `c = a op b` for whichever argument is unbound.
+pub(crate) fn solve_arithmetic(op: Operation, args: [Option<Number>; 3]) -> Option<Solved> {
+    let result = |n: Option<Number>, index| match n {
+        Some(n) => Solved::Bind(index, n),
+        None => Solved::Fails,
+    };
+    Some(match args {
+        [Some(a), Some(b), Some(c)] => match apply(op, a, b) {
+            Some(v) => Solved::Check(v.equals(c)),
+            None => Solved::Fails,
+        },
+        [Some(a), Some(b), None] => result(apply(op, a, b), 2),
+        [Some(a), None, Some(c)] => result(
+            match op {
+                Operation::Difference => a.sub(c),
+                Operation::Sum => c.sub(a),
+                Operation::Product => c.div(a),
+                Operation::Quotient => a.div(c),
+            },
+            1,
+        ),
+        [None, Some(b), Some(c)] => result(
+            match op {
+                Operation::Difference => c.add(b),
+                Operation::Sum => c.sub(b),
+                Operation::Product => c.div(b),
+                Operation::Quotient => c.mul(b),
+            },
+            0,
+        ),
+        _ => return None,
+    })
+}
+
+fn apply(op: Operation, a: Number, b: Number) -> Option<Number> {
+    match op {
+        Operation::Difference => a.sub(b),
+        Operation::Sum => a.add(b),
+        Operation::Product => a.mul(b),
+        Operation::Quotient => a.div(b),
+    }
+}
+
+/// The hour of the day a clock time names: `"1pm"` → 13, `"8:30 pm"` → 20.5,
+/// `"13:00"` → 13, `"noon"` → 12, `"midnight"` → 0.
+pub(crate) fn clock_hour(text: &str) -> Option<Number> {
+    let lower = text.trim().to_ascii_lowercase();
+    match lower.as_str() {
+        "noon" | "midday" => return Some(Number::Int(12)),
+        "midnight" => return Some(Number::Int(0)),
+        _ => {}
+    }
+    let (clock, meridiem) = if let Some(rest) = lower.strip_suffix("am") {
+        (rest.trim_end().trim_end_matches('.'), Some(false))
+    } else if let Some(rest) = lower.strip_suffix("pm") {
+        (rest.trim_end().trim_end_matches('.'), Some(true))
+    } else {
+        (lower.as_str(), None)
+    };
+    let (hours, minutes) = match clock.split_once(':') {
+        Some((h, m)) => (h.parse::<u32>().ok()?, m.parse::<u32>().ok()?),
+        None => (clock.parse::<u32>().ok()?, 0),
+    };
+    if minutes >= 60 {
+        return None;
+    }
+    let hours = match meridiem {
+        Some(pm) => {
+            if !(1..=12).contains(&hours) {
+                return None;
+            }
+            (hours % 12) + if pm { 12 } else { 0 }
+        }
+        None if hours <= 24 => hours,
+        None => return None,
+    };
+    Some(if minutes == 0 {
+        Number::Int(i64::from(hours))
+    } else {
+        Number::Dec(f64::from(hours) + f64::from(minutes) / 60.0)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clock_times() {
+        let h = |s| clock_hour(s).map(|n| n.float());
+        assert_eq!(h("1pm"), Some(13.0));
+        assert_eq!(h("8pm"), Some(20.0));
+        assert_eq!(h("12am"), Some(0.0));
+        assert_eq!(h("12pm"), Some(12.0));
+        assert_eq!(h("8:30 pm"), Some(20.5));
+        assert_eq!(h("13:00"), Some(13.0));
+        assert_eq!(h("13pm"), None);
+        assert_eq!(h("soon"), None);
+    }
+
+    #[test]
+    fn arithmetic_in_the_papers_order() {
+        let n = |i| Some(Number::Int(i));
+        // (difference 2 ?row 1): ?row = 1
+        match solve_arithmetic(Operation::Difference, [n(2), None, n(1)]) {
+            Some(Solved::Bind(1, v)) => assert!(v.equals(Number::Int(1))),
+            _ => panic!("difference did not solve for the middle argument"),
+        }
+        assert!(matches!(
+            solve_arithmetic(Operation::Quotient, [n(1), n(0), None]),
+            Some(Solved::Fails)
+        ));
+        assert!(solve_arithmetic(Operation::Sum, [n(1), None, None]).is_none());
+    }
+}

@@ -1,0 +1,37 @@
+//! candor-kb: the knowledge base every part of Candor stands on.
+//!
+//! It owns terms and interned symbols, the `.krf` reader and the canonical
+//! printer, the fact store with its indexes and provenance, rules and
+//! built-ins, backward chaining with proof trees, forward chaining with
+//! justifications, truth maintenance, and layered contexts for
+//! hypothetical reasoning.
+//!
+//! It does not own any domain knowledge (that lives in `knowledge/`), nor
+//! planning, commonsense look-ups or language: those crates build on this one.
+//!
+//! ```
+//! use candor_kb::{Context, Term};
+//! let mut kb = Context::new();
+//! kb.load_str("(isa Levodopa Medication) (genls Medication Drug)", "<doc>").unwrap();
+//! assert!(kb.contains(&candor_kb::read_term("(isa Levodopa Medication)", "<q>").unwrap()));
+//! ```
+
+mod builtin;
+mod context;
+mod error;
+mod provenance;
+mod reader;
+mod rule;
+mod store;
+mod symbol;
+mod term;
+
+pub use builtin::{Builtin, Comparison, Operation};
+pub use context::{Checkpoint, Context, LoadSummary};
+pub use error::{KbError, Location, ParseError};
+pub use provenance::{FactRef, Justification, Source, Support, RULE_FIRED};
+pub use reader::{read_knowledge, read_term, read_terms, Item, Spanned, Statement, DEFAULT_SOURCE};
+pub use rule::{Goal, Pred, Rule};
+pub use store::{FactIndex, FactStore};
+pub use symbol::Symbol;
+pub use term::{Decimal, Term};

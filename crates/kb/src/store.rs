@@ -1,0 +1,168 @@
+//! One layer of ground facts, indexed by predicate and by each argument
+//! position, with every fact's supports.
+
+use std::ops::ControlFlow;
+
+use rustc_hash::FxHashMap;
+
+use crate::provenance::Support;
+use crate::rule::Pred;
+use crate::term::Term;
+
+/// A fact's index within its store.
+pub type FactIndex = u32;
+
+#[derive(Clone, Debug)]
+pub(crate) struct Entry {
+    pub(crate) term: Term,
+    pub(crate) supports: Vec<Support>,
+}
+
+impl Entry {
+    pub(crate) fn alive(&self) -> bool {
+        !self.supports.is_empty()
+    }
+}
+
+/// Ground facts with indexes. A fact asserted twice is one entry with two
+/// supports; a fact whose last support is withdrawn stays in place, dead, so
+/// that indexes held by justifications stay valid.
+#[derive(Clone, Debug, Default)]
+pub struct FactStore {
+    entries: Vec<Entry>,
+    by_term: FxHashMap<Term, FactIndex>,
+    by_pred: FxHashMap<Pred, Vec<FactIndex>>,
+    by_arg: FxHashMap<(Pred, u32, Term), Vec<FactIndex>>,
+}
+
+impl FactStore {
+    /// How many entries the store holds, live or dead.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// True when the store has never held a fact.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// The entry of `fact`, live or dead.
+    pub fn find(&self, fact: &Term) -> Option<FactIndex> {
+        self.by_term.get(fact).copied()
+    }
+
+    pub(crate) fn entry(&self, index: FactIndex) -> Option<&Entry> {
+        self.entries.get(index as usize)
+    }
+
+    pub(crate) fn entry_mut(&mut self, index: FactIndex) -> Option<&mut Entry> {
+        self.entries.get_mut(index as usize)
+    }
+
+    /// Adds a support for `fact`, creating its entry if needed. Returns the
+    /// index and whether the fact was not live before.
+    pub(crate) fn insert(&mut self, fact: Term, support: Support) -> (FactIndex, bool) {
+        if let Some(&index) = self.by_term.get(&fact) {
+            let entry = &mut self.entries[index as usize];
+            let was_dead = !entry.alive();
+            entry.supports.push(support);
+            return (index, was_dead);
+        }
+        let index = self.entries.len() as FactIndex;
+        if let Some(pred) = Pred::of(&fact) {
+            self.by_pred.entry(pred).or_default().push(index);
+            for (pos, arg) in fact.args().iter().enumerate() {
+                self.by_arg
+                    .entry((pred, pos as u32, arg.clone()))
+                    .or_default()
+                    .push(index);
+            }
+        }
+        self.by_term.insert(fact.clone(), index);
+        self.entries.push(Entry {
+            term: fact,
+            supports: vec![support],
+        });
+        (index, true)
+    }
+
+    /// Removes the newest entry, which must be `index`; used to undo an insert.
+    pub(crate) fn pop(&mut self, index: FactIndex) {
+        if index as usize + 1 != self.entries.len() {
+            return;
+        }
+        let Some(entry) = self.entries.pop() else {
+            return;
+        };
+        self.by_term.remove(&entry.term);
+        if let Some(pred) = Pred::of(&entry.term) {
+            if let Some(list) = self.by_pred.get_mut(&pred) {
+                list.pop();
+            }
+            for (pos, arg) in entry.term.args().iter().enumerate() {
+                let key = (pred, pos as u32, arg.clone());
+                if let Some(list) = self.by_arg.get_mut(&key) {
+                    list.pop();
+                    if list.is_empty() {
+                        self.by_arg.remove(&key);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Calls `visit` with every live fact of `pred` whose arguments at the
+    /// given positions equal the given terms. Uses the smallest index.
+    pub fn for_each(
+        &self,
+        pred: Pred,
+        bound: &[(usize, &Term)],
+        visit: &mut dyn FnMut(FactIndex, &Term) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let mut best: Option<&[FactIndex]> = None;
+        for (pos, value) in bound {
+            let list = self
+                .by_arg
+                .get(&(pred, *pos as u32, (*value).clone()))
+                .map_or(&[][..], Vec::as_slice);
+            if best.is_none_or(|b| list.len() < b.len()) {
+                best = Some(list);
+            }
+            if list.is_empty() {
+                break;
+            }
+        }
+        let candidates = match best {
+            Some(list) => list,
+            None => self.by_pred.get(&pred).map_or(&[][..], Vec::as_slice),
+        };
+        for &index in candidates {
+            let entry = &self.entries[index as usize];
+            if !entry.alive() {
+                continue;
+            }
+            let args = entry.term.args();
+            if bound
+                .iter()
+                .all(|(pos, value)| args.get(*pos) == Some(*value))
+            {
+                visit(index, &entry.term)?;
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Every live fact, in the order they were first asserted.
+    pub fn iter(&self) -> impl Iterator<Item = (FactIndex, &Term)> {
+        self.entries
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.alive())
+            .map(|(i, e)| (i as FactIndex, &e.term))
+    }
+
+    /// The predicates that have at least one entry.
+    pub fn preds(&self) -> impl Iterator<Item = Pred> + '_ {
+        self.by_pred.keys().copied()
+    }
+}
