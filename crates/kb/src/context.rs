@@ -4,11 +4,12 @@
 
 use std::ops::ControlFlow;
 use std::path::Path;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::error::KbError;
+use crate::graph::RuleGraph;
 use crate::provenance::{FactRef, Source, Support};
 use crate::reader::{read_knowledge, Statement};
 use crate::rule::{Pred, Rule};
@@ -32,6 +33,8 @@ pub struct Context {
     /// For each term, the facts of this layer derived from its absence.
     pub(crate) absent_dependents: FxHashMap<Term, Vec<FactIndex>>,
     trail: Option<Vec<Undo>>,
+    /// The analysis of the rules in view, made when first needed.
+    graph: OnceLock<Arc<RuleGraph>>,
 }
 
 /// A point to roll a context back to.
@@ -372,6 +375,7 @@ impl Context {
         let rule = Arc::new(rule);
         self.rules.push(Arc::clone(&rule));
         self.rules_by_pred.entry(pred).or_default().push(rule);
+        self.graph = OnceLock::new();
         if let Some(trail) = &mut self.trail {
             trail.push(Undo::Rule(pred));
         }
@@ -382,6 +386,16 @@ impl Context {
         let mut out = self.parent.as_ref().map(|p| p.rules()).unwrap_or_default();
         out.extend(self.rules.iter().cloned());
         out
+    }
+
+    /// The analysis of every rule in view: recursion and strata. Fails when
+    /// negation runs through recursion.
+    pub(crate) fn rule_graph(&self) -> Result<Arc<RuleGraph>, KbError> {
+        if let Some(graph) = self.graph.get() {
+            return Ok(Arc::clone(graph));
+        }
+        let graph = Arc::new(RuleGraph::build(&self.rules())?);
+        Ok(Arc::clone(self.graph.get_or_init(|| graph)))
     }
 
     /// Calls `visit` with each rule in view that concludes `pred`, ancestors' first.
@@ -556,6 +570,7 @@ impl Context {
                     self.hidden.insert(term);
                 }
                 Some(Undo::Rule(pred)) => {
+                    self.graph = OnceLock::new();
                     self.rules.pop();
                     if let Some(list) = self.rules_by_pred.get_mut(&pred) {
                         list.pop();

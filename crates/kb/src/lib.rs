@@ -13,12 +13,23 @@
 //! use candor_kb::{Context, Term};
 //! let mut kb = Context::new();
 //! kb.load_str("(isa Levodopa Medication) (genls Medication Drug)", "<doc>").unwrap();
-//! assert!(kb.contains(&candor_kb::read_term("(isa Levodopa Medication)", "<q>").unwrap()));
+//! let goal = candor_kb::read_term("(isa Levodopa ?class)", "<query>").unwrap();
+//! let classes: Vec<String> = kb
+//!     .query(&goal)
+//!     .unwrap()
+//!     .iter()
+//!     .map(|a| a.binding("class").unwrap().to_string())
+//!     .collect();
+//! assert_eq!(classes, ["Medication", "Drug"]);
 //! ```
 
 mod builtin;
+mod compiled;
 mod context;
 mod error;
+mod graph;
+mod proof;
+mod prove;
 mod provenance;
 mod reader;
 mod rule;
@@ -29,6 +40,8 @@ mod term;
 pub use builtin::{Builtin, Comparison, Operation};
 pub use context::{Checkpoint, Context, LoadSummary};
 pub use error::{KbError, Location, ParseError};
+pub use proof::{Proof, Step, Trace};
+pub use prove::{Answer, Query, QueryOptions};
 pub use provenance::{FactRef, Justification, Source, Support, RULE_FIRED};
 pub use reader::{read_knowledge, read_term, read_terms, Item, Spanned, Statement, DEFAULT_SOURCE};
 pub use rule::{Goal, Pred, Rule};

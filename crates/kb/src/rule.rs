@@ -3,6 +3,7 @@
 use std::fmt;
 
 use crate::builtin::Builtin;
+use crate::compiled::CompiledRule;
 use crate::error::KbError;
 use crate::symbol::Symbol;
 use crate::term::Term;
@@ -119,6 +120,8 @@ pub struct Rule {
     pub body: Vec<Goal>,
     /// Where the rule was written, `file:line`, when it came from a file.
     pub origin: Option<String>,
+    pred: Pred,
+    pub(crate) compiled: CompiledRule,
 }
 
 impl Rule {
@@ -130,8 +133,11 @@ impl Rule {
                 why: "the head must be a list that starts with a predicate name".into(),
             });
         };
+        // `isa` is the one built-in that rules may extend: it climbs `genls`
+        // from whatever isa facts and rules give.
+        let builtin = Builtin::lookup(pred.name, pred.arity, &head)?;
         if matches!(pred.name.as_str(), "and" | "or" | "not")
-            || Builtin::lookup(pred.name, pred.arity, &head)?.is_some()
+            || builtin.is_some_and(|b| b != Builtin::Isa)
         {
             return Err(KbError::BadRule {
                 rule: head.to_string(),
@@ -143,15 +149,17 @@ impl Rule {
             .map(Goal::from_term)
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Rule {
+            compiled: CompiledRule::new(&head, &body),
             head,
             body,
             origin: None,
+            pred,
         })
     }
 
     /// The predicate the rule concludes.
     pub fn pred(&self) -> Pred {
-        Pred::of(&self.head).expect("checked in Rule::new")
+        self.pred
     }
 }
 
