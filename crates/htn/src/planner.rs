@@ -1,0 +1,637 @@
+//! The search: SHOP-style total-order forward decomposition. Methods'
+//! branches are an if-then-else, separate methods for one task are all
+//! tried on backtracking, every answer of a branch's precondition is a
+//! reduction, operators change the state and are undone on backtracking.
+
+use std::ops::ControlFlow;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use candor_kb::{Symbol, Term};
+use rustc_hash::FxHashSet;
+
+use crate::domain::{Cond, Domain, Effect, Operator, Problem, TaskTree};
+use crate::network::{force_immediate, group, hash_network, replace, sequence, tops, Item, Seq, TaskNode};
+use crate::pattern::{Env, VarTable};
+use crate::plan::{NodeKind, Plan, Step, TreeNode};
+use crate::prover::{Prover, Support};
+use crate::state::State;
+
+type Flow = ControlFlow<()>;
+
+/// Which plans to look for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The first plan found.
+    First,
+    /// Every plan, up to this many.
+    All(usize),
+    /// The plan of least cost (branch and bound).
+    Cheapest,
+}
+
+/// How the search runs.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Which plans.
+    pub mode: Mode,
+    /// The most search nodes to expand.
+    pub max_nodes: u64,
+    /// The longest to search.
+    pub max_time: Option<Duration>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            mode: Mode::First,
+            max_nodes: 50_000_000,
+            max_time: Some(Duration::from_secs(60)),
+        }
+    }
+}
+
+/// What a search found.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The plans, in the order found (cheapest mode: the cheapest only).
+    pub plans: Vec<Plan>,
+    /// Search nodes expanded.
+    pub nodes: u64,
+    /// True when a node or time limit stopped the search.
+    pub limit_hit: bool,
+    /// The deepest point where the search failed, when it failed.
+    pub deepest_failure: Option<String>,
+}
+
+impl Outcome {
+    /// "no plan", "no plan within the limits", or nothing when there are plans.
+    pub fn failure_message(&self) -> Option<String> {
+        if !self.plans.is_empty() {
+            return None;
+        }
+        let head = if self.limit_hit {
+            "no plan within the limits"
+        } else {
+            "no plan"
+        };
+        Some(match &self.deepest_failure {
+            Some(f) => format!("{head}; deepest failure: {f}"),
+            None => head.to_string(),
+        })
+    }
+}
+
+enum Event {
+    Reduce {
+        task: Arc<TaskNode>,
+        method: Symbol,
+        branch: Symbol,
+        children: Vec<u32>,
+        support: Vec<Support>,
+        at: usize,
+    },
+    Apply {
+        task: Arc<TaskNode>,
+    },
+}
+
+/// Plans `problem`'s network from `state`. Runs on a thread with a large
+/// stack, so deep decompositions do not overflow.
+pub fn plan(domain: &Domain, problem: &Problem, state: State, options: &Options) -> Outcome {
+    std::thread::scope(|scope| {
+        let worker = std::thread::Builder::new()
+            .stack_size(1 << 30)
+            .spawn_scoped(scope, move || plan_here(domain, problem, state, options));
+        match worker {
+            Ok(handle) => handle.join().unwrap_or_else(|_| Outcome {
+                plans: Vec::new(),
+                nodes: 0,
+                limit_hit: false,
+                deepest_failure: Some("the planner stopped unexpectedly".into()),
+            }),
+            Err(e) => Outcome {
+                plans: Vec::new(),
+                nodes: 0,
+                limit_hit: false,
+                deepest_failure: Some(format!("cannot start the planner thread: {e}")),
+            },
+        }
+    })
+}
+
+/// Plans on the calling thread.
+pub fn plan_here(domain: &Domain, problem: &Problem, state: State, options: &Options) -> Outcome {
+    let mut search = Search {
+        domain,
+        goal: problem.goal.as_ref(),
+        state,
+        options,
+        nodes: 0,
+        start: Instant::now(),
+        plans: Vec::new(),
+        best: f64::INFINITY,
+        events: Vec::new(),
+        steps: Vec::new(),
+        path: FxHashSet::default(),
+        failure: None,
+        limit_hit: false,
+        next_id: 0,
+        roots: Vec::new(),
+    };
+    let env = Env::default();
+    let mut next = 0;
+    let net = match instantiate(&problem.tasks, &env, 0, &mut next, &mut Vec::new()) {
+        Some(n) => n,
+        None => {
+            return Outcome {
+                plans: Vec::new(),
+                nodes: 0,
+                limit_hit: false,
+                deepest_failure: Some("the problem's tasks are not ground".into()),
+            }
+        }
+    };
+    search.next_id = next;
+    let mut top = Vec::new();
+    tops(&net, &mut top);
+    search.roots = root_ids(&net);
+    let _ = search.seek(&net, &top, 0.0);
+    Outcome {
+        plans: search.plans,
+        nodes: search.nodes,
+        limit_hit: search.limit_hit,
+        deepest_failure: search.failure.map(|(_, f)| f),
+    }
+}
+
+fn root_ids(seq: &Seq) -> Vec<u32> {
+    let mut out = Vec::new();
+    fn walk(seq: &Seq, out: &mut Vec<u32>) {
+        let mut at = seq;
+        while let Some(cell) = at {
+            match cell_head(cell) {
+                Item::Task(t) => out.push(t.id),
+                Item::Unordered(ms) => ms.iter().for_each(|m| walk(m, out)),
+            }
+            at = cell_tail(cell);
+        }
+    }
+    walk(seq, &mut out);
+    out
+}
+
+fn cell_head(cell: &crate::network::Cons) -> &Item {
+    crate::network::head(cell)
+}
+
+fn cell_tail(cell: &crate::network::Cons) -> &Seq {
+    crate::network::tail(cell)
+}
+
+/// A task tree with the frame's bindings filled in, as a network; `ids`
+/// collects the new tasks' identities in order.
+fn instantiate(tree: &TaskTree, env: &Env, base: u32, next: &mut u32, ids: &mut Vec<u32>) -> Option<Seq> {
+    fn items(tree: &TaskTree, env: &Env, base: u32, next: &mut u32, ids: &mut Vec<u32>, out: &mut Vec<Item>) -> Option<()> {
+        match tree {
+            TaskTree::Task { pat, immediate, .. } => {
+                let term = env.ground(pat, base)?;
+                let id = *next;
+                *next += 1;
+                ids.push(id);
+                out.push(Item::Task(Arc::new(TaskNode {
+                    id,
+                    term,
+                    immediate: *immediate,
+                })));
+            }
+            TaskTree::Ordered(ts) => {
+                for t in ts {
+                    items(t, env, base, next, ids, out)?;
+                }
+            }
+            TaskTree::Unordered(ts) => {
+                let mut members = Vec::new();
+                for t in ts {
+                    let mut inner = Vec::new();
+                    items(t, env, base, next, ids, &mut inner)?;
+                    members.push(sequence(inner, None));
+                }
+                match group(members, None) {
+                    None => {}
+                    Some(cell) => {
+                        let mut at = &Some(cell);
+                        while let Some(c) = at {
+                            out.push(crate::network::head(c).clone());
+                            at = crate::network::tail(c);
+                        }
+                    }
+                }
+            }
+        }
+        Some(())
+    }
+    let mut out = Vec::new();
+    items(tree, env, base, next, ids, &mut out)?;
+    Some(sequence(out, None))
+}
+
+struct Search<'a> {
+    domain: &'a Domain,
+    goal: Option<&'a (Cond, VarTable)>,
+    state: State,
+    options: &'a Options,
+    nodes: u64,
+    start: Instant,
+    plans: Vec<Plan>,
+    best: f64,
+    events: Vec<Event>,
+    steps: Vec<Step>,
+    path: FxHashSet<u64>,
+    failure: Option<(usize, String)>,
+    limit_hit: bool,
+    next_id: u32,
+    roots: Vec<u32>,
+}
+
+impl Search<'_> {
+    fn out_of_limits(&mut self) -> bool {
+        self.nodes += 1;
+        if self.nodes > self.options.max_nodes {
+            return true;
+        }
+        if self.nodes % 512 == 0 {
+            if let Some(t) = self.options.max_time {
+                if self.start.elapsed() > t {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    fn fail(&mut self, why: impl FnOnce() -> String) {
+        let depth = self.events.len();
+        if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
+            self.failure = Some((depth, why()));
+        }
+    }
+
+    fn seek(&mut self, net: &Seq, top: &[Arc<TaskNode>], cost: f64) -> Flow {
+        if self.out_of_limits() {
+            self.limit_hit = true;
+            return Flow::Break(());
+        }
+        if net.is_none() {
+            return self.found(cost);
+        }
+        if let Some(t) = top.iter().find(|t| t.immediate) {
+            return self.expand(net, top, &Arc::clone(t), cost);
+        }
+        for t in top {
+            self.expand(net, top, t, cost)?;
+        }
+        Flow::Continue(())
+    }
+
+    fn found(&mut self, cost: f64) -> Flow {
+        if let Some((goal, vars)) = self.goal {
+            let mut p = Prover::new(self.domain, &self.state);
+            let base = p.env.alloc(vars.len());
+            if !p.holds(goal, base) {
+                self.fail(|| "the goal does not hold after the tasks".into());
+                return Flow::Continue(());
+            }
+        }
+        let plan = self.snapshot(cost);
+        match self.options.mode {
+            Mode::First => {
+                self.plans.push(plan);
+                Flow::Break(())
+            }
+            Mode::All(n) => {
+                self.plans.push(plan);
+                if self.plans.len() >= n {
+                    Flow::Break(())
+                } else {
+                    Flow::Continue(())
+                }
+            }
+            Mode::Cheapest => {
+                if cost < self.best {
+                    self.best = cost;
+                    self.plans = vec![plan];
+                }
+                Flow::Continue(())
+            }
+        }
+    }
+
+    fn snapshot(&self, cost: f64) -> Plan {
+        let mut nodes = Vec::new();
+        let mut reductions = Vec::new();
+        let mut step = 0;
+        for e in &self.events {
+            match e {
+                Event::Reduce {
+                    task,
+                    method,
+                    branch,
+                    children,
+                    support,
+                    at,
+                } => {
+                    reductions.push(task.id);
+                    nodes.push(TreeNode {
+                    id: task.id,
+                    task: task.term.clone(),
+                    kind: NodeKind::Compound {
+                        method: *method,
+                        branch: *branch,
+                        children: children.clone(),
+                        support: support.clone(),
+                        at_step: *at,
+                    },
+                })
+                }
+                Event::Apply { task } => {
+                    nodes.push(TreeNode {
+                        id: task.id,
+                        task: task.term.clone(),
+                        kind: NodeKind::Primitive { step },
+                    });
+                    step += 1;
+                }
+            }
+        }
+        nodes.sort_by_key(|n| n.id);
+        Plan {
+            steps: self.steps.clone(),
+            cost,
+            nodes,
+            roots: self.roots.clone(),
+            reductions,
+        }
+    }
+
+    fn next_tops(top: &[Arc<TaskNode>], done: u32, net: &Seq, added_first: bool, reduction: &Seq) -> Vec<Arc<TaskNode>> {
+        let mut out: Vec<Arc<TaskNode>> = top.iter().filter(|t| t.id != done).cloned().collect();
+        let mut fresh = Vec::new();
+        if added_first {
+            tops(reduction, &mut fresh);
+        }
+        if fresh.is_empty() {
+            tops(net, &mut fresh);
+        }
+        for t in fresh {
+            if let Some(old) = out.iter_mut().find(|o| o.id == t.id) {
+                // The same task, possibly now marked immediate.
+                *old = t;
+            } else {
+                out.push(t);
+            }
+        }
+        out
+    }
+
+    fn expand(&mut self, net: &Seq, top: &[Arc<TaskNode>], task: &Arc<TaskNode>, cost: f64) -> Flow {
+        let Some(name) = task.term.functor() else {
+            self.fail(|| format!("{} is not a task", task.term));
+            return Flow::Continue(());
+        };
+        let domain = self.domain;
+        if let Some(op) = domain.operators.get(&name) {
+            return self.apply(op, net, top, task, cost);
+        }
+        let Some(methods) = domain.methods.get(&name) else {
+            self.fail(|| format!("no method or operator for task {}", task.term));
+            return Flow::Continue(());
+        };
+        let key = hash_network(net) ^ self.state.hash().rotate_left(17);
+        if !self.path.insert(key) {
+            return Flow::Continue(());
+        }
+        let mut result = Flow::Continue(());
+        'methods: for method in methods {
+            for branch in &method.branches {
+                let mut next = self.next_id;
+                let reductions = {
+                    let mut p = Prover::new(domain, &self.state);
+                    let base = p.env.alloc(method.vars.len());
+                    if !p.env.unify_args(&method.params, base, task.term.args()) {
+                        break;
+                    }
+                    let answers = p.answers(&branch.pre, base, usize::MAX);
+                    if answers.is_empty() {
+                        let why = failed_conjunct(&mut p, &branch.pre, base, &method.vars);
+                        let depth = self.events.len();
+                        if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
+                            self.failure = Some((
+                                depth,
+                                format!(
+                                    "task {}: method {} branch {}: precondition {} does not hold",
+                                    task.term, method.name, branch.name, why
+                                ),
+                            ));
+                        }
+                        continue;
+                    }
+                    let mut seen: Vec<Vec<Term>> = Vec::new();
+                    let mut out = Vec::new();
+                    for a in answers {
+                        let m = p.env.mark();
+                        p.env.restore(&a.bindings);
+                        let mut ids = Vec::new();
+                        let start = next;
+                        if let Some(seq) = instantiate(&branch.tasks, &p.env, base, &mut next, &mut ids) {
+                            let mut terms = Vec::new();
+                            let mut top_terms = Vec::new();
+                            crate::network::terms(&seq, &mut terms);
+                            tops(&seq, &mut top_terms);
+                            if seen.contains(&terms) {
+                                next = start;
+                            } else {
+                                seen.push(terms);
+                                out.push((seq, ids, a.support));
+                            }
+                        }
+                        p.env.undo(m);
+                    }
+                    out
+                };
+                self.next_id = next;
+                for (seq, ids, support) in reductions {
+                    for variant in force_immediate(&seq) {
+                        let Some(new_net) = replace(net, task.id, &variant) else {
+                            continue;
+                        };
+                        let new_top = Self::next_tops(top, task.id, &new_net, true, &variant);
+                        self.events.push(Event::Reduce {
+                            task: Arc::clone(task),
+                            method: method.name,
+                            branch: branch.name,
+                            children: ids.clone(),
+                            support: support.clone(),
+                            at: self.steps.len(),
+                        });
+                        let r = self.seek(&new_net, &new_top, cost);
+                        self.events.pop();
+                        if r.is_break() {
+                            result = r;
+                            break 'methods;
+                        }
+                    }
+                }
+                // The first applicable branch is the method's only choice.
+                break;
+            }
+        }
+        self.path.remove(&key);
+        result
+    }
+
+    fn apply(&mut self, op: &Operator, net: &Seq, top: &[Arc<TaskNode>], task: &Arc<TaskNode>, cost: f64) -> Flow {
+        let mark = self.state.mark();
+        let Some((action, step_cost, support)) = apply_operator(self.domain, &mut self.state, op, &task.term) else {
+            self.fail(|| format!("operator {}: precondition does not hold", task.term));
+            return Flow::Continue(());
+        };
+        if self.options.mode == Mode::Cheapest && cost + step_cost >= self.best {
+            self.state.undo(mark);
+            return Flow::Continue(());
+        }
+        let Some(new_net) = replace(net, task.id, &None) else {
+            self.state.undo(mark);
+            return Flow::Continue(());
+        };
+        let new_top = Self::next_tops(top, task.id, &new_net, false, &None);
+        self.steps.push(Step {
+            action,
+            cost: step_cost,
+            internal: op.internal,
+            support,
+        });
+        self.events.push(Event::Apply {
+            task: Arc::clone(task),
+        });
+        let r = self.seek(&new_net, &new_top, cost + step_cost);
+        self.events.pop();
+        self.steps.pop();
+        self.state.undo(mark);
+        r
+    }
+}
+
+/// The first conjunct of a failed precondition with no answer after the
+/// ones before it, shown with the bindings it had.
+fn failed_conjunct(p: &mut Prover, pre: &Cond, base: u32, vars: &VarTable) -> String {
+    let Cond::And(cs) = pre else {
+        return crate::plan::show_cond(pre, &p.env, base, vars).to_string();
+    };
+    for i in 0..cs.len() {
+        let prefix = Cond::And(cs[..=i].to_vec());
+        if !p.holds(&prefix, base) {
+            // Show it under the bindings of the first answer of what came before.
+            let before = Cond::And(cs[..i].to_vec());
+            let answers = p.answers(&before, base, 1);
+            let m = p.env.mark();
+            if let Some(a) = answers.first() {
+                p.env.restore(&a.bindings);
+            }
+            let shown = crate::plan::show_cond(&cs[i], &p.env, base, vars).to_string();
+            p.env.undo(m);
+            return shown;
+        }
+    }
+    crate::plan::show_cond(pre, &p.env, base, vars).to_string()
+}
+
+/// Applies an operator to a ground task: checks its precondition, applies
+/// its effects and protections. Returns the ground action, its cost and the
+/// facts that licensed it; `None` (state unchanged) when it does not apply.
+pub fn apply_operator(domain: &Domain, state: &mut State, op: &Operator, task: &Term) -> Option<(Term, f64, Vec<Support>)> {
+    let (action, cost, support, dels, adds, unprotect, protect) = {
+        let mut p = Prover::new(domain, state);
+        let base = p.env.alloc(op.vars.len());
+        if !p.env.unify_args(&op.params, base, task.args()) {
+            return None;
+        }
+        let answer = p.answers(&op.pre, base, 1).into_iter().next()?;
+        p.env.restore(&answer.bindings);
+        let mut lists = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+        collect_effects(&mut p, &op.effects, base, &mut lists)?;
+        let cost = match p.eval(&op.cost, base) {
+            Some(Term::Int(i)) => i as f64,
+            Some(Term::Dec(d)) => d.get(),
+            _ => 1.0,
+        };
+        let params: Vec<Term> = op
+            .params
+            .iter()
+            .map(|pat| p.env.ground(pat, base))
+            .collect::<Option<_>>()?;
+        let action = Term::list(std::iter::once(Term::Sym(op.name)).chain(params));
+        let [dels, adds, unprotect, protect] = lists;
+        (action, cost, answer.support, dels, adds, unprotect, protect)
+    };
+    let mark = state.mark();
+    for u in &unprotect {
+        state.unprotect(u);
+    }
+    for d in &dels {
+        state.remove(d);
+    }
+    for a in adds {
+        state.add(a);
+    }
+    if !state.protections_hold() {
+        state.undo(mark);
+        return None;
+    }
+    for p in protect {
+        state.protect(p);
+    }
+    Some((action, cost, support))
+}
+
+fn collect_effects(p: &mut Prover, effects: &[Effect], base: u32, lists: &mut [Vec<Term>; 4]) -> Option<()> {
+    for e in effects {
+        match e {
+            Effect::Del(pat) => lists[0].push(p.env.ground(pat, base)?),
+            Effect::Add(pat) => lists[1].push(p.env.ground(pat, base)?),
+            Effect::Unprotect(pat) => lists[2].push(p.env.ground(pat, base)?),
+            Effect::Protect(pat) => lists[3].push(p.env.ground(pat, base)?),
+            Effect::DelAll(pat) | Effect::AddAll(pat) => {
+                let all = p.env.ground(pat, base)?;
+                let index = usize::from(matches!(e, Effect::AddAll(_)));
+                for atom in all.items()? {
+                    match atom.items() {
+                        Some([head, inner]) if *head == Term::sym(":protection") => {
+                            lists[index + 2].push(inner.clone())
+                        }
+                        _ => lists[index].push(atom.clone()),
+                    }
+                }
+            }
+            Effect::Forall(guard, inner) => {
+                for a in p.answers(guard, base, usize::MAX) {
+                    let m = p.env.mark();
+                    p.env.restore(&a.bindings);
+                    let r = collect_effects(p, inner, base, lists);
+                    p.env.undo(m);
+                    r?;
+                }
+            }
+            Effect::When(cond, inner) => {
+                if let Some(a) = p.answers(cond, base, 1).into_iter().next() {
+                    let m = p.env.mark();
+                    p.env.restore(&a.bindings);
+                    let r = collect_effects(p, inner, base, lists);
+                    p.env.undo(m);
+                    r?;
+                }
+            }
+        }
+    }
+    Some(())
+}

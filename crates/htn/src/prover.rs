@@ -1,0 +1,606 @@
+//! Answering preconditions over the state: atoms against facts and axioms
+//! (the domain's and the knowledge base's rules), with the logical forms,
+//! `:first`, `:sort-by`, `assign`, Lisp-style `eval` and the knowledge-base
+//! built-ins. Each answer records the facts that licensed it.
+
+use std::ops::ControlFlow;
+
+use candor_kb::{Builtin, Comparison, Operation, Pred, Symbol, Term};
+
+use crate::domain::{Axiom, Cond, Domain, Expr, Fun};
+use crate::pattern::{Env, Pat, Slot};
+use crate::state::State;
+
+type Flow = ControlFlow<()>;
+
+/// A fact that licensed a step, with its provenance label.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Support {
+    /// The ground fact or derived atom.
+    pub fact: Term,
+    /// Where it came from: the knowledge base's source label, `axiom`, a
+    /// rule's label, or `Plan step` for facts the plan itself made true.
+    pub label: Symbol,
+}
+
+/// One answer: the bindings it made and the facts it used.
+#[derive(Clone, Debug)]
+pub struct Answer {
+    /// Bindings to replay with `Env::restore`.
+    pub bindings: Vec<(u32, Slot)>,
+    /// The facts used.
+    pub support: Vec<Support>,
+}
+
+/// Proves conditions against one state.
+pub struct Prover<'a> {
+    domain: &'a Domain,
+    state: &'a State,
+    /// The variable bindings.
+    pub env: Env,
+    /// The facts used by the proof in progress.
+    pub support: Vec<Support>,
+    depth: u32,
+    /// Goals tried, for the planner's limits.
+    pub steps: u64,
+}
+
+const MAX_AXIOM_DEPTH: u32 = 400;
+
+impl<'a> Prover<'a> {
+    /// A prover over `state` with the axioms of `domain`.
+    pub fn new(domain: &'a Domain, state: &'a State) -> Prover<'a> {
+        Prover {
+            domain,
+            state,
+            env: Env::default(),
+            support: Vec::new(),
+            depth: 0,
+            steps: 0,
+        }
+    }
+
+    /// Every answer of `cond` in the frame at `base`, in order; stops after `limit`.
+    pub fn answers(&mut self, cond: &Cond, base: u32, limit: usize) -> Vec<Answer> {
+        let mark = self.env.mark();
+        let sup = self.support.len();
+        let mut out = Vec::new();
+        let _ = self.prove(cond, base, &mut |p| {
+            out.push(Answer {
+                bindings: p.env.since(mark),
+                support: p.support[sup..].to_vec(),
+            });
+            if out.len() >= limit {
+                Flow::Break(())
+            } else {
+                Flow::Continue(())
+            }
+        });
+        self.env.undo(mark);
+        self.support.truncate(sup);
+        out
+    }
+
+    /// True when `cond` has an answer; leaves no bindings.
+    pub fn holds(&mut self, cond: &Cond, base: u32) -> bool {
+        let mark = self.env.mark();
+        let sup = self.support.len();
+        let mut found = false;
+        let _ = self.prove(cond, base, &mut |_| {
+            found = true;
+            Flow::Break(())
+        });
+        self.env.undo(mark);
+        self.support.truncate(sup);
+        found
+    }
+
+    /// Calls `k` with each answer of `cond`, its bindings in place.
+    pub fn prove(&mut self, cond: &Cond, base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        self.steps += 1;
+        match cond {
+            Cond::True => k(self),
+            Cond::Atom { pred, args } => self.atom(*pred, args, base, k),
+            Cond::And(cs) => self.all(cs, base, k),
+            Cond::Or(cs) => {
+                for c in cs {
+                    self.prove(c, base, k)?;
+                }
+                Flow::Continue(())
+            }
+            Cond::Not(inner) => {
+                if self.holds(inner, base) {
+                    Flow::Continue(())
+                } else {
+                    k(self)
+                }
+            }
+            Cond::Forall(guard, then) => {
+                let mark = self.env.mark();
+                let sup = self.support.len();
+                let mut ok = true;
+                let _ = self.prove(guard, base, &mut |p| {
+                    if p.holds(then, base) {
+                        Flow::Continue(())
+                    } else {
+                        ok = false;
+                        Flow::Break(())
+                    }
+                });
+                self.env.undo(mark);
+                self.support.truncate(sup);
+                if ok {
+                    k(self)
+                } else {
+                    Flow::Continue(())
+                }
+            }
+            Cond::First(inner) => {
+                let mut result = None;
+                let _ = self.prove(inner, base, &mut |p| {
+                    result = Some(k(p));
+                    Flow::Break(())
+                });
+                result.unwrap_or(Flow::Continue(()))
+            }
+            Cond::SortBy {
+                key,
+                descending,
+                inner,
+            } => {
+                let mark = self.env.mark();
+                let sup = self.support.len();
+                let mut found: Vec<(Option<Term>, Answer)> = Vec::new();
+                let _ = self.prove(inner, base, &mut |p| {
+                    found.push((
+                        p.env.ground(key, base),
+                        Answer {
+                            bindings: p.env.since(mark),
+                            support: p.support[sup..].to_vec(),
+                        },
+                    ));
+                    Flow::Continue(())
+                });
+                found.sort_by(|a, b| {
+                    let o = compare_terms(a.0.as_ref(), b.0.as_ref());
+                    if *descending {
+                        o.reverse()
+                    } else {
+                        o
+                    }
+                });
+                for (_, answer) in found {
+                    let m = self.env.mark();
+                    self.env.restore(&answer.bindings);
+                    self.support.extend(answer.support);
+                    let r = k(self);
+                    self.support.truncate(sup);
+                    self.env.undo(m);
+                    r?;
+                }
+                Flow::Continue(())
+            }
+            Cond::Assign(var, expr) => match self.eval(expr, base) {
+                Some(value) => self.bind_then(&Pat::Var(*var), base, &value, k),
+                None => Flow::Continue(()),
+            },
+            Cond::Test(expr) => match self.eval(expr, base) {
+                Some(v) if !is_nil(&v) => k(self),
+                _ => Flow::Continue(()),
+            },
+            Cond::Builtin(b, args) => self.builtin(*b, args, base, k),
+        }
+    }
+
+    fn all(&mut self, cs: &[Cond], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        match cs {
+            [] => k(self),
+            [only] => self.prove(only, base, k),
+            [first, rest @ ..] => self.prove(first, base, &mut |p| p.all(rest, base, k)),
+        }
+    }
+
+    fn bind_then(&mut self, pat: &Pat, base: u32, value: &Term, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        let mark = self.env.mark();
+        let r = if self.env.unify_term(pat, base, value) {
+            k(self)
+        } else {
+            Flow::Continue(())
+        };
+        self.env.undo(mark);
+        r
+    }
+
+    fn atom(&mut self, pred: Pred, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        let state = self.state;
+        let first = args.first().and_then(|a| self.env.ground(a, base));
+        for fact in state.candidates(pred, first.as_ref()) {
+            let mark = self.env.mark();
+            if self.env.unify_args(args, base, fact.args()) {
+                self.support.push(Support {
+                    fact: fact.clone(),
+                    label: state.label(fact).unwrap_or_else(|| Symbol::new("Plan step")),
+                });
+                let r = k(self);
+                self.support.pop();
+                self.env.undo(mark);
+                r?;
+            } else {
+                self.env.undo(mark);
+            }
+        }
+        let domain = self.domain;
+        if let Some(axioms) = domain.axioms.get(&pred) {
+            if self.depth >= MAX_AXIOM_DEPTH {
+                return Flow::Continue(());
+            }
+            for axiom in axioms {
+                self.depth += 1;
+                let r = self.axiom(pred, axiom, args, base, k);
+                self.depth -= 1;
+                r?;
+            }
+        }
+        Flow::Continue(())
+    }
+
+    fn axiom(&mut self, pred: Pred, axiom: &Axiom, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        let frame = self.env.alloc(axiom.vars.len());
+        let mark = self.env.mark();
+        let mut result = Flow::Continue(());
+        let unified = axiom.params.len() == args.len()
+            && axiom
+                .params
+                .iter()
+                .zip(args)
+                .all(|(h, a)| self.env.unify(h, frame, a, base));
+        if unified {
+            for branch in &axiom.branches {
+                let mut any = false;
+                let r = self.prove(branch, frame, &mut |p| {
+                    any = true;
+                    let head = args
+                        .iter()
+                        .map(|a| p.env.ground(a, base))
+                        .collect::<Option<Vec<_>>>();
+                    let pushed = head.is_some();
+                    if let Some(items) = head {
+                        p.support.push(Support {
+                            fact: Term::list(std::iter::once(Term::Sym(pred.name)).chain(items)),
+                            label: axiom.label,
+                        });
+                    }
+                    let r = k(p);
+                    if pushed {
+                        p.support.pop();
+                    }
+                    r
+                });
+                if r.is_break() {
+                    result = r;
+                    break;
+                }
+                if any {
+                    break;
+                }
+            }
+        }
+        self.env.undo(mark);
+        self.env.free(frame);
+        result
+    }
+
+    fn builtin(&mut self, b: Builtin, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        let g = |p: &Prover, i: usize| args.get(i).and_then(|a| p.env.ground(a, base));
+        match b {
+            Builtin::Equal => {
+                let mark = self.env.mark();
+                let r = if self.env.unify(&args[0], base, &args[1], base) {
+                    k(self)
+                } else {
+                    Flow::Continue(())
+                };
+                self.env.undo(mark);
+                r
+            }
+            Builtin::Different => {
+                let bound: Vec<Term> = (0..args.len()).filter_map(|i| g(self, i)).collect();
+                let distinct = bound
+                    .iter()
+                    .enumerate()
+                    .all(|(i, a)| bound[i + 1..].iter().all(|b| !same_value(a, b)));
+                if distinct {
+                    k(self)
+                } else {
+                    Flow::Continue(())
+                }
+            }
+            Builtin::Compare(how) => match (g(self, 0).and_then(|t| num(&t)), g(self, 1).and_then(|t| num(&t))) {
+                (Some(a), Some(b)) if compare(a, b, how) => k(self),
+                _ => Flow::Continue(()),
+            },
+            Builtin::Arithmetic(op) => {
+                let vals = [0, 1, 2].map(|i| g(self, i).and_then(|t| num(&t)));
+                let solved = match (op, vals) {
+                    (_, [Some(a), Some(b), _]) => Some((2, apply(op, a, b))),
+                    (Operation::Difference, [Some(a), None, Some(c)]) => Some((1, a.sub(c))),
+                    (Operation::Difference, [None, Some(b), Some(c)]) => Some((0, c.add(b))),
+                    (Operation::Sum, [Some(a), None, Some(c)]) => Some((1, c.sub(a))),
+                    (Operation::Sum, [None, Some(b), Some(c)]) => Some((0, c.sub(b))),
+                    (Operation::Product, [Some(a), None, Some(c)]) => Some((1, c.div(a))),
+                    (Operation::Product, [None, Some(b), Some(c)]) => Some((0, c.div(b))),
+                    (Operation::Quotient, [Some(a), None, Some(c)]) => Some((1, a.div(c))),
+                    (Operation::Quotient, [None, Some(b), Some(c)]) => Some((0, c.mul(b))),
+                    _ => None,
+                };
+                match solved {
+                    Some((i, Some(v))) => self.bind_then(&args[i], base, &v.term(), k),
+                    _ => Flow::Continue(()),
+                }
+            }
+            Builtin::Member => match g(self, 1) {
+                Some(list) => {
+                    for item in list.items().unwrap_or_default().to_vec() {
+                        self.bind_then(&args[0], base, &item, k)?;
+                    }
+                    Flow::Continue(())
+                }
+                None => Flow::Continue(()),
+            },
+            Builtin::Isa => self.isa(args, base, k),
+            Builtin::ClockHour => match g(self, 0) {
+                Some(Term::Str(text)) => match clock_hour(&text) {
+                    Some(h) => self.bind_then(&args[1], base, &h.term(), k),
+                    None => Flow::Continue(()),
+                },
+                _ => Flow::Continue(()),
+            },
+        }
+    }
+
+    /// `(isa x class)`: an `isa` fact or rule, closed upward through `genls`.
+    fn isa(&mut self, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        let isa = Pred { name: Symbol::new("isa"), arity: 2 };
+        let genls = Pred { name: Symbol::new("genls"), arity: 2 };
+        let frame = self.env.alloc(1);
+        let direct = [args[0].clone(), Pat::Var(frame - base)];
+        // The fresh variable lives in its own frame: address it from `base`.
+        let found = self.answers(&Cond::Atom { pred: isa, args: direct.into() }, base, usize::MAX);
+        let mut result = Flow::Continue(());
+        let mut seen: Vec<(Term, Term)> = Vec::new();
+        'outer: for answer in found {
+            let m = self.env.mark();
+            self.env.restore(&answer.bindings);
+            let (Some(x), Some(class)) = (self.env.ground(&args[0], base), self.env.value(0, frame).cloned()) else {
+                self.env.undo(m);
+                continue;
+            };
+            let mut classes = vec![class];
+            let mut i = 0;
+            while i < classes.len() {
+                let c = classes[i].clone();
+                for f in self.state.candidates(genls, Some(&c)) {
+                    let sup = f.args()[1].clone();
+                    if !classes.contains(&sup) {
+                        classes.push(sup);
+                    }
+                }
+                i += 1;
+            }
+            for c in classes {
+                if seen.contains(&(x.clone(), c.clone())) {
+                    continue;
+                }
+                seen.push((x.clone(), c.clone()));
+                let sup = self.support.len();
+                self.support.extend(answer.support.iter().cloned());
+                let r = self.bind_then(&args[1], base, &c, k);
+                self.support.truncate(sup);
+                if r.is_break() {
+                    result = r;
+                    self.env.undo(m);
+                    break 'outer;
+                }
+            }
+            self.env.undo(m);
+        }
+        self.env.free(frame);
+        result
+    }
+
+    /// The value of a Lisp-style expression, if it has one.
+    pub fn eval(&self, expr: &Expr, base: u32) -> Option<Term> {
+        match expr {
+            Expr::Pat(p) => self.env.ground(p, base),
+            Expr::Call(f, args) => {
+                let vals: Vec<Term> = args.iter().map(|a| self.eval(a, base)).collect::<Option<_>>()?;
+                let nums = || vals.iter().map(num).collect::<Option<Vec<Num>>>();
+                let truth = |b: bool| if b { Term::sym("t") } else { Term::list([]) };
+                Some(match f {
+                    Fun::Add => nums()?.into_iter().try_fold(Num::I(0), |a, b| a.add(b))?.term(),
+                    Fun::Mul => nums()?.into_iter().try_fold(Num::I(1), |a, b| a.mul(b))?.term(),
+                    Fun::Sub => {
+                        let ns = nums()?;
+                        match ns.split_first()? {
+                            (first, []) => Num::I(0).sub(*first)?.term(),
+                            (first, rest) => rest.iter().try_fold(*first, |a, b| a.sub(*b))?.term(),
+                        }
+                    }
+                    Fun::Div => {
+                        let ns = nums()?;
+                        let (first, rest) = ns.split_first()?;
+                        rest.iter().try_fold(*first, |a, b| a.div(*b))?.term()
+                    }
+                    Fun::Max | Fun::Min => {
+                        let ns = nums()?;
+                        let mut best = *ns.first()?;
+                        for n in &ns[1..] {
+                            let bigger = compare(*n, best, Comparison::Greater);
+                            if bigger == (*f == Fun::Max) {
+                                best = *n;
+                            }
+                        }
+                        best.term()
+                    }
+                    Fun::Abs => {
+                        let n = *nums()?.first()?;
+                        if compare(n, Num::I(0), Comparison::Less) { Num::I(0).sub(n)? } else { n }.term()
+                    }
+                    Fun::Lt | Fun::Le | Fun::Gt | Fun::Ge => {
+                        let how = match f {
+                            Fun::Lt => Comparison::Less,
+                            Fun::Le => Comparison::LessOrEqual,
+                            Fun::Gt => Comparison::Greater,
+                            _ => Comparison::GreaterOrEqual,
+                        };
+                        let ns = nums()?;
+                        truth(ns.windows(2).all(|w| compare(w[0], w[1], how)))
+                    }
+                    Fun::Equal => truth(vals.windows(2).all(|w| same_value(&w[0], &w[1]))),
+                    Fun::Not => truth(is_nil(vals.first()?)),
+                    Fun::And => truth(vals.iter().all(|v| !is_nil(v))),
+                    Fun::Or => truth(vals.iter().any(|v| !is_nil(v))),
+                })
+            }
+        }
+    }
+}
+
+fn is_nil(t: &Term) -> bool {
+    match t {
+        Term::List(items) => items.is_empty(),
+        Term::Sym(s) => s.as_str().eq_ignore_ascii_case("nil"),
+        _ => false,
+    }
+}
+
+fn same_value(a: &Term, b: &Term) -> bool {
+    match (num(a), num(b)) {
+        (Some(x), Some(y)) => compare(x, y, Comparison::LessOrEqual) && compare(y, x, Comparison::LessOrEqual),
+        _ => a == b,
+    }
+}
+
+fn compare_terms(a: Option<&Term>, b: Option<&Term>) -> std::cmp::Ordering {
+    match (a.and_then(num), b.and_then(num)) {
+        (Some(x), Some(y)) => x.float().total_cmp(&y.float()),
+        _ => a.cmp(&b),
+    }
+}
+
+/// A number during evaluation, whole while it can be.
+#[derive(Clone, Copy, Debug)]
+enum Num {
+    I(i64),
+    F(f64),
+}
+
+fn num(t: &Term) -> Option<Num> {
+    match t {
+        Term::Int(i) => Some(Num::I(*i)),
+        Term::Dec(d) => Some(Num::F(d.get())),
+        _ => None,
+    }
+}
+
+fn compare(a: Num, b: Num, how: Comparison) -> bool {
+    let o = match (a, b) {
+        (Num::I(x), Num::I(y)) => x.cmp(&y),
+        _ => match a.float().partial_cmp(&b.float()) {
+            Some(o) => o,
+            None => return false,
+        },
+    };
+    match how {
+        Comparison::Less => o.is_lt(),
+        Comparison::LessOrEqual => o.is_le(),
+        Comparison::Greater => o.is_gt(),
+        Comparison::GreaterOrEqual => o.is_ge(),
+    }
+}
+
+fn apply(op: Operation, a: Num, b: Num) -> Option<Num> {
+    match op {
+        Operation::Difference => a.sub(b),
+        Operation::Sum => a.add(b),
+        Operation::Product => a.mul(b),
+        Operation::Quotient => a.div(b),
+    }
+}
+
+impl Num {
+    fn float(self) -> f64 {
+        match self {
+            Num::I(i) => i as f64,
+            Num::F(f) => f,
+        }
+    }
+    fn term(self) -> Term {
+        match self {
+            Num::I(i) => Term::Int(i),
+            Num::F(f) => candor_kb::Decimal::new(f).map(Term::Dec).unwrap_or(Term::Int(0)),
+        }
+    }
+    fn add(self, o: Num) -> Option<Num> {
+        match (self, o) {
+            (Num::I(a), Num::I(b)) => a.checked_add(b).map(Num::I),
+            _ => Some(Num::F(self.float() + o.float())),
+        }
+    }
+    fn sub(self, o: Num) -> Option<Num> {
+        match (self, o) {
+            (Num::I(a), Num::I(b)) => a.checked_sub(b).map(Num::I),
+            _ => Some(Num::F(self.float() - o.float())),
+        }
+    }
+    fn mul(self, o: Num) -> Option<Num> {
+        match (self, o) {
+            (Num::I(a), Num::I(b)) => a.checked_mul(b).map(Num::I),
+            _ => Some(Num::F(self.float() * o.float())),
+        }
+    }
+    fn div(self, o: Num) -> Option<Num> {
+        if o.float() == 0.0 {
+            return None;
+        }
+        match (self, o) {
+            (Num::I(a), Num::I(b)) if a % b == 0 => Some(Num::I(a / b)),
+            _ => Some(Num::F(self.float() / o.float())),
+        }
+    }
+}
+
+/// The hour of the day a clock time names: `"1pm"` is 13, `"8:30 pm"` 20.5.
+fn clock_hour(text: &str) -> Option<Num> {
+    let lower = text.trim().to_ascii_lowercase();
+    match lower.as_str() {
+        "noon" | "midday" => return Some(Num::I(12)),
+        "midnight" => return Some(Num::I(0)),
+        _ => {}
+    }
+    let (clock, pm) = if let Some(r) = lower.strip_suffix("am") {
+        (r.trim_end().trim_end_matches('.'), Some(false))
+    } else if let Some(r) = lower.strip_suffix("pm") {
+        (r.trim_end().trim_end_matches('.'), Some(true))
+    } else {
+        (lower.as_str(), None)
+    };
+    let (h, m) = match clock.split_once(':') {
+        Some((h, m)) => (h.parse::<u32>().ok()?, m.parse::<u32>().ok()?),
+        None => (clock.parse::<u32>().ok()?, 0),
+    };
+    if m >= 60 {
+        return None;
+    }
+    let h = match pm {
+        Some(pm) if (1..=12).contains(&h) => (h % 12) + if pm { 12 } else { 0 },
+        Some(_) => return None,
+        None if h <= 24 => h,
+        None => return None,
+    };
+    Some(if m == 0 {
+        Num::I(i64::from(h))
+    } else {
+        Num::F(f64::from(h) + f64::from(m) / 60.0)
+    })
+}
