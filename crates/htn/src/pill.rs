@@ -1,0 +1,305 @@
+//! The pill-sorting domain bound to the knowledge base: the HTN of
+//! `knowledge/pill-sorting/sorting.shop` planned over a kb context (domain
+//! knowledge, the case and the grid), its rules taking part as axioms, and
+//! alternative plans from child contexts with the deciding preference
+//! replaced. This is the API the Hint Engine calls.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use candor_kb::{Context, Pred, Source, Symbol, Term};
+use rustc_hash::FxHashSet;
+
+use crate::compile::Compiler;
+use crate::domain::{Axiom, Cond, Domain, Problem, TaskTree};
+use crate::error::{HtnError, Result, Span};
+use crate::pattern::VarTable;
+use crate::plan::Plan;
+use crate::planner::{plan, Options};
+use crate::sexpr::Case;
+use crate::shop::read_shop;
+use crate::state::State;
+
+/// The HTN file inside a pill-sorting knowledge folder.
+pub const DOMAIN_FILE: &str = "sorting.shop";
+
+/// A plan for one case under one value of the deciding preference.
+#[derive(Clone, Debug)]
+pub struct PillPlan {
+    /// The case's name, such as `state8`.
+    pub case: String,
+    /// The preference as the plan names it, and its value: `(beforeActivity, 1)`.
+    pub preference: Option<(Symbol, Term)>,
+    /// The plan with its decomposition tree.
+    pub plan: Plan,
+}
+
+impl PillPlan {
+    /// The steps without SHOP's `!` and `!!` bookkeeping: `(removePill Levodopa 3 1)`.
+    pub fn steps(&self) -> Vec<Term> {
+        self.plan
+            .actions()
+            .into_iter()
+            .map(|a| {
+                let items = a.items().unwrap_or_default();
+                let name = items
+                    .first()
+                    .map(|n| Term::sym(n.to_string().trim_start_matches('!')))
+                    .unwrap_or_else(|| Term::sym("?"));
+                Term::list(std::iter::once(name).chain(items.iter().skip(1).cloned()))
+            })
+            .collect()
+    }
+
+    /// The plan as the paper prints it, headed by `planFor` or `alternativePlanFor`.
+    pub fn to_term(&self, head: &str) -> Term {
+        let prefs = match &self.preference {
+            Some((label, value)) => Term::list([Term::list([
+                Term::sym("preference"),
+                Term::Sym(*label),
+                value.clone(),
+            ])]),
+            None => Term::list([]),
+        };
+        Term::list([Term::sym(head), Term::sym(&self.case), prefs, Term::list(self.steps())])
+    }
+}
+
+/// The plan for a case and the plans under the other values of the deciding preference.
+#[derive(Clone, Debug)]
+pub struct PillPlans {
+    /// The plan under the person's own preferences.
+    pub main: PillPlan,
+    /// The plans with the deciding preference replaced, one per other value.
+    pub alternatives: Vec<PillPlan>,
+}
+
+impl PillPlans {
+    /// The lines `(planFor …)` and `(alternativePlanFor …)`.
+    pub fn lines(&self) -> Vec<String> {
+        std::iter::once(self.main.to_term("planFor").to_string())
+            .chain(self.alternatives.iter().map(|a| a.to_term("alternativePlanFor").to_string()))
+            .collect()
+    }
+}
+
+/// The pill-sorting HTN and the knowledge folder's facts and rules.
+pub struct PillDomain {
+    /// The HTN, without the knowledge base's rules.
+    pub domain: Domain,
+    /// The knowledge folder's `.krf` files, loaded.
+    pub knowledge: Context,
+}
+
+/// Reads `sorting.shop` and every `.krf` file of a pill-sorting knowledge folder.
+pub fn load_pill_domain(dir: &Path) -> Result<PillDomain> {
+    let shop = dir.join(DOMAIN_FILE);
+    let text = std::fs::read_to_string(&shop).map_err(|source| HtnError::Io {
+        path: shop.display().to_string(),
+        source,
+    })?;
+    let mut file = read_shop(&text, &shop.display().to_string(), Case::Preserve)?;
+    if file.domains.is_empty() {
+        return Err(HtnError::Invalid {
+            at: Span {
+                file: shop.display().to_string(),
+                line: 1,
+                column: 1,
+            },
+            message: "no defdomain in the file".into(),
+        });
+    }
+    let domain = file.domains.remove(0);
+    let mut knowledge = Context::new();
+    let mut krf: Vec<_> = std::fs::read_dir(dir)
+        .map_err(|source| HtnError::Io {
+            path: dir.display().to_string(),
+            source,
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "krf"))
+        .collect();
+    krf.sort();
+    for path in krf {
+        knowledge.load_file(&path)?;
+    }
+    Ok(PillDomain { domain, knowledge })
+}
+
+/// The domain with the context's rules added as axioms.
+pub fn with_rules(domain: &Domain, ctx: &Context) -> Domain {
+    let mut out = domain.clone();
+    let rules = ctx.rules();
+    let defined: FxHashSet<Pred> = rules.iter().map(|r| r.pred()).collect();
+    for rule in rules {
+        let mut c = Compiler::new(&defined);
+        let params = rule.head.args().iter().map(|t| c.vars.pat(t)).collect();
+        let body = Cond::And(rule.body.iter().map(|g| c.goal(g)).collect());
+        out.axioms.entry(rule.pred()).or_default().push(Axiom {
+            params,
+            vars: c.vars,
+            branches: vec![body],
+            label: Symbol::new(candor_kb::RULE_FIRED),
+        });
+    }
+    out
+}
+
+/// The planning state of a context: its facts with their source labels.
+pub fn state_of(ctx: &Context) -> State {
+    State::new(ctx.facts().into_iter().map(|f| {
+        let label = ctx
+            .supports(&f)
+            .first()
+            .map(|s| s.label())
+            .unwrap_or_else(|| Symbol::new("Given"));
+        (f, label)
+    }))
+}
+
+fn root_task(ctx: &Context) -> Result<Term> {
+    let pred = Pred {
+        name: Symbol::new("htnRootTask"),
+        arity: 1,
+    };
+    let mut found = None;
+    let _ = ctx.for_each_fact(pred, &[], &mut |_, t| {
+        found = Some(t.args()[0].clone());
+        std::ops::ControlFlow::Break(())
+    });
+    found.ok_or_else(|| HtnError::BadPlan("the knowledge base names no (htnRootTask …)".into()))
+}
+
+fn case_name(ctx: &Context) -> String {
+    let pred = Pred {
+        name: Symbol::new("caseName"),
+        arity: 1,
+    };
+    let mut found = String::from("case");
+    let _ = ctx.for_each_fact(pred, &[], &mut |_, t| {
+        found = t.args()[0].to_string();
+        std::ops::ControlFlow::Break(())
+    });
+    found
+}
+
+/// The problem for a context: its root task, from its facts.
+pub fn problem_of(ctx: &Context) -> Result<Problem> {
+    let task = root_task(ctx)?;
+    Ok(Problem {
+        name: case_name(ctx),
+        domain: "pill-sorting".into(),
+        facts: Vec::new(),
+        tasks: TaskTree::Ordered(vec![TaskTree::Task {
+            pat: VarTable::default().pat(&task),
+            immediate: false,
+            span: Span::default(),
+        }]),
+        goal: None,
+    })
+}
+
+/// Plans the pill domain over a context holding the domain knowledge, the
+/// case and the grid.
+pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<Plan> {
+    let full = with_rules(domain, ctx);
+    let problem = problem_of(ctx)?;
+    let outcome = plan(&full, &problem, state_of(ctx), options);
+    match outcome.plans.into_iter().next() {
+        Some(p) => Ok(p),
+        None => Err(HtnError::BadPlan(
+            outcome_message(&outcome.deepest_failure, outcome.limit_hit),
+        )),
+    }
+}
+
+fn outcome_message(failure: &Option<String>, limit: bool) -> String {
+    let head = if limit { "no plan within the limits" } else { "no plan" };
+    match failure {
+        Some(f) => format!("{head}; deepest failure: {f}"),
+        None => head.into(),
+    }
+}
+
+/// The person's deciding-preference facts: `(prefers user (F … v))` for
+/// every `(decidingPreference F label)`, with the label.
+fn deciding_preferences(ctx: &Context) -> Vec<(Term, Symbol, Symbol)> {
+    let deciding = Pred {
+        name: Symbol::new("decidingPreference"),
+        arity: 2,
+    };
+    let prefers = Pred {
+        name: Symbol::new("prefers"),
+        arity: 2,
+    };
+    let mut kinds = Vec::new();
+    let _ = ctx.for_each_fact(deciding, &[], &mut |_, t| {
+        if let (Some(f), Some(l)) = (t.args()[0].as_sym(), t.args()[1].as_sym()) {
+            kinds.push((f, l));
+        }
+        std::ops::ControlFlow::Continue(())
+    });
+    let mut out = Vec::new();
+    let _ = ctx.for_each_fact(prefers, &[], &mut |_, t| {
+        let inner = &t.args()[1];
+        if let Some((f, l)) = kinds.iter().find(|(f, _)| inner.functor() == Some(*f)) {
+            out.push((t.clone(), *f, *l));
+        }
+        std::ops::ControlFlow::Continue(())
+    });
+    out.sort();
+    out
+}
+
+fn values_of(ctx: &Context, kind: Symbol) -> Vec<Term> {
+    let pred = Pred {
+        name: Symbol::new("preferenceValue"),
+        arity: 2,
+    };
+    let mut out = Vec::new();
+    let _ = ctx.for_each_fact(pred, &[(0, &Term::Sym(kind))], &mut |_, t| {
+        out.push(t.args()[1].clone());
+        std::ops::ControlFlow::Continue(())
+    });
+    out.sort();
+    out
+}
+
+/// The plan for the case in `ctx`, and for each other value of the deciding
+/// preference the plan in a child context where that preference is replaced.
+pub fn plan_with_alternatives(domain: &Domain, ctx: &Arc<Context>, options: &Options) -> Result<PillPlans> {
+    let case = case_name(ctx);
+    let prefs = deciding_preferences(ctx);
+    let value_of = |fact: &Term| fact.args()[1].args().last().cloned();
+    let main = PillPlan {
+        case: case.clone(),
+        preference: prefs
+            .first()
+            .and_then(|(fact, _, label)| Some((*label, value_of(fact)?))),
+        plan: plan_pills(domain, ctx, options)?,
+    };
+    let mut alternatives = Vec::new();
+    if let Some((fact, kind, label)) = prefs.first() {
+        let current = value_of(fact);
+        for value in values_of(ctx, *kind) {
+            if Some(&value) == current.as_ref() {
+                continue;
+            }
+            let mut child = Context::child(ctx);
+            child.retract(fact);
+            let inner = &fact.args()[1];
+            let mut items = inner.items().unwrap_or_default().to_vec();
+            if let Some(last) = items.last_mut() {
+                *last = value.clone();
+            }
+            let replaced = Term::list([Term::sym("prefers"), fact.args()[0].clone(), Term::list(items)]);
+            child.assert(replaced, Source::labelled("Given preference"))?;
+            alternatives.push(PillPlan {
+                case: case.clone(),
+                preference: Some((*label, value)),
+                plan: plan_pills(domain, &child, options)?,
+            });
+        }
+    }
+    Ok(PillPlans { main, alternatives })
+}

@@ -108,8 +108,15 @@ impl Plan {
         self.nodes.binary_search_by_key(&id, |n| n.id).ok().map(|i| &self.nodes[i])
     }
 
-    /// The tasks above step `step`, from the root down to the step's own task.
-    pub fn chain(&self, step: usize) -> Vec<&TreeNode> {
+    /// The tasks above action `action` (counted as in `actions`), from the
+    /// root down to the action's own task.
+    pub fn chain(&self, action: usize) -> Vec<&TreeNode> {
+        let Some(step) = (0..self.steps.len())
+            .filter(|&i| !self.steps[i].internal)
+            .nth(action)
+        else {
+            return Vec::new();
+        };
         let Some(leaf) = self
             .nodes
             .iter()

@@ -1,0 +1,97 @@
+//! The paper's pill-sorting cases, planned from the real knowledge files.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use candor_htn::pill::{load_pill_domain, plan_pills, plan_with_alternatives};
+use candor_htn::Options;
+use candor_kb::Context;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn case(extra: &str) -> (candor_htn::pill::PillDomain, Context) {
+    let pill = load_pill_domain(&root().join("knowledge/pill-sorting")).unwrap();
+    let mut ctx = Context::child(&Arc::new(pill.knowledge.clone()));
+    ctx.load_file(root().join("scenarios/paper/state8.krf")).unwrap();
+    ctx.load_str(extra, "<test>").unwrap();
+    (pill, ctx)
+}
+
+/// The introduction's case: physical therapy Wednesday at 1pm, an empty grid.
+fn intro(distance: i64) -> Vec<String> {
+    let pill = load_pill_domain(&root().join("knowledge/pill-sorting")).unwrap();
+    let mut ctx = Context::child(&Arc::new(pill.knowledge.clone()));
+    let text = format!(
+        "(caseName intro) (isa user Patient) (isa Levodopa Medication) (takenBeforeActivity Levodopa)
+         (maxPerDay Levodopa 3) (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt \"1pm\")
+         (prefers user (medicationBeforeActivityBy Levodopa {distance}))"
+    );
+    ctx.load_str(&text, "<intro>").unwrap();
+    let plan = plan_pills(&pill.domain, &ctx, &Options::default()).unwrap();
+    plan.actions().iter().map(|a| a.to_string()).collect()
+}
+
+#[test]
+fn therapy_at_1pm_one_slot_before_is_wednesday_morning() {
+    assert_eq!(intro(1), ["(!addPill Levodopa 3 0)"]);
+}
+
+#[test]
+fn therapy_at_1pm_right_before_is_wednesday_noon() {
+    assert_eq!(intro(0), ["(!addPill Levodopa 3 1)"]);
+}
+
+#[test]
+fn every_step_is_explained_by_its_tasks_and_facts() {
+    let (pill, ctx) = case("");
+    let plan = plan_pills(&pill.domain, &ctx, &Options::default()).unwrap();
+    let chain: Vec<String> = plan.chain(0).iter().map(|n| n.task.to_string()).collect();
+    assert_eq!(
+        chain,
+        [
+            "(sortAllMedications)",
+            "(sortMedications)",
+            "(sortMedications)",
+            "(sortMedicationFrom Levodopa 0)",
+            "(sortMedicationFrom Levodopa 1)",
+            "(sortMedicationFrom Levodopa 2)",
+            "(sortMedicationFrom Levodopa 3)",
+            "(sortDay Levodopa 3)",
+            "(!removePill Levodopa 3 1)",
+        ]
+    );
+    let tree = plan.to_tree();
+    assert!(tree.contains("because (atTime appt \"1pm\") [calendar]"), "{tree}");
+    assert!(tree.contains("because (prefers user (medicationBeforeActivityBy Levodopa 1)) [Given preference]"), "{tree}");
+    assert!(tree.contains("because (misplacedAt Levodopa Wednesday noon) [Rule fired]"), "{tree}");
+}
+
+#[test]
+fn by_day_order_sorts_each_day_in_turn() {
+    let (pill, mut ctx) = case("");
+    let pref = candor_kb::read_term("(prefers user (sortOrder byMedication))", "t").unwrap();
+    ctx.retract(&pref);
+    ctx.load_str("(prefers user (sortOrder byDay)) (takenAt Aspirin evening) (pillAt Aspirin Monday morning)", "<t>").unwrap();
+    let plan = plan_pills(&pill.domain, &ctx, &Options::default()).unwrap();
+    let steps: Vec<String> = plan.actions().iter().map(|a| a.to_string()).collect();
+    // Monday's Aspirin comes before Wednesday's Levodopa, and Sunday's Aspirin first.
+    assert_eq!(steps[0], "(!addPill Aspirin 0 2)");
+    assert_eq!(steps[1], "(!removePill Aspirin 1 0)");
+    assert_eq!(steps[2], "(!addPill Aspirin 1 2)");
+    assert!(steps.iter().position(|s| s.contains("Levodopa 3")).unwrap() > 3);
+}
+
+#[test]
+fn state8_gives_the_papers_two_plans() {
+    let (pill, ctx) = case("");
+    let plans = plan_with_alternatives(&pill.domain, &Arc::new(ctx), &Options::default()).unwrap();
+    assert_eq!(
+        plans.lines(),
+        [
+            "(planFor state8 ((preference beforeActivity 1)) ((removePill Levodopa 3 1) (addPill Levodopa 3 0) (addPill Levodopa 5 2)))",
+            "(alternativePlanFor state8 ((preference beforeActivity 0)) ((addPill Levodopa 5 3)))",
+        ]
+    );
+}
