@@ -28,8 +28,9 @@ pub struct Context {
     hidden: FxHashSet<Term>,
     rules: Vec<Arc<Rule>>,
     rules_by_pred: FxHashMap<Pred, Vec<Arc<Rule>>>,
-    /// For each fact, the facts of this layer derived from it.
-    pub(crate) dependents: FxHashMap<FactRef, Vec<FactIndex>>,
+    /// Each premise with a fact of this layer derived from it. Kept as a flat
+    /// list because it is read only when something is retracted.
+    dependents: Vec<(FactRef, FactIndex)>,
     /// For each term, the facts of this layer derived from its absence.
     pub(crate) absent_dependents: FxHashMap<Term, Vec<FactIndex>>,
     trail: Option<Vec<Undo>>,
@@ -180,7 +181,7 @@ impl Context {
         let index = existing.unwrap_or(self.store.len() as FactIndex);
         if let Support::Derived(just) = &support {
             for premise in just.premises.iter() {
-                self.dependents.entry(*premise).or_default().push(index);
+                self.dependents.push((*premise, index));
             }
             for term in just.absent.iter() {
                 self.absent_dependents
@@ -236,9 +237,7 @@ impl Context {
         } else {
             self.hide(fact.clone());
         }
-        let mut suspects = vec![found];
-        suspects.extend(self.dependents_in_view(found));
-        self.reconsider(suspects);
+        self.reconsider(vec![found]);
         true
     }
 
@@ -258,23 +257,20 @@ impl Context {
         }
     }
 
-    /// The facts of this context's view derived from `fact`.
-    fn dependents_in_view(&self, fact: FactRef) -> Vec<FactRef> {
-        let mut out = Vec::new();
+    /// For every fact in view, the facts derived from it.
+    fn dependents_map(&self) -> FxHashMap<FactRef, Vec<FactRef>> {
+        let mut map: FxHashMap<FactRef, Vec<FactRef>> = FxHashMap::default();
         let mut ctx = Some(self);
         while let Some(layer) = ctx {
-            if layer.depth < fact.layer {
-                break;
-            }
-            if let Some(list) = layer.dependents.get(&fact) {
-                out.extend(list.iter().map(|&index| FactRef {
+            for (premise, index) in &layer.dependents {
+                map.entry(*premise).or_default().push(FactRef {
                     layer: layer.depth,
-                    index,
-                }));
+                    index: *index,
+                });
             }
             ctx = layer.parent.as_deref();
         }
-        out
+        map
     }
 
     fn absent_dependents_in_view(&self, fact: &Term) -> Vec<FactRef> {
@@ -298,13 +294,17 @@ impl Context {
     fn reconsider(&mut self, suspects: Vec<FactRef>) {
         let mut suspended: Vec<FactRef> = Vec::new();
         let mut seen: FxHashSet<FactRef> = FxHashSet::default();
+        let dependents = self.dependents_map();
         let mut work = suspects;
         while let Some(fact) = work.pop() {
-            if !seen.insert(fact) || self.fact(fact).is_none() {
+            if !seen.insert(fact) {
                 continue;
             }
-            suspended.push(fact);
-            work.extend(self.dependents_in_view(fact));
+            // A retracted fact is already out of view, but what rests on it is not.
+            if self.fact(fact).is_some() {
+                suspended.push(fact);
+            }
+            work.extend(dependents.get(&fact).into_iter().flatten().copied());
         }
         // Suspend: take each suspect out of the view, keeping its supports aside.
         let mut kept: FxHashMap<FactRef, Vec<Support>> = FxHashMap::default();
@@ -466,6 +466,21 @@ impl Context {
             } else {
                 ControlFlow::Continue(())
             }
+        })
+    }
+
+    /// Calls `visit` with this layer's own facts of `pred` whose index is in
+    /// `range`: the newest facts, for semi-naive evaluation.
+    pub(crate) fn for_each_own_fact_in(
+        &self,
+        pred: Pred,
+        bound: &[(usize, &Term)],
+        range: std::ops::Range<FactIndex>,
+        visit: &mut dyn FnMut(FactRef, &Term) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let depth = self.depth;
+        self.store.for_each_in(pred, bound, range, &mut |index, term| {
+            visit(FactRef { layer: depth, index }, term)
         })
     }
 

@@ -7,7 +7,7 @@
 //! are never copied to be renamed.
 
 use std::cell::RefCell;
-use std::ops::ControlFlow;
+use std::ops::{ControlFlow, Range};
 use std::sync::Arc;
 
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -18,7 +18,8 @@ use crate::context::Context;
 use crate::error::KbError;
 use crate::graph::RuleGraph;
 use crate::proof::{Proof, Step};
-use crate::provenance::FactRef;
+use crate::provenance::{FactRef, Justification};
+use crate::store::FactIndex;
 use crate::rule::{Goal, Pred, Rule};
 use crate::symbol::Symbol;
 use crate::term::Term;
@@ -161,21 +162,7 @@ impl Context {
         visit: &mut dyn FnMut(Answer) -> ControlFlow<()>,
     ) -> Result<(), KbError> {
         let graph = self.rule_graph()?;
-        let mut solver = Solver {
-            kb: self,
-            graph: &graph,
-            options,
-            env: Env::default(),
-            items: Vec::new(),
-            steps: 0,
-            tables: FxHashMap::default(),
-            fixpoint: None,
-            query_vars: query.vars.len() as u32,
-            names: &query.vars,
-            visit,
-            seen: FxHashSet::default(),
-        };
-        solver.env.slots.resize(query.vars.len(), None);
+        let mut solver = Solver::new(self, &graph, options, &query.vars, visit);
         for (name, value) in given {
             if let Some(slot) = query.vars.iter().position(|v| v == name) {
                 solver.env.slots[slot] = Some((PTerm::Ground(value.clone()), 0));
@@ -331,6 +318,8 @@ enum Cont<'c> {
         seen: &'c RefCell<FxHashSet<(Term, Term)>>,
         next: &'c Cont<'c>,
     },
+    /// A rule body is satisfied in forward chaining: record the conclusion.
+    Derive { rule: &'c Arc<Rule>, start: usize },
     /// Record the solved goal as an answer of a table.
     Collect {
         key: &'c Term,
@@ -375,14 +364,82 @@ struct Solver<'k, 'v> {
     names: &'k [Symbol],
     visit: &'v mut dyn FnMut(Answer) -> ControlFlow<()>,
     seen: FxHashSet<Vec<Term>>,
+    /// Set when evaluating rule bodies for forward chaining.
+    forward: Option<Forward>,
+}
+
+/// Forward-chaining mode: body atoms match stored facts only, one body goal
+/// may be restricted to the newest facts, and conclusions are collected.
+struct Forward {
+    delta: Option<(*const CGoal, Range<FactIndex>)>,
+    derived: Vec<(Term, Justification)>,
+}
+
+/// Evaluates one rule's body over the stored facts of `kb` and returns each
+/// conclusion with its justification. With `delta`, body goal `i` matches
+/// only this layer's facts in the range: the semi-naive step.
+pub(crate) fn fire_rule(
+    kb: &Context,
+    graph: &RuleGraph,
+    rule: &Arc<Rule>,
+    delta: Option<(usize, Range<FactIndex>)>,
+) -> Result<Vec<(Term, Justification)>, KbError> {
+    let options = QueryOptions {
+        max_steps: usize::MAX,
+        ..QueryOptions::default()
+    };
+    let mut ignore = |_: Answer| ControlFlow::Continue(());
+    let mut solver = Solver::new(kb, graph, &options, &[], &mut ignore);
+    solver.forward = Some(Forward {
+        delta: delta.map(|(i, range)| (&rule.compiled.body[i] as *const CGoal, range)),
+        derived: Vec::new(),
+    });
+    solver.env.slots.resize(rule.compiled.slots as usize, None);
+    let k = Cont::Derive { rule, start: 0 };
+    let _ = solver.seq(&rule.compiled.body, 0, &k, 0)?;
+    Ok(solver.forward.map(|f| f.derived).unwrap_or_default())
 }
 
 fn call_term(name: Symbol, args: Vec<Term>) -> Term {
     Term::List(std::iter::once(Term::Sym(name)).chain(args).collect())
 }
 
-impl Solver<'_, '_> {
-    fn goal(
+impl<'k, 'v> Solver<'k, 'v> {
+    fn new(
+        kb: &'k Context,
+        graph: &'k RuleGraph,
+        options: &'k QueryOptions,
+        names: &'k [Symbol],
+        visit: &'v mut dyn FnMut(Answer) -> ControlFlow<()>,
+    ) -> Self {
+        let mut env = Env::default();
+        env.slots.resize(names.len(), None);
+        Solver {
+            kb,
+            graph,
+            options,
+            env,
+            items: Vec::new(),
+            steps: 0,
+            tables: FxHashMap::default(),
+            fixpoint: None,
+            query_vars: names.len() as u32,
+            names,
+            visit,
+            seen: FxHashSet::default(),
+            forward: None,
+        }
+    }
+
+    /// Solves one goal. Continuation passing nests the Rust stack as deeply
+    /// as the proof, so the stack grows on demand instead of overflowing.
+    fn goal(&mut self, goal: &CGoal, base: u32, next: &Cont, depth: usize) -> Result<Flow, KbError> {
+        stacker::maybe_grow(1024 * 1024, 8 * 1024 * 1024, || {
+            self.solve_goal(goal, base, next, depth)
+        })
+    }
+
+    fn solve_goal(
         &mut self,
         goal: &CGoal,
         base: u32,
@@ -423,6 +480,13 @@ impl Solver<'_, '_> {
             }
             CGoal::Builtin(builtin, args) => self.builtin(*builtin, args, base, next, depth),
             CGoal::Atom(pred, args) => {
+                if let Some(forward) = &self.forward {
+                    let window = match &forward.delta {
+                        Some((restricted, range)) if std::ptr::eq(*restricted, goal) => Some(range.clone()),
+                        _ => None,
+                    };
+                    return self.facts(*pred, args, base, next, depth, window);
+                }
                 if self.graph.recursive.contains(pred) {
                     self.tabled(*pred, args, base, next, depth)
                 } else {
@@ -514,6 +578,38 @@ impl Solver<'_, '_> {
                 seen,
                 next,
             } => self.isa_up(*frame, class, *class_base, *start, seen, next, depth),
+            Cont::Derive { rule, start } => {
+                let head = call_term(
+                    rule.pred().name,
+                    rule.compiled.head.iter().map(|a| self.env.resolve(a, 0)).collect(),
+                );
+                let mut premises = Vec::new();
+                let mut absent = Vec::new();
+                for item in &self.items[*start..] {
+                    match item {
+                        Item::Fact(fact) => premises.push(*fact),
+                        Item::Absent(term) => absent.push(term.clone()),
+                        _ => {}
+                    }
+                }
+                if !head.is_ground() {
+                    return Err(KbError::BadRule {
+                        rule: rule.to_string(),
+                        why: format!("it concludes {head}, which is not ground: every head variable must be bound by the body"),
+                    });
+                }
+                if let Some(forward) = &mut self.forward {
+                    forward.derived.push((
+                        head,
+                        Justification {
+                            rule: Arc::clone(rule),
+                            premises: premises.into(),
+                            absent: absent.into(),
+                        },
+                    ));
+                }
+                Ok(ControlFlow::Continue(()))
+            }
             Cont::Collect {
                 key,
                 pred,
@@ -643,7 +739,7 @@ impl Solver<'_, '_> {
         next: &Cont,
         depth: usize,
     ) -> Result<Flow, KbError> {
-        if self.facts(pred, args, base, next, depth)?.is_break() {
+        if self.facts(pred, args, base, next, depth, None)?.is_break() {
             return Ok(ControlFlow::Break(()));
         }
         self.rules(pred, args, base, next, depth)
@@ -656,12 +752,13 @@ impl Solver<'_, '_> {
         base: u32,
         next: &Cont,
         depth: usize,
+        window: Option<Range<FactIndex>>,
     ) -> Result<Flow, KbError> {
         let bound = self.bound_args(args, base);
         let bound_refs: Vec<(usize, &Term)> = bound.iter().map(|(i, t)| (*i, t)).collect();
         let kb = self.kb;
         let mut error = None;
-        let flow = kb.for_each_fact(pred, &bound_refs, &mut |fact, term| {
+        let mut visit = |fact: FactRef, term: &Term| {
             let mark = self.env.trail.len();
             let unified =
                 term.args().iter().zip(args.iter()).all(|(value, arg)| {
@@ -681,7 +778,11 @@ impl Solver<'_, '_> {
             }
             self.env.undo_to(mark);
             flow
-        });
+        };
+        let flow = match window {
+            Some(range) => kb.for_each_own_fact_in(pred, &bound_refs, range, &mut visit),
+            None => kb.for_each_fact(pred, &bound_refs, &mut visit),
+        };
         match error {
             Some(e) => Err(e),
             None => Ok(flow),
@@ -822,7 +923,7 @@ impl Solver<'_, '_> {
                 start: self.items.len(),
             };
             let pass = self
-                .facts(pred, args, base, &collect, depth + 1)
+                .facts(pred, args, base, &collect, depth + 1, None)
                 .and_then(|_| self.rules(pred, args, base, &collect, depth + 1));
             if let Some(table) = self.tables.get_mut(key) {
                 table.state = TableState::Incomplete;

@@ -119,6 +119,18 @@ impl FactStore {
         bound: &[(usize, &Term)],
         visit: &mut dyn FnMut(FactIndex, &Term) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
+        self.for_each_in(pred, bound, 0..FactIndex::MAX, visit)
+    }
+
+    /// As `for_each`, for entries whose index lies in `range`. Index lists
+    /// are in insertion order, so the range is found by binary search.
+    pub fn for_each_in(
+        &self,
+        pred: Pred,
+        bound: &[(usize, &Term)],
+        range: std::ops::Range<FactIndex>,
+        visit: &mut dyn FnMut(FactIndex, &Term) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let mut best: Option<&[FactIndex]> = None;
         for (pos, value) in bound {
             let list = self
@@ -136,7 +148,9 @@ impl FactStore {
             Some(list) => list,
             None => self.by_pred.get(&pred).map_or(&[][..], Vec::as_slice),
         };
-        for &index in candidates {
+        let from = candidates.partition_point(|&i| i < range.start);
+        let to = candidates.partition_point(|&i| i < range.end);
+        for &index in &candidates[from..to.max(from)] {
             let entry = &self.entries[index as usize];
             if !entry.alive() {
                 continue;

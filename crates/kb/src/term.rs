@@ -9,7 +9,7 @@ use std::sync::Arc;
 use crate::symbol::Symbol;
 
 /// A decimal number. Never NaN or infinite, so it can be hashed and ordered.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 pub struct Decimal(f64);
 
 impl Decimal {
