@@ -1,0 +1,198 @@
+//! `candor kb`: query, why and derive over knowledge files.
+
+use std::path::PathBuf;
+
+use candor_kb::{read_term, Answer, Justified, Proof, Step, Term};
+use clap::Subcommand;
+use serde_json::{json, Value};
+
+use crate::knowledge::load;
+use crate::CmdResult;
+
+/// The `kb` subcommands.
+#[derive(Subcommand)]
+pub enum KbCommand {
+    /// Answer a query by backward chaining, printing each answer with its proof.
+    Query {
+        /// Knowledge files or folders of .krf files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The goal, such as '(beforeActivity ?pill ?day ?slot ?activity)'.
+        #[arg(long)]
+        query: String,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Say why a fact holds (after forward chaining), or which premise is missing.
+    Why {
+        /// Knowledge files or folders of .krf files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The fact, such as '(path a d)'.
+        #[arg(long)]
+        fact: String,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Forward-chain to a fixpoint and print every derived fact with its justification.
+    Derive {
+        /// Knowledge files or folders of .krf files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Runs a `kb` subcommand.
+pub fn run(cmd: KbCommand) -> CmdResult {
+    match cmd {
+        KbCommand::Query { files, query, json } => {
+            let kb = load(&files)?;
+            let goal = read_term(&query, "--query")?;
+            let answers = kb.query(&goal)?;
+            if json {
+                let list: Vec<Value> = answers.iter().map(answer_json).collect();
+                println!("{}", serde_json::to_string_pretty(&json!({ "query": goal.to_string(), "answers": list }))?);
+            } else {
+                print_answers(&goal, &answers);
+            }
+        }
+        KbCommand::Why { files, fact, json } => {
+            let mut kb = load(&files)?;
+            kb.derive()?;
+            let fact = read_term(&fact, "--fact")?;
+            match kb.why(&fact)? {
+                Some(justified) if json => {
+                    println!("{}", serde_json::to_string_pretty(&json!({ "fact": fact.to_string(), "holds": true, "why": justified_json(&justified) }))?)
+                }
+                Some(justified) => {
+                    let mut text = String::new();
+                    justified.write_tree(&mut text, 0)?;
+                    print!("{text}");
+                }
+                None => {
+                    let why_not = kb.why_not(&fact)?;
+                    if json {
+                        let detail = why_not.as_ref().map(|w| {
+                            json!({ "failed": w.failed.to_string(), "reason": w.reason,
+                                    "chain": w.chain.iter().map(Term::to_string).collect::<Vec<_>>() })
+                        });
+                        println!("{}", serde_json::to_string_pretty(&json!({ "fact": fact.to_string(), "holds": false, "why_not": detail }))?);
+                    } else if let Some(w) = why_not {
+                        println!("{fact} does not hold: {}", w.reason);
+                        for (depth, goal) in w.chain.iter().enumerate() {
+                            println!("{}{goal}", "  ".repeat(depth + 1));
+                        }
+                    }
+                }
+            }
+        }
+        KbCommand::Derive { files, json } => {
+            let mut kb = load(&files)?;
+            let report = kb.derive()?;
+            let derived = kb.derived_facts();
+            if json {
+                let list: Vec<Value> = derived
+                    .iter()
+                    .map(|(fact, justifications)| {
+                        json!({
+                            "fact": fact.to_string(),
+                            "justifications": justifications.iter().map(|j| json!({
+                                "rule": j.rule.origin.clone().unwrap_or_else(|| j.rule.to_string()),
+                                "premises": j.premises.iter().filter_map(|p| kb.fact(*p).map(|(t, _)| t.to_string())).collect::<Vec<_>>(),
+                                "absent": j.absent.iter().map(Term::to_string).collect::<Vec<_>>(),
+                            })).collect::<Vec<_>>(),
+                        })
+                    })
+                    .collect();
+                println!("{}", serde_json::to_string_pretty(&json!({ "derived": report.derived, "rounds": report.rounds, "facts": list }))?);
+            } else {
+                for (fact, justifications) in &derived {
+                    println!("{fact}");
+                    for j in justifications {
+                        let premises: Vec<String> = j
+                            .premises
+                            .iter()
+                            .filter_map(|p| kb.fact(*p).map(|(t, _)| t.to_string()))
+                            .chain(j.absent.iter().map(|t| format!("(not {t})")))
+                            .collect();
+                        let rule = j.rule.origin.clone().unwrap_or_else(|| j.rule.head.to_string());
+                        println!("  <- {} [rule at {rule}]", premises.join(" "));
+                    }
+                }
+                println!("{} facts derived in {} rounds", report.derived, report.rounds);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Prints answers with bindings, proof trees and traces.
+pub fn print_answers(goal: &Term, answers: &[Answer]) {
+    if answers.is_empty() {
+        println!("{goal}: no answers");
+        return;
+    }
+    for (i, answer) in answers.iter().enumerate() {
+        let bindings: Vec<String> = answer.bindings.iter().map(|(v, t)| format!("?{v} = {t}")).collect();
+        println!("answer {}: {}", i + 1, if bindings.is_empty() { "yes".to_string() } else { bindings.join(", ") });
+        for proof in &answer.proofs {
+            let mut tree = String::new();
+            let _ = proof.write_tree(&mut tree, 1);
+            println!("  proof:");
+            print!("{tree}");
+            println!("  trace:");
+            for line in proof.trace().to_string().lines() {
+                println!("    {line}");
+            }
+        }
+    }
+}
+
+fn answer_json(answer: &Answer) -> Value {
+    let bindings: serde_json::Map<String, Value> = answer
+        .bindings
+        .iter()
+        .map(|(v, t)| (v.to_string(), Value::String(t.to_string())))
+        .collect();
+    json!({
+        "bindings": bindings,
+        "proofs": answer.proofs.iter().map(proof_json).collect::<Vec<_>>(),
+        "trace": answer.proofs.iter().flat_map(|p| p.trace().lines).map(|(t, l)| json!([t.to_string(), l.as_str()])).collect::<Vec<_>>(),
+    })
+}
+
+fn proof_json(proof: &Proof) -> Value {
+    let kind = match &proof.step {
+        Step::Fact { .. } => "fact",
+        Step::Rule { .. } => "rule",
+        Step::Inherited { .. } => "isa-through-genls",
+        Step::Builtin => "built-in",
+        Step::Absent => "absent",
+    };
+    let rule = match &proof.step {
+        Step::Rule { rule, .. } => rule.origin.clone(),
+        _ => None,
+    };
+    json!({
+        "goal": proof.goal.to_string(),
+        "step": kind,
+        "source": proof.label().map(|l| l.to_string()),
+        "rule": rule,
+        "premises": proof.premises().iter().map(proof_json).collect::<Vec<_>>(),
+    })
+}
+
+fn justified_json(j: &Justified) -> Value {
+    json!({
+        "fact": j.fact.to_string(),
+        "source": j.label.to_string(),
+        "rule": j.rule.as_ref().and_then(|r| r.origin.clone()),
+        "premises": j.premises.iter().map(justified_json).collect::<Vec<_>>(),
+        "absent": j.absent.iter().map(Term::to_string).collect::<Vec<_>>(),
+    })
+}

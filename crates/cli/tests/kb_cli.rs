@@ -1,0 +1,87 @@
+//! The `candor kb` and `candor demo` commands, run as a user runs them.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn candor(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_candor"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn demo_answers_the_papers_query_with_proofs() {
+    let (ok, out, err) = candor(&["demo"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("?day = Wednesday, ?slot = morning, ?activity = appt"), "{out}");
+    assert!(out.contains("?day = Friday, ?slot = evening, ?activity = class"), "{out}");
+    assert!(out.contains("[(onDay appt Wednesday), 'calendar']"), "{out}");
+    assert!(out.contains("[(prefers user (medicationBeforeActivityBy Levodopa 1)), 'Given preference']"), "{out}");
+}
+
+#[test]
+fn query_prints_json() {
+    let (ok, out, err) = candor(&[
+        "kb",
+        "query",
+        "knowledge/pill-sorting",
+        "scenarios/paper/state8.krf",
+        "--query",
+        "(beforeActivity Levodopa Wednesday ?slot appt)",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let value: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(value["answers"][0]["bindings"]["slot"], "morning");
+    let trace = value["answers"][0]["trace"].as_array().unwrap();
+    assert!(trace.iter().any(|line| line[0] == "(atTime appt \"1pm\")" && line[1] == "calendar"));
+}
+
+#[test]
+fn derive_and_why_explain_derived_facts() {
+    let dir = std::env::temp_dir().join(format!("candor-kb-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("graph.krf");
+    std::fs::write(
+        &file,
+        "(edge a b) (edge b c)\n(<- (path ?x ?y) (edge ?x ?y))\n(<- (path ?x ?z) (path ?x ?y) (edge ?y ?z))\n",
+    )
+    .unwrap();
+    let file = file.to_str().unwrap();
+    let (ok, out, err) = candor(&["kb", "derive", file]);
+    assert!(ok, "{err}");
+    assert!(out.contains("(path a c)"), "{out}");
+    assert!(out.contains("3 facts derived"), "{out}");
+    let (ok, out, _) = candor(&["kb", "why", file, "--fact", "(path a c)"]);
+    assert!(ok);
+    assert!(out.contains("(edge b c)  [Given]"), "{out}");
+    let (ok, out, _) = candor(&["kb", "why", file, "--fact", "(path c a)", "--json"]);
+    assert!(ok);
+    let value: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(value["holds"], false);
+}
+
+#[test]
+fn a_malformed_file_is_one_clear_error() {
+    let dir = std::env::temp_dir().join(format!("candor-kb-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.krf");
+    std::fs::write(&file, "(isa a b)\n(isa c\n").unwrap();
+    let (ok, out, err) = candor(&["kb", "query", file.to_str().unwrap(), "--query", "(isa ?x ?y)"]);
+    assert!(!ok);
+    assert!(out.is_empty());
+    assert!(err.contains("bad.krf:2:1: this list is never closed"), "{err}");
+    assert!(err.contains("| (isa c"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
