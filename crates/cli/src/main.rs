@@ -9,11 +9,20 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+// Forward chaining allocates many small terms and justifications; mimalloc
+// handles that load several times faster than the system allocator.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// What a subcommand returns: an error is printed as one message.
 type CmdResult = Result<(), Box<dyn std::error::Error>>;
 
 #[derive(Parser)]
-#[command(name = "candor", version, about = "The reasoning mind of a socially assistive robot for pill sorting")]
+#[command(
+    name = "candor",
+    version,
+    about = "The reasoning mind of a socially assistive robot for pill sorting"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

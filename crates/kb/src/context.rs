@@ -174,7 +174,7 @@ impl Context {
                 why: "facts must be ground".into(),
             });
         }
-        if fact.functor().map(|f| f.as_str()) == Some("genls") {
+        if fact.functor() == Some(crate::symbol::genls()) {
             self.check_genls(&fact)?;
         }
         let existing = self.store.find(&fact);
@@ -197,16 +197,14 @@ impl Context {
             }
         }
         let (index, became_live) = self.store.insert(fact.clone(), support);
-        if self.hidden.contains(&fact) {
-            self.hidden.remove(&fact);
+        if !self.hidden.is_empty() && self.hidden.remove(&fact) {
             if let Some(trail) = &mut self.trail {
                 trail.push(Undo::Unhid(fact.clone()));
             }
         }
-        if became_live {
+        if became_live && self.has_absent_dependents() {
             // Whatever was derived from this fact's absence no longer holds.
-            let suspects: Vec<FactRef> =
-                self.absent_dependents_in_view(&fact).into_iter().collect();
+            let suspects: Vec<FactRef> = self.absent_dependents_in_view(&fact);
             if !suspects.is_empty() {
                 self.reconsider(suspects);
             }
@@ -271,6 +269,14 @@ impl Context {
             ctx = layer.parent.as_deref();
         }
         map
+    }
+
+    fn has_absent_dependents(&self) -> bool {
+        !self.absent_dependents.is_empty()
+            || self
+                .parent
+                .as_ref()
+                .is_some_and(|p| p.has_absent_dependents())
     }
 
     fn absent_dependents_in_view(&self, fact: &Term) -> Vec<FactRef> {
@@ -479,9 +485,16 @@ impl Context {
         visit: &mut dyn FnMut(FactRef, &Term) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
         let depth = self.depth;
-        self.store.for_each_in(pred, bound, range, &mut |index, term| {
-            visit(FactRef { layer: depth, index }, term)
-        })
+        self.store
+            .for_each_in(pred, bound, range, &mut |index, term| {
+                visit(
+                    FactRef {
+                        layer: depth,
+                        index,
+                    },
+                    term,
+                )
+            })
     }
 
     /// Where `fact` is visible in this context, if it is.
@@ -603,7 +616,7 @@ impl Context {
             return Ok(());
         };
         let genls = Pred {
-            name: Symbol::new("genls"),
+            name: crate::symbol::genls(),
             arity: 2,
         };
         // Search upward from `sup`; reaching `sub` means the new fact closes a cycle.

@@ -122,10 +122,17 @@ impl Context {
                 for (i, rule) in stratum.iter().enumerate() {
                     match &delta {
                         None => derived.extend(fire_rule(self, &graph, rule, None)?),
-                        Some(_) if nested[i] => derived.extend(fire_rule(self, &graph, rule, None)?),
+                        Some(_) if nested[i] => {
+                            derived.extend(fire_rule(self, &graph, rule, None)?)
+                        }
                         Some(range) => {
                             for &position in &positions[i] {
-                                derived.extend(fire_rule(self, &graph, rule, Some((position, range.clone())))?);
+                                derived.extend(fire_rule(
+                                    self,
+                                    &graph,
+                                    rule,
+                                    Some((position, range.clone())),
+                                )?);
                             }
                         }
                     }
@@ -162,7 +169,10 @@ impl Context {
             if let Some(entry) = self.store.entry(index) {
                 let alive = entry.alive();
                 let duplicate = entry.supports.iter().any(|s| match s {
-                    Support::Derived(j) => Arc::ptr_eq(&j.rule, &justification.rule) && j.premises == justification.premises,
+                    Support::Derived(j) => {
+                        Arc::ptr_eq(&j.rule, &justification.rule)
+                            && j.premises == justification.premises
+                    }
                     Support::Given(_) => false,
                 });
                 if duplicate {
@@ -172,7 +182,7 @@ impl Context {
                 return Ok(if alive { Added::Known } else { Added::Revived });
             }
         }
-        if self.find(&fact).is_some() {
+        if self.parent().is_some_and(|p| p.find(&fact).is_some()) && self.find(&fact).is_some() {
             return Ok(Added::Known);
         }
         self.assert_support(fact, Support::Derived(Box::new(justification)))?;
@@ -288,7 +298,12 @@ impl Context {
     }
 
     /// The deepest failing premise under `goal`, which does not hold.
-    fn first_failure(&self, goal: &Term, chain: &mut Vec<Term>, depth: usize) -> Result<(Term, String), KbError> {
+    fn first_failure(
+        &self,
+        goal: &Term,
+        chain: &mut Vec<Term>,
+        depth: usize,
+    ) -> Result<(Term, String), KbError> {
         let Some(pred) = Pred::of(goal) else {
             return Ok((goal.clone(), format!("{goal} is not a goal")));
         };
@@ -316,9 +331,17 @@ impl Context {
                 }
                 Ok((goal.clone(), format!("{goal} has no proof")))
             }
-            "not" => Ok((goal.clone(), format!("{} holds, so {goal} does not", goal.args().first().map(Term::to_string).unwrap_or_default()))),
+            "not" => Ok((
+                goal.clone(),
+                format!(
+                    "{} holds, so {goal} does not",
+                    goal.args().first().map(Term::to_string).unwrap_or_default()
+                ),
+            )),
             _ => {
-                if crate::builtin::Builtin::lookup(pred.name, pred.arity, goal)?.is_some() && pred.name.as_str() != "isa" {
+                if crate::builtin::Builtin::lookup(pred.name, pred.arity, goal)?.is_some()
+                    && pred.name.as_str() != "isa"
+                {
                     return Ok((goal.clone(), format!("{goal} is false")));
                 }
                 let has_facts = self.preds().contains(&pred);
@@ -371,19 +394,33 @@ fn rename_apart(rule: &Rule, depth: usize) -> (Term, Vec<Term>) {
     fn rename(t: &Term, depth: usize) -> Term {
         match t {
             Term::Var(v) => Term::Var(Symbol::new(&format!("{v}_{depth}"))),
-            Term::List(items) if !t.is_ground() => Term::List(items.iter().map(|i| rename(i, depth)).collect()),
+            Term::List(items) if !t.is_ground() => {
+                Term::List(items.iter().map(|i| rename(i, depth)).collect())
+            }
             other => other.clone(),
         }
     }
-    let body = rule.body.iter().map(|g| rename(&goal_term(g), depth)).collect();
+    let body = rule
+        .body
+        .iter()
+        .map(|g| rename(&goal_term(g), depth))
+        .collect();
     (rename(&rule.head, depth), body)
 }
 
 fn goal_term(goal: &Goal) -> Term {
     match goal {
         Goal::Atom(t) | Goal::Builtin(_, t) => t.clone(),
-        Goal::And(gs) => Term::List(std::iter::once(Term::sym("and")).chain(gs.iter().map(goal_term)).collect()),
-        Goal::Or(gs) => Term::List(std::iter::once(Term::sym("or")).chain(gs.iter().map(goal_term)).collect()),
+        Goal::And(gs) => Term::List(
+            std::iter::once(Term::sym("and"))
+                .chain(gs.iter().map(goal_term))
+                .collect(),
+        ),
+        Goal::Or(gs) => Term::List(
+            std::iter::once(Term::sym("or"))
+                .chain(gs.iter().map(goal_term))
+                .collect(),
+        ),
         Goal::Not(inner) => Term::app("not", [goal_term(inner)]),
     }
 }
@@ -396,7 +433,9 @@ fn substitute(term: &Term, bindings: &[(Symbol, Term)]) -> Term {
             .find(|(name, _)| name == v)
             .map(|(_, value)| substitute(value, bindings))
             .unwrap_or_else(|| term.clone()),
-        Term::List(items) if !term.is_ground() => Term::List(items.iter().map(|i| substitute(i, bindings)).collect()),
+        Term::List(items) if !term.is_ground() => {
+            Term::List(items.iter().map(|i| substitute(i, bindings)).collect())
+        }
         other => other.clone(),
     }
 }
@@ -425,7 +464,11 @@ fn unify_terms(a: &Term, b: &Term, bindings: &mut FxHashMap<Symbol, Term>) -> bo
             true
         }
         (Term::List(xs), Term::List(ys)) => {
-            xs.len() == ys.len() && xs.iter().zip(ys.iter()).all(|(x, y)| unify_terms(x, y, bindings))
+            xs.len() == ys.len()
+                && xs
+                    .iter()
+                    .zip(ys.iter())
+                    .all(|(x, y)| unify_terms(x, y, bindings))
         }
         _ => a == b,
     }

@@ -19,8 +19,8 @@ use crate::error::KbError;
 use crate::graph::RuleGraph;
 use crate::proof::{Proof, Step};
 use crate::provenance::{FactRef, Justification};
-use crate::store::FactIndex;
 use crate::rule::{Goal, Pred, Rule};
+use crate::store::FactIndex;
 use crate::symbol::Symbol;
 use crate::term::Term;
 
@@ -284,7 +284,12 @@ enum Item {
         goal: Term,
         start: usize,
     },
-    Builtin(Term),
+    /// A built-in that held, resolved only if a proof is built.
+    Builtin {
+        builtin: Builtin,
+        args: Arc<[PTerm]>,
+        base: u32,
+    },
     Absent(Term),
     Tabled(Arc<Proof>),
 }
@@ -433,7 +438,13 @@ impl<'k, 'v> Solver<'k, 'v> {
 
     /// Solves one goal. Continuation passing nests the Rust stack as deeply
     /// as the proof, so the stack grows on demand instead of overflowing.
-    fn goal(&mut self, goal: &CGoal, base: u32, next: &Cont, depth: usize) -> Result<Flow, KbError> {
+    fn goal(
+        &mut self,
+        goal: &CGoal,
+        base: u32,
+        next: &Cont,
+        depth: usize,
+    ) -> Result<Flow, KbError> {
         stacker::maybe_grow(1024 * 1024, 8 * 1024 * 1024, || {
             self.solve_goal(goal, base, next, depth)
         })
@@ -482,7 +493,9 @@ impl<'k, 'v> Solver<'k, 'v> {
             CGoal::Atom(pred, args) => {
                 if let Some(forward) = &self.forward {
                     let window = match &forward.delta {
-                        Some((restricted, range)) if std::ptr::eq(*restricted, goal) => Some(range.clone()),
+                        Some((restricted, range)) if std::ptr::eq(*restricted, goal) => {
+                            Some(range.clone())
+                        }
                         _ => None,
                     };
                     return self.facts(*pred, args, base, next, depth, window);
@@ -538,7 +551,7 @@ impl<'k, 'v> Solver<'k, 'v> {
     ) -> Result<Flow, KbError> {
         match goals.split_first() {
             None => self.cont(next, depth),
-            Some((first, rest)) if rest.is_empty() => self.goal(first, base, next, depth + 1),
+            Some((first, [])) => self.goal(first, base, next, depth + 1),
             Some((first, rest)) => {
                 let k = Cont::Seq {
                     goals: rest,
@@ -581,7 +594,11 @@ impl<'k, 'v> Solver<'k, 'v> {
             Cont::Derive { rule, start } => {
                 let head = call_term(
                     rule.pred().name,
-                    rule.compiled.head.iter().map(|a| self.env.resolve(a, 0)).collect(),
+                    rule.compiled
+                        .head
+                        .iter()
+                        .map(|a| self.env.resolve(a, 0))
+                        .collect(),
                 );
                 let mut premises = Vec::new();
                 let mut absent = Vec::new();
@@ -708,8 +725,12 @@ impl<'k, 'v> Solver<'k, 'v> {
                         step: Step::Inherited { premises },
                     });
                 }
-                Item::Builtin(goal) => stack.push(Proof {
-                    goal: goal.clone(),
+                Item::Builtin {
+                    builtin,
+                    args,
+                    base,
+                } => stack.push(Proof {
+                    goal: self.instance(builtin_name(*builtin), args, *base),
                     step: Step::Builtin,
                 }),
                 Item::Absent(goal) => stack.push(Proof {
@@ -947,8 +968,19 @@ impl<'k, 'v> Solver<'k, 'v> {
         Ok(())
     }
 
-    fn succeed(&mut self, goal: Term, next: &Cont, depth: usize) -> Result<Flow, KbError> {
-        self.items.push(Item::Builtin(goal));
+    fn succeed(
+        &mut self,
+        builtin: Builtin,
+        args: &Arc<[PTerm]>,
+        base: u32,
+        next: &Cont,
+        depth: usize,
+    ) -> Result<Flow, KbError> {
+        self.items.push(Item::Builtin {
+            builtin,
+            args: Arc::clone(args),
+            base,
+        });
         let flow = self.cont(next, depth + 1);
         self.items.pop();
         flow
@@ -957,7 +989,7 @@ impl<'k, 'v> Solver<'k, 'v> {
     fn builtin(
         &mut self,
         builtin: Builtin,
-        args: &[PTerm],
+        args: &Arc<[PTerm]>,
         base: u32,
         next: &Cont,
         depth: usize,
@@ -968,8 +1000,7 @@ impl<'k, 'v> Solver<'k, 'v> {
             Builtin::Equal => {
                 let mark = self.env.trail.len();
                 let flow = if self.env.unify(&args[0], base, &args[1], base) {
-                    let goal = self.instance(name, args, base);
-                    self.succeed(goal, next, depth)
+                    self.succeed(builtin, args, base, next, depth)
                 } else {
                     fail
                 };
@@ -978,7 +1009,7 @@ impl<'k, 'v> Solver<'k, 'v> {
             }
             Builtin::Different => {
                 let mut values = Vec::with_capacity(args.len());
-                for arg in args {
+                for arg in args.iter() {
                     match self.env.ground(arg, base) {
                         Some(v) => values.push(v),
                         None => {
@@ -995,7 +1026,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                     .enumerate()
                     .all(|(i, v)| !values[i + 1..].contains(v));
                 if distinct {
-                    self.succeed(self.instance(name, args, base), next, depth)
+                    self.succeed(builtin, args, base, next, depth)
                 } else {
                     fail
                 }
@@ -1005,7 +1036,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                 let b = self.number_arg(&args[1], base, name, args)?;
                 match (a, b) {
                     (Some(a), Some(b)) if a.compare(b, how) => {
-                        self.succeed(self.instance(name, args, base), next, depth)
+                        self.succeed(builtin, args, base, next, depth)
                     }
                     (Some(_), Some(_)) => fail,
                     _ => Err(KbError::Unbound {
@@ -1038,9 +1069,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                             ),
                         })
                     }
-                    Some(Solved::Check(true)) => {
-                        self.succeed(self.instance(name, args, base), next, depth)
-                    }
+                    Some(Solved::Check(true)) => self.succeed(builtin, args, base, next, depth),
                     Some(Solved::Check(false)) | Some(Solved::Fails) => fail,
                     Some(Solved::Bind(i, value)) => {
                         let Some(value) = value.to_term() else {
@@ -1048,8 +1077,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                         };
                         let mark = self.env.trail.len();
                         let flow = if self.env.unify(&args[i], base, &PTerm::Ground(value), 0) {
-                            let goal = self.instance(name, args, base);
-                            self.succeed(goal, next, depth)
+                            self.succeed(builtin, args, base, next, depth)
                         } else {
                             fail
                         };
@@ -1071,11 +1099,10 @@ impl<'k, 'v> Solver<'k, 'v> {
                         why: format!("member's second argument must be a list, not {list}"),
                     });
                 };
-                for item in items.to_vec() {
+                for item in items.iter().cloned() {
                     let mark = self.env.trail.len();
                     let flow = if self.env.unify(&args[0], base, &PTerm::Ground(item), 0) {
-                        let goal = self.instance(name, args, base);
-                        self.succeed(goal, next, depth)
+                        self.succeed(builtin, args, base, next, depth)
                     } else {
                         Ok(ControlFlow::Continue(()))
                     };
@@ -1113,8 +1140,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                 };
                 let mark = self.env.trail.len();
                 let flow = if self.env.unify(&args[1], base, &PTerm::Ground(hour), 0) {
-                    let goal = self.instance(name, args, base);
-                    self.succeed(goal, next, depth)
+                    self.succeed(builtin, args, base, next, depth)
                 } else {
                     fail
                 };
@@ -1154,7 +1180,7 @@ impl<'k, 'v> Solver<'k, 'v> {
         depth: usize,
     ) -> Result<Flow, KbError> {
         let isa = Pred {
-            name: Symbol::new("isa"),
+            name: crate::symbol::isa(),
             arity: 2,
         };
         let frame = self.env.slots.len() as u32;
@@ -1198,7 +1224,7 @@ impl<'k, 'v> Solver<'k, 'v> {
             return Ok(ControlFlow::Continue(()));
         };
         let genls = Pred {
-            name: Symbol::new("genls"),
+            name: crate::symbol::genls(),
             arity: 2,
         };
         // Breadth-first up the genls hierarchy, remembering how each class was reached.

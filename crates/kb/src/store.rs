@@ -62,28 +62,33 @@ impl FactStore {
     /// Adds a support for `fact`, creating its entry if needed. Returns the
     /// index and whether the fact was not live before.
     pub(crate) fn insert(&mut self, fact: Term, support: Support) -> (FactIndex, bool) {
-        if let Some(&index) = self.by_term.get(&fact) {
-            let entry = &mut self.entries[index as usize];
-            let was_dead = !entry.alive();
-            entry.supports.push(support);
-            return (index, was_dead);
-        }
         let index = self.entries.len() as FactIndex;
-        if let Some(pred) = Pred::of(&fact) {
-            self.by_pred.entry(pred).or_default().push(index);
-            for (pos, arg) in fact.args().iter().enumerate() {
-                self.by_arg
-                    .entry((pred, pos as u32, arg.clone()))
-                    .or_default()
-                    .push(index);
+        match self.by_term.entry(fact) {
+            std::collections::hash_map::Entry::Occupied(known) => {
+                let entry = &mut self.entries[*known.get() as usize];
+                let was_dead = !entry.alive();
+                entry.supports.push(support);
+                (*known.get(), was_dead)
+            }
+            std::collections::hash_map::Entry::Vacant(slot) => {
+                let fact = slot.key().clone();
+                slot.insert(index);
+                if let Some(pred) = Pred::of(&fact) {
+                    self.by_pred.entry(pred).or_default().push(index);
+                    for (pos, arg) in fact.args().iter().enumerate() {
+                        self.by_arg
+                            .entry((pred, pos as u32, arg.clone()))
+                            .or_default()
+                            .push(index);
+                    }
+                }
+                self.entries.push(Entry {
+                    term: fact,
+                    supports: vec![support],
+                });
+                (index, true)
             }
         }
-        self.by_term.insert(fact.clone(), index);
-        self.entries.push(Entry {
-            term: fact,
-            supports: vec![support],
-        });
-        (index, true)
     }
 
     /// Removes the newest entry, which must be `index`; used to undo an insert.

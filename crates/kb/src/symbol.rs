@@ -58,6 +58,24 @@ impl Symbol {
     }
 }
 
+/// Defines functions returning symbols the engine itself uses, interned once.
+macro_rules! known_symbols {
+    ($($name:ident => $text:literal),* $(,)?) => {
+        $(
+            #[doc = concat!("The symbol `", $text, "`.")]
+            pub(crate) fn $name() -> Symbol {
+                static SYMBOL: OnceLock<Symbol> = OnceLock::new();
+                *SYMBOL.get_or_init(|| Symbol::new($text))
+            }
+        )*
+    };
+}
+
+known_symbols! {
+    isa => "isa",
+    genls => "genls",
+}
+
 impl From<&str> for Symbol {
     fn from(name: &str) -> Symbol {
         Symbol::new(name)

@@ -102,7 +102,10 @@ fn cyclic_genls_is_rejected_and_nothing_is_loaded() {
         .unwrap_err();
     let text = err.to_string();
     assert!(text.contains("cyc.krf:3:1"), "{text}");
-    assert!(text.contains("cyclic genls: A -> B -> C -> A") || text.contains("C -> A -> B -> C"), "{text}");
+    assert!(
+        text.contains("cyclic genls: A -> B -> C -> A") || text.contains("C -> A -> B -> C"),
+        "{text}"
+    );
     assert!(kb.facts().is_empty(), "a failed load adds nothing");
 }
 
@@ -115,20 +118,31 @@ fn isa_climbs_genls() {
     );
     let answer = kb.first_answer(&t("(isa appt Activity)")).unwrap().unwrap();
     let trace = answer.proofs[0].trace();
-    assert!(trace.contains("(genls PhysicalActivity Activity)", "Given"), "{trace}");
-    assert!(trace.contains("(isa appt PhysicalTherapy)", "Given"), "{trace}");
+    assert!(
+        trace.contains("(genls PhysicalActivity Activity)", "Given"),
+        "{trace}"
+    );
+    assert!(
+        trace.contains("(isa appt PhysicalTherapy)", "Given"),
+        "{trace}"
+    );
 }
 
 #[test]
 fn arithmetic_in_the_papers_order() {
     let kb = kb("(slot 2)");
-    assert_eq!(answers(&kb, "(and (slot ?a) (difference ?a ?b 1))", "b"), ["1"]);
+    assert_eq!(
+        answers(&kb, "(and (slot ?a) (difference ?a ?b 1))", "b"),
+        ["1"]
+    );
     assert_eq!(answers(&kb, "(difference ?c 1 1)", "c"), ["2"]);
     assert_eq!(answers(&kb, "(sum 2 3 ?c)", "c"), ["5"]);
     assert_eq!(answers(&kb, "(product 2 ?b 6)", "b"), ["3"]);
     assert_eq!(answers(&kb, "(quotient 7 2 ?c)", "c"), ["3.5"]);
     assert_eq!(answers(&kb, "(member ?x (a b))", "x"), ["a", "b"]);
-    assert!(kb.holds(&t("(and (< 1 2) (>= 2 2) (different a b))")).unwrap());
+    assert!(kb
+        .holds(&t("(and (< 1 2) (>= 2 2) (different a b))"))
+        .unwrap());
     assert!(!kb.holds(&t("(= a b)")).unwrap());
     assert_eq!(answers(&kb, "(clockHour \"8:30pm\" ?h)", "h"), ["20.5"]);
 }
@@ -137,10 +151,16 @@ fn arithmetic_in_the_papers_order() {
 fn unbound_arithmetic_and_bad_arguments_are_clear_errors() {
     let kb = kb("(slot 2)");
     let err = kb.query(&t("(sum ?a ?b 3)")).unwrap_err().to_string();
-    assert!(err.contains("needs two of its three arguments bound"), "{err}");
+    assert!(
+        err.contains("needs two of its three arguments bound"),
+        "{err}"
+    );
     let err = kb.query(&t("(< a 3)")).unwrap_err().to_string();
     assert!(err.contains("a is not one"), "{err}");
-    let err = kb.query(&t("(clockHour \"soon\" ?h)")).unwrap_err().to_string();
+    let err = kb
+        .query(&t("(clockHour \"soon\" ?h)"))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("is not a clock time"), "{err}");
     let err = kb.query(&t("(!= 1 2)")).unwrap_err().to_string();
     assert!(err.contains("is not a built-in"), "{err}");
@@ -176,14 +196,22 @@ fn why_not_names_the_first_missing_premise() {
     let kb = kb("(takenBeforeActivity Levodopa) (<- (needsSlot ?m) (takenBeforeActivity ?m) (activityAt ?a ?day))");
     let why = kb.why_not(&t("(needsSlot Levodopa)")).unwrap().unwrap();
     assert_eq!(why.failed.to_string(), "(activityAt ?a_0 ?day_0)");
-    assert!(why.reason.contains("nothing is known about activityAt/2"), "{}", why.reason);
-    assert!(kb.why_not(&t("(takenBeforeActivity Levodopa)")).unwrap().is_none());
+    assert!(
+        why.reason.contains("nothing is known about activityAt/2"),
+        "{}",
+        why.reason
+    );
+    assert!(kb
+        .why_not(&t("(takenBeforeActivity Levodopa)"))
+        .unwrap()
+        .is_none());
 }
 
 #[test]
 fn a_fact_asserted_twice_is_one_fact_with_both_sources() {
     let mut kb = kb("(source \"calendar\") (onDay appt Wednesday)");
-    kb.load_str("(source \"Observed\") (onDay appt Wednesday)", "<b>").unwrap();
+    kb.load_str("(source \"Observed\") (onDay appt Wednesday)", "<b>")
+        .unwrap();
     assert_eq!(kb.facts().len(), 1);
     let labels: Vec<String> = kb
         .supports(&t("(onDay appt Wednesday)"))
@@ -195,15 +223,28 @@ fn a_fact_asserted_twice_is_one_fact_with_both_sources() {
 
 #[test]
 fn child_contexts_add_and_retract_without_touching_the_parent() {
-    let parent = Arc::new(kb("(pillAt Levodopa Wednesday noon) (pillAt VitaminD Monday morning)"));
+    let parent = Arc::new(kb(
+        "(pillAt Levodopa Wednesday noon) (pillAt VitaminD Monday morning)",
+    ));
     let mut child = Context::child(&parent);
     assert!(child.retract(&t("(pillAt Levodopa Wednesday noon)")));
-    child.load_str("(pillAt Levodopa Wednesday morning)", "<child>").unwrap();
-    assert_eq!(answers(&child, "(pillAt Levodopa Wednesday ?s)", "s"), ["morning"]);
+    child
+        .load_str("(pillAt Levodopa Wednesday morning)", "<child>")
+        .unwrap();
+    assert_eq!(
+        answers(&child, "(pillAt Levodopa Wednesday ?s)", "s"),
+        ["morning"]
+    );
     assert_eq!(answers(&child, "(pillAt VitaminD ?d ?s)", "d"), ["Monday"]);
-    assert_eq!(answers(&parent, "(pillAt Levodopa Wednesday ?s)", "s"), ["noon"]);
+    assert_eq!(
+        answers(&parent, "(pillAt Levodopa Wednesday ?s)", "s"),
+        ["noon"]
+    );
     drop(child);
-    assert_eq!(answers(&parent, "(pillAt Levodopa Wednesday ?s)", "s"), ["noon"]);
+    assert_eq!(
+        answers(&parent, "(pillAt Levodopa Wednesday ?s)", "s"),
+        ["noon"]
+    );
 }
 
 #[test]
