@@ -50,16 +50,19 @@ pub struct IndexStats {
     pub bytes: u64,
 }
 
-/// Strings that edges refer to by id: interned when they repeat (datasets,
-/// licences, sources), appended when they are mostly unique (surface text).
+/// Strings that edges refer to by id, each stored once. The dedup table keeps
+/// only a hash per string and compares against the pool on a hit, so it costs
+/// a few bytes per string rather than a second copy; on the rare hash
+/// collision between different strings the newcomer is simply stored again.
 #[derive(Default)]
 struct StringPool {
     bytes: Vec<u8>,
     offsets: Vec<u64>,
-    interned: FxHashMap<Box<str>, u32>,
+    interned: FxHashMap<u64, u32>,
 }
 
 impl StringPool {
+    /// Stores `text` without looking for an earlier copy.
     fn push(&mut self, text: &str) -> Result<u32, CommonsenseError> {
         let id = u32::try_from(self.offsets.len())
             .ok()
@@ -70,13 +73,32 @@ impl StringPool {
         Ok(id)
     }
 
+    /// Stores `text` once, returning the earlier copy's id when there is one.
     fn intern(&mut self, text: &str) -> Result<u32, CommonsenseError> {
-        if let Some(&id) = self.interned.get(text) {
-            return Ok(id);
+        let hash = {
+            let mut hasher = rustc_hash::FxHasher::default();
+            std::hash::Hasher::write(&mut hasher, text.as_bytes());
+            std::hash::Hasher::finish(&hasher)
+        };
+        if let Some(&id) = self.interned.get(&hash) {
+            if self.get(id) == text.as_bytes() {
+                return Ok(id);
+            }
+            return self.push(text);
         }
         let id = self.push(text)?;
-        self.interned.insert(text.into(), id);
+        self.interned.insert(hash, id);
         Ok(id)
+    }
+
+    /// The bytes of a stored string (ids come from `push`, so they are in range).
+    fn get(&self, id: u32) -> &[u8] {
+        let start = self.offsets[id as usize] as usize;
+        let end = self
+            .offsets
+            .get(id as usize + 1)
+            .map_or(self.bytes.len(), |&e| e as usize);
+        &self.bytes[start..end]
     }
 }
 
@@ -101,7 +123,7 @@ impl NameTable {
     }
 }
 
-/// Gathers edges in memory (about 40 bytes each plus their strings) and
+/// Gathers edges in memory (40 bytes each plus their distinct strings) and
 /// writes the index: sources merge simply by adding them to one builder.
 #[derive(Default)]
 pub struct IndexBuilder {
@@ -155,7 +177,7 @@ impl IndexBuilder {
         let sources = interned(edge.sources)?;
         let surface_start = interned(edge.surface_start)?;
         let surface_end = interned(edge.surface_end)?;
-        let surface_text = edge.surface_text.map_or(Ok(NONE), |t| self.pool.push(t))?;
+        let surface_text = interned(edge.surface_text)?;
         self.edges.push(EdgeRecord {
             start,
             end,

@@ -105,7 +105,7 @@ impl Index {
         let start = names.term(self.concept_text(edge.start)?);
         let end = names.term(self.concept_text(edge.end)?);
         let details = self.details(edge)?;
-        let mut source = Source::labelled(details.label).with_weight(f64::from(edge.weight));
+        let mut source = Source::labelled(details.label).with_weight(edge.weight_decimal());
         source.origin = details.dataset.map(Into::into);
         Ok(CommonsenseFact {
             term: Term::app(relation, [start, end]),

@@ -46,6 +46,13 @@ pub struct EdgeRef {
     record: EdgeRecord,
 }
 
+impl EdgeRef {
+    /// The weight as the decimal the source wrote (2.83, not 2.8299999237).
+    pub fn weight_decimal(&self) -> f64 {
+        self.weight.to_string().parse().unwrap_or(f64::from(self.weight))
+    }
+}
+
 /// Where an edge came from and how it was stated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct EdgeDetails<'i> {

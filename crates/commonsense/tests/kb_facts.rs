@@ -23,7 +23,7 @@ fn isa_facts_use_the_kbs_constants_and_carry_conceptnet_and_weight() {
     assert!(printed.contains(&"(IsA Wednesday day)".to_string()));
     assert!(printed.contains(&"(IsA Wednesday |business day|)".to_string()));
     assert_eq!(facts[0].source.label.as_str(), "ConceptNet");
-    assert_eq!(facts[0].source.weight, Some(f64::from(3.46f32)));
+    assert_eq!(facts[0].source.weight, Some(3.46));
 
     let mut kb = Context::new();
     assert_eq!(assert_facts(&mut kb, &facts).unwrap(), facts.len());
