@@ -138,7 +138,10 @@ fn import(
     Ok(())
 }
 
-fn open_concept(index: &Index, concept: &str) -> Result<candor_commonsense::ConceptId, Box<dyn Error>> {
+fn open_concept(
+    index: &Index,
+    concept: &str,
+) -> Result<candor_commonsense::ConceptId, Box<dyn Error>> {
     index
         .concept(concept)
         .ok_or_else(|| format!("concept {concept:?} is not in {}", index.file().display()).into())
@@ -238,6 +241,11 @@ fn path(
     for edge in &found.edges {
         writeln!(out, "{}", edge_line(&index, edge)?)?;
     }
-    writeln!(out, "{} edges, total weight {:.2}", found.edges.len(), found.weight)?;
+    writeln!(
+        out,
+        "{} edges, total weight {:.2}",
+        found.edges.len(),
+        found.weight
+    )?;
     Ok(())
 }

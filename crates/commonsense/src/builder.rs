@@ -115,7 +115,9 @@ impl NameTable {
             return Ok(id);
         }
         if self.names.len() >= limit {
-            return Err(CommonsenseError::TooLarge(format!("more than {limit} {what}")));
+            return Err(CommonsenseError::TooLarge(format!(
+                "more than {limit} {what}"
+            )));
         }
         self.ids.insert(name.to_string(), self.names.len());
         self.names.push(name.to_string());
@@ -169,7 +171,9 @@ impl IndexBuilder {
         let relation = self
             .relations
             .id(edge.relation, u16::MAX as usize, "relations")? as u16;
-        let label = self.labels.id(edge.label, u8::MAX as usize, "source labels")? as u8;
+        let label = self
+            .labels
+            .id(edge.label, u8::MAX as usize, "source labels")? as u8;
         let pool = &mut self.pool;
         let mut interned = |text: Option<&str>| text.map_or(Ok(NONE), |t| pool.intern(t));
         let dataset = interned(edge.dataset)?;
@@ -334,7 +338,10 @@ struct SectionWriter<'p> {
 }
 
 impl<'p> SectionWriter<'p> {
-    fn new(mut out: BufWriter<File>, path: &'p Path) -> Result<SectionWriter<'p>, CommonsenseError> {
+    fn new(
+        mut out: BufWriter<File>,
+        path: &'p Path,
+    ) -> Result<SectionWriter<'p>, CommonsenseError> {
         out.write_all(&[0u8; HEADER_LEN])
             .map_err(|e| CommonsenseError::io(path, e))?;
         Ok(SectionWriter {

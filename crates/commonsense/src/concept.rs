@@ -90,7 +90,9 @@ impl<'a> ConceptUri<'a> {
         }
         let Some(rest) = node.strip_prefix("/c/") else {
             if node.starts_with('/') {
-                return Err(format!("{node:?} is neither a /c/ concept nor an external node"));
+                return Err(format!(
+                    "{node:?} is neither a /c/ concept nor an external node"
+                ));
             }
             return Ok(ConceptUri {
                 language: None,
@@ -191,7 +193,10 @@ mod tests {
             concept_key("http://dbpedia.org/resource/Test_(assessment)"),
             "http://dbpedia.org/resource/Test_(assessment)"
         );
-        assert_eq!(split_key("http://dbpedia.org/x"), (None, "http://dbpedia.org/x"));
+        assert_eq!(
+            split_key("http://dbpedia.org/x"),
+            (None, "http://dbpedia.org/x")
+        );
     }
 
     #[test]

@@ -107,10 +107,18 @@ impl fmt::Display for ImportSummary {
             self.source, self.lines, self.edges, self.other_languages, self.malformed
         )?;
         for problem in &self.problems {
-            write!(f, "\n  {}:{}: {}", self.source, problem.line, problem.message)?;
+            write!(
+                f,
+                "\n  {}:{}: {}",
+                self.source, problem.line, problem.message
+            )?;
         }
         if self.malformed > self.problems.len() as u64 {
-            write!(f, "\n  ... and {} more", self.malformed - self.problems.len() as u64)?;
+            write!(
+                f,
+                "\n  ... and {} more",
+                self.malformed - self.problems.len() as u64
+            )?;
         }
         if let Some(reason) = &self.stopped_early {
             write!(f, "\n  input ended early: {reason}")?;
@@ -192,7 +200,10 @@ pub fn import_conceptnet(
     let mut file = File::open(path).map_err(|e| CommonsenseError::io(path, e))?;
     let total = file.metadata().map(|m| m.len()).unwrap_or(0);
     let mut magic = [0u8; 2];
-    let gzipped = file.read(&mut magic).map_err(|e| CommonsenseError::io(path, e))? == 2
+    let gzipped = file
+        .read(&mut magic)
+        .map_err(|e| CommonsenseError::io(path, e))?
+        == 2
         && magic == [0x1f, 0x8b];
     let file = File::open(path).map_err(|e| CommonsenseError::io(path, e))?;
     let name = path.display().to_string();
@@ -200,9 +211,21 @@ pub fn import_conceptnet(
     let counted = CountingReader::new(file, progress.counter());
     let summary = if gzipped {
         let decoder = flate2::read::MultiGzDecoder::new(BufReader::with_capacity(1 << 16, counted));
-        import_lines(BufReader::with_capacity(1 << 16, decoder), &name, builder, options, &progress)
+        import_lines(
+            BufReader::with_capacity(1 << 16, decoder),
+            &name,
+            builder,
+            options,
+            &progress,
+        )
     } else {
-        import_lines(BufReader::with_capacity(1 << 16, counted), &name, builder, options, &progress)
+        import_lines(
+            BufReader::with_capacity(1 << 16, counted),
+            &name,
+            builder,
+            options,
+            &progress,
+        )
     };
     progress.finish();
     summary
@@ -256,7 +279,7 @@ fn import_lines(
             }
         }
         summary.lines += 1;
-        if summary.lines % 65_536 == 0 {
+        if summary.lines.is_multiple_of(65_536) {
             progress.tick();
         }
         let line_no = summary.lines;
@@ -321,7 +344,10 @@ mod tests {
             a.info.sources.map(RawValue::get),
             Some("[{\"contributor\": \"/s/resource/wordnet/rdf/3.1\"}]")
         );
-        assert_eq!(a.info.surface_text.as_deref(), Some("[[assay]] is a type of [[test]]"));
+        assert_eq!(
+            a.info.surface_text.as_deref(),
+            Some("[[assay]] is a type of [[test]]")
+        );
     }
 
     #[test]
@@ -331,8 +357,12 @@ mod tests {
         let bad_json = LINE.replace("\"weight\": 2.0}", "\"weight\": }");
         assert!(parse_assertion(&bad_json).unwrap_err().contains("bad JSON"));
         let no_weight = LINE.replace(", \"weight\": 2.0", "");
-        assert!(parse_assertion(&no_weight).unwrap_err().contains("no weight"));
+        assert!(parse_assertion(&no_weight)
+            .unwrap_err()
+            .contains("no weight"));
         let bad_relation = LINE.replace("\t/r/IsA\t", "\tIsA\t");
-        assert!(parse_assertion(&bad_relation).unwrap_err().contains("relation"));
+        assert!(parse_assertion(&bad_relation)
+            .unwrap_err()
+            .contains("relation"));
     }
 }

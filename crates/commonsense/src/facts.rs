@@ -84,7 +84,8 @@ pub fn symbol_text(name: &str) -> String {
     let mut text = String::with_capacity(name.len() + 4);
     let mut previous: Option<char> = None;
     for c in name.chars() {
-        let boundary = c.is_uppercase() && previous.is_some_and(|p| p.is_lowercase() || p.is_ascii_digit());
+        let boundary =
+            c.is_uppercase() && previous.is_some_and(|p| p.is_lowercase() || p.is_ascii_digit());
         if c == '_' || c == '-' {
             text.push(' ');
         } else {
@@ -100,7 +101,11 @@ pub fn symbol_text(name: &str) -> String {
 
 impl Index {
     /// The kb fact an edge states.
-    pub fn fact(&self, edge: &EdgeRef, names: &ConceptNames) -> Result<CommonsenseFact, CommonsenseError> {
+    pub fn fact(
+        &self,
+        edge: &EdgeRef,
+        names: &ConceptNames,
+    ) -> Result<CommonsenseFact, CommonsenseError> {
         let relation = self.relation_name(edge.relation)?;
         let start = names.term(self.concept_text(edge.start)?);
         let end = names.term(self.concept_text(edge.end)?);
@@ -167,6 +172,9 @@ mod tests {
         assert_eq!(names.term("1pm").to_string(), "\"1pm\"");
         assert_eq!(names.term("business day").to_string(), "|business day|");
         assert_eq!(names.text_of(&Term::string("1pm")).as_deref(), Some("1pm"));
-        assert_eq!(names.text_of(&Term::sym("PhysicalTherapy")).as_deref(), Some("physical therapy"));
+        assert_eq!(
+            names.text_of(&Term::sym("PhysicalTherapy")).as_deref(),
+            Some("physical therapy")
+        );
     }
 }

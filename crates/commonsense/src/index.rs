@@ -15,7 +15,9 @@ use memmap2::Mmap;
 
 use crate::concept::{concept_key, split_key, PartOfSpeech};
 use crate::error::CommonsenseError;
-use crate::format::{EdgeRecord, Header, Section, EDGE_LEN, HEADER_LEN, MAGIC, NONE, SECTION_COUNT, VERSION};
+use crate::format::{
+    EdgeRecord, Header, Section, EDGE_LEN, HEADER_LEN, MAGIC, NONE, SECTION_COUNT, VERSION,
+};
 
 /// A concept's number in one index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -49,7 +51,10 @@ pub struct EdgeRef {
 impl EdgeRef {
     /// The weight as the decimal the source wrote (2.83, not 2.8299999237).
     pub fn weight_decimal(&self) -> f64 {
-        self.weight.to_string().parse().unwrap_or(f64::from(self.weight))
+        self.weight
+            .to_string()
+            .parse()
+            .unwrap_or(f64::from(self.weight))
     }
 }
 
@@ -181,7 +186,10 @@ impl Index {
         let m = header.edges as usize;
         let expected = [
             (Section::ConceptOffsets, 8 * (n + 1)),
-            (Section::RelationOffsets, 8 * (header.relations as usize + 1)),
+            (
+                Section::RelationOffsets,
+                8 * (header.relations as usize + 1),
+            ),
             (Section::LabelOffsets, 8 * (header.labels as usize + 1)),
             (Section::OutOffsets, 4 * (n + 1)),
             (Section::Edges, EDGE_LEN * m),
@@ -202,8 +210,8 @@ impl Index {
             map: Arc::clone(&map),
             range: sections[Section::ConceptFst as usize].clone(),
         };
-        let concepts = fst::Map::new(fst_bytes)
-            .map_err(|e| corrupt(format!("concept map: {e}")))?;
+        let concepts =
+            fst::Map::new(fst_bytes).map_err(|e| corrupt(format!("concept map: {e}")))?;
         concepts
             .as_fst()
             .verify()
@@ -304,7 +312,11 @@ impl Index {
         if concept.0 >= self.header.concepts {
             return Err(self.corrupt(format!("concept {} does not exist", concept.0)));
         }
-        self.string(Section::ConceptOffsets, Section::ConceptBytes, concept.0 as usize)
+        self.string(
+            Section::ConceptOffsets,
+            Section::ConceptBytes,
+            concept.0 as usize,
+        )
     }
 
     /// A concept's text without its language (`business day`).
@@ -365,7 +377,9 @@ impl Index {
         self.labels
             .get(edge.label as usize)
             .map(String::as_str)
-            .ok_or_else(|| self.corrupt(format!("edge {} has unknown label {}", edge.id, edge.label)))
+            .ok_or_else(|| {
+                self.corrupt(format!("edge {} has unknown label {}", edge.id, edge.label))
+            })
     }
 
     /// Every edge, in record order.
@@ -409,7 +423,12 @@ impl Index {
             .ok()
             .zip(usize::try_from(end).ok())
             .and_then(|(s, e)| self.section(bytes).get(s..e))
-            .ok_or_else(|| self.corrupt(format!("{} entry {i} lies outside its section", bytes.name())))?;
+            .ok_or_else(|| {
+                self.corrupt(format!(
+                    "{} entry {i} lies outside its section",
+                    bytes.name()
+                ))
+            })?;
         std::str::from_utf8(text)
             .map_err(|_| self.corrupt(format!("{} entry {i} is not UTF-8", bytes.name())))
     }
@@ -431,7 +450,10 @@ impl Index {
         let lo = self.u32_at(offsets, i)? as usize;
         let hi = self.u32_at(offsets, i + 1)? as usize;
         if lo > hi || hi > self.header.edges as usize {
-            return Err(self.corrupt(format!("{} of concept {i} are out of order", offsets.name())));
+            return Err(self.corrupt(format!(
+                "{} of concept {i} are out of order",
+                offsets.name()
+            )));
         }
         Ok(lo..hi)
     }

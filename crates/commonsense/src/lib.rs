@@ -77,5 +77,9 @@ impl IndexBuilder {
 /// The node an index key names, as an importer would have given it.
 fn node_uri(key: &str, pos: Option<PartOfSpeech>) -> ConceptUri<'_> {
     let (language, text) = split_key(key);
-    ConceptUri { language, text, pos }
+    ConceptUri {
+        language,
+        text,
+        pos,
+    }
 }

@@ -44,7 +44,9 @@ impl Index {
             for &from in &frontier {
                 for &relation in &relations {
                     for edge in self.out_edges_by(from, relation)? {
-                        if let std::collections::hash_map::Entry::Vacant(slot) = seen.entry(edge.end) {
+                        if let std::collections::hash_map::Entry::Vacant(slot) =
+                            seen.entry(edge.end)
+                        {
                             slot.insert(hops);
                             found.push((edge.end, hops));
                             next.push(edge.end);
@@ -135,6 +137,9 @@ impl Index {
     }
 
     fn relation_ids(&self, names: &[&str]) -> Vec<RelationId> {
-        names.iter().filter_map(|name| self.relation(name)).collect()
+        names
+            .iter()
+            .filter_map(|name| self.relation(name))
+            .collect()
     }
 }

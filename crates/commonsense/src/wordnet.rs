@@ -110,7 +110,8 @@ fn parse_synset(line: &str) -> Result<(u64, Synset), String> {
         .map_err(|_| "synset offset is not a number".to_string())?;
     next("lexicographer file")?;
     let ss_type = next("synset type")?;
-    let pos = PartOfSpeech::from_code(ss_type).ok_or_else(|| format!("unknown synset type {ss_type:?}"))?;
+    let pos = PartOfSpeech::from_code(ss_type)
+        .ok_or_else(|| format!("unknown synset type {ss_type:?}"))?;
     let word_count = usize::from_str_radix(next("word count")?, 16)
         .map_err(|_| "word count is not hex".to_string())?;
     let mut lemmas = Vec::with_capacity(word_count);
@@ -133,9 +134,12 @@ fn parse_synset(line: &str) -> Result<(u64, Synset), String> {
         };
         let words = next("pointer source/target")?;
         if words.len() != 4 {
-            return Err(format!("pointer source/target {words:?} is not 4 hex digits"));
+            return Err(format!(
+                "pointer source/target {words:?} is not 4 hex digits"
+            ));
         }
-        let hex = |s: &str| usize::from_str_radix(s, 16).map_err(|_| format!("{words:?} is not hex"));
+        let hex =
+            |s: &str| usize::from_str_radix(s, 16).map_err(|_| format!("{words:?} is not hex"));
         let words = (hex(&words[..2])?, hex(&words[2..])?);
         if let Some((relation, reversed)) = relation_of(symbol) {
             pointers.push(Pointer {
@@ -168,7 +172,10 @@ fn lemma_text(word: &str) -> String {
 }
 
 /// Imports WordNet's data files from `folder` (all four must be there).
-pub fn import_wordnet(folder: &Path, builder: &mut IndexBuilder) -> Result<ImportSummary, CommonsenseError> {
+pub fn import_wordnet(
+    folder: &Path,
+    builder: &mut IndexBuilder,
+) -> Result<ImportSummary, CommonsenseError> {
     let mut summary = ImportSummary {
         source: folder.display().to_string(),
         ..ImportSummary::default()
@@ -229,7 +236,9 @@ pub fn import_wordnet(folder: &Path, builder: &mut IndexBuilder) -> Result<Impor
         if summary.problems.len() < REPORTED_PROBLEMS {
             summary.problems.push(LineProblem {
                 line: 0,
-                message: format!("{missing_targets} pointers to synsets or words that do not exist"),
+                message: format!(
+                    "{missing_targets} pointers to synsets or words that do not exist"
+                ),
             });
         }
     }
@@ -257,7 +266,10 @@ mod tests {
         assert_eq!(synset.pointers.len(), 1);
         assert_eq!(synset.pointers[0].relation, "IsA");
         assert_eq!(synset.pointers[0].target, ('n', 15163157));
-        assert_eq!(synset.gloss, "the fourth day of the week; the third working day");
+        assert_eq!(
+            synset.gloss,
+            "the fourth day of the week; the third working day"
+        );
     }
 
     #[test]

@@ -7,7 +7,10 @@ use candor_commonsense::{
     import_conceptnet, ImportOptions, ImportSummary, Index, IndexBuilder, Languages,
 };
 
-const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/assertions-sample.csv");
+const SAMPLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/data/assertions-sample.csv"
+);
 
 fn all_languages() -> ImportOptions {
     ImportOptions {
@@ -82,7 +85,11 @@ fn rows_of_index(index: &Index) -> Vec<EdgeRow> {
 #[test]
 fn every_sample_edge_is_imported_with_its_relation_concepts_weight_and_surface_text() {
     let dir = tempfile::tempdir().unwrap();
-    let (summary, index) = build(Path::new(SAMPLE), &all_languages(), &dir.path().join("s.idx"));
+    let (summary, index) = build(
+        Path::new(SAMPLE),
+        &all_languages(),
+        &dir.path().join("s.idx"),
+    );
     assert_eq!(summary.lines, 764);
     assert_eq!(summary.edges, 764);
     assert_eq!(summary.malformed, 0, "{summary}");
@@ -94,7 +101,11 @@ fn every_sample_edge_is_imported_with_its_relation_concepts_weight_and_surface_t
 #[test]
 fn sample_edges_keep_part_of_speech_sources_license_and_surface_words() {
     let dir = tempfile::tempdir().unwrap();
-    let (_, index) = build(Path::new(SAMPLE), &all_languages(), &dir.path().join("s.idx"));
+    let (_, index) = build(
+        Path::new(SAMPLE),
+        &all_languages(),
+        &dir.path().join("s.idx"),
+    );
     let assay = index.concept("/c/en/assay/n/wn").unwrap();
     let isa = index.relation("IsA").unwrap();
     let edges = index.out_edges_by(assay, isa).unwrap();
@@ -107,8 +118,14 @@ fn sample_edges_keep_part_of_speech_sources_license_and_surface_words() {
     let details = index.details(edge).unwrap();
     assert_eq!(details.label, "ConceptNet");
     assert_eq!(details.license, Some("cc:by/4.0"));
-    assert_eq!(details.sources, Some("[{\"contributor\": \"/s/resource/wordnet/rdf/3.1\"}]"));
-    assert_eq!(details.surface_text, Some("[[assay]] is a type of [[test]]"));
+    assert_eq!(
+        details.sources,
+        Some("[{\"contributor\": \"/s/resource/wordnet/rdf/3.1\"}]")
+    );
+    assert_eq!(
+        details.surface_text,
+        Some("[[assay]] is a type of [[test]]")
+    );
     assert_eq!(details.surface_start, Some("assay"));
     assert_eq!(details.surface_end, Some("test"));
     // The same edge is found from its end.
@@ -192,7 +209,9 @@ fn malformed_lines_are_counted_reported_by_line_and_skipped() {
     assert_eq!(summary.malformed, 4);
     let lines: Vec<u64> = summary.problems.iter().map(|p| p.line).collect();
     assert_eq!(lines, [2, 4, 5, 6]);
-    assert!(summary.problems[0].message.contains("5 tab-separated columns"));
+    assert!(summary.problems[0]
+        .message
+        .contains("5 tab-separated columns"));
     assert!(summary.problems[1].message.contains("JSON"));
     assert!(summary.problems[2].message.contains("UTF-8"));
     assert_eq!(index.edge_count(), 3);

@@ -2,9 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use candor_commonsense::{
-    import_bundled, import_wordnet, CommonsenseError, Index, IndexBuilder,
-};
+use candor_commonsense::{import_bundled, import_wordnet, CommonsenseError, Index, IndexBuilder};
 
 const WORDNET: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/wordnet");
 
@@ -52,7 +50,10 @@ fn out_and_in_edges_by_relation() {
         .iter()
         .map(|e| index.concept_text(e.start).unwrap())
         .collect();
-    assert_eq!(days, ["friday", "monday", "thursday", "tuesday", "wednesday"]);
+    assert_eq!(
+        days,
+        ["friday", "monday", "thursday", "tuesday", "wednesday"]
+    );
     assert!(index.concept("no such concept").is_none());
 }
 
@@ -69,7 +70,9 @@ fn isa_closure_reaches_the_parents_of_parents() {
     let unit = index.concept("unit of time").unwrap();
     assert_eq!(three.iter().find(|(c, _)| *c == unit).unwrap().1, 2);
     let one_pm = index.concept("1pm").unwrap();
-    assert!(names(&index, &index.isa_closure(one_pm, 1).unwrap()).contains(&"afternoon".to_string()));
+    assert!(
+        names(&index, &index.isa_closure(one_pm, 1).unwrap()).contains(&"afternoon".to_string())
+    );
 }
 
 #[test]
@@ -77,17 +80,46 @@ fn path_is_shortest_by_hops_then_heaviest() {
     let dir = tempfile::tempdir().unwrap();
     let index = Index::open(bundled_index(dir.path())).unwrap();
     let c = |t: &str| index.concept(t).unwrap();
-    let direct = index.path(c("wednesday"), c("day"), 4, &["IsA"]).unwrap().unwrap();
+    let direct = index
+        .path(c("wednesday"), c("day"), 4, &["IsA"])
+        .unwrap()
+        .unwrap();
     assert_eq!(direct.edges.len(), 1);
     // levodopa IsA medication IsA medicine (2.83 + 2.0) beats levodopa IsA pill IsA medicine (1.0 + 3.46).
-    let path = index.path(c("levodopa"), c("medicine"), 4, &["IsA"]).unwrap().unwrap();
-    let via: Vec<&str> = path.edges.iter().map(|e| index.concept_text(e.end).unwrap()).collect();
+    let path = index
+        .path(c("levodopa"), c("medicine"), 4, &["IsA"])
+        .unwrap()
+        .unwrap();
+    let via: Vec<&str> = path
+        .edges
+        .iter()
+        .map(|e| index.concept_text(e.end).unwrap())
+        .collect();
     assert_eq!(via, ["medication", "medicine"]);
     assert!((path.weight - 4.83).abs() < 1e-4);
-    assert!(index.path(c("levodopa"), c("medicine"), 1, &["IsA"]).unwrap().is_none());
-    assert!(index.path(c("pill"), c("cabinet"), 3, &["IsA"]).unwrap().is_none());
-    assert_eq!(index.path(c("pill"), c("cabinet"), 3, &[]).unwrap().unwrap().edges.len(), 1);
-    assert!(index.path(c("pill"), c("pill"), 3, &[]).unwrap().unwrap().edges.is_empty());
+    assert!(index
+        .path(c("levodopa"), c("medicine"), 1, &["IsA"])
+        .unwrap()
+        .is_none());
+    assert!(index
+        .path(c("pill"), c("cabinet"), 3, &["IsA"])
+        .unwrap()
+        .is_none());
+    assert_eq!(
+        index
+            .path(c("pill"), c("cabinet"), 3, &[])
+            .unwrap()
+            .unwrap()
+            .edges
+            .len(),
+        1
+    );
+    assert!(index
+        .path(c("pill"), c("pill"), 3, &[])
+        .unwrap()
+        .unwrap()
+        .edges
+        .is_empty());
 }
 
 #[test]
@@ -132,7 +164,10 @@ fn a_truncated_index_is_refused() {
     assert!(matches!(err, CommonsenseError::Truncated { .. }), "{err}");
     assert!(err.to_string().contains("truncated"));
     let tiny = rewrite(&path, |b| b.truncate(20));
-    assert!(matches!(Index::open(&tiny).unwrap_err(), CommonsenseError::Truncated { .. }));
+    assert!(matches!(
+        Index::open(&tiny).unwrap_err(),
+        CommonsenseError::Truncated { .. }
+    ));
 }
 
 #[test]
@@ -141,7 +176,10 @@ fn another_version_is_refused_with_the_way_out() {
     let path = bundled_index(dir.path());
     let old = rewrite(&path, |b| b[8..12].copy_from_slice(&7u32.to_le_bytes()));
     let err = Index::open(&old).unwrap_err();
-    assert!(matches!(err, CommonsenseError::WrongVersion { found: 7, .. }), "{err}");
+    assert!(
+        matches!(err, CommonsenseError::WrongVersion { found: 7, .. }),
+        "{err}"
+    );
     assert!(err.to_string().contains("rebuild"));
 }
 
@@ -150,9 +188,15 @@ fn other_files_are_not_taken_for_indexes() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("x.idx");
     std::fs::write(&csv, vec![b'a'; 4096]).unwrap();
-    assert!(matches!(Index::open(&csv).unwrap_err(), CommonsenseError::NotAnIndex { .. }));
+    assert!(matches!(
+        Index::open(&csv).unwrap_err(),
+        CommonsenseError::NotAnIndex { .. }
+    ));
     std::fs::write(&csv, b"").unwrap();
-    assert!(matches!(Index::open(&csv).unwrap_err(), CommonsenseError::NotAnIndex { .. }));
+    assert!(matches!(
+        Index::open(&csv).unwrap_err(),
+        CommonsenseError::NotAnIndex { .. }
+    ));
     assert!(matches!(
         Index::open(dir.path().join("missing.idx")).unwrap_err(),
         CommonsenseError::Io { .. }
@@ -172,7 +216,10 @@ fn a_damaged_header_or_data_is_reported_as_corrupt() {
     let err = Index::open(&data).and_then(|i| i.verify()).unwrap_err();
     assert!(err.to_string().contains("checksum mismatch"), "{err}");
     let longer = rewrite(&path, |b| b.extend_from_slice(b"junk"));
-    assert!(matches!(Index::open(&longer).unwrap_err(), CommonsenseError::Corrupt { .. }));
+    assert!(matches!(
+        Index::open(&longer).unwrap_err(),
+        CommonsenseError::Corrupt { .. }
+    ));
 }
 
 /// Damage one byte at a time after the header; whatever opens must answer
@@ -187,7 +234,9 @@ fn damaged_data_never_panics_a_reader() {
         let mut bytes = clean.clone();
         bytes[at] ^= 0xa5;
         std::fs::write(&damaged, &bytes).unwrap();
-        let Ok(index) = Index::open(&damaged) else { continue };
+        let Ok(index) = Index::open(&damaged) else {
+            continue;
+        };
         assert!(index.verify().is_err(), "byte {at} damaged unnoticed");
         for id in 0..index.concept_count() as u32 {
             let c = candor_commonsense::ConceptId(id);

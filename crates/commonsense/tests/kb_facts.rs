@@ -16,8 +16,12 @@ fn isa_facts_use_the_kbs_constants_and_carry_conceptnet_and_weight() {
     let dir = tempfile::tempdir().unwrap();
     let index = bundled(dir.path());
     let names = ConceptNames::for_symbols(["Wednesday", "PhysicalTherapy"].map(Symbol::new));
-    let wednesday = index.concept(&names.text_of(&Term::sym("Wednesday")).unwrap()).unwrap();
-    let facts = index.facts_about(wednesday, &["IsA"], 0.0, 10, &names).unwrap();
+    let wednesday = index
+        .concept(&names.text_of(&Term::sym("Wednesday")).unwrap())
+        .unwrap();
+    let facts = index
+        .facts_about(wednesday, &["IsA"], 0.0, 10, &names)
+        .unwrap();
     let printed: Vec<String> = facts.iter().map(|f| f.term.to_string()).collect();
     assert_eq!(printed[0], "(IsA Wednesday weekday)");
     assert!(printed.contains(&"(IsA Wednesday day)".to_string()));
@@ -31,8 +35,12 @@ fn isa_facts_use_the_kbs_constants_and_carry_conceptnet_and_weight() {
     assert!(kb.contains(&fact));
     assert_eq!(kb.supports(&fact)[0].label().as_str(), "ConceptNet");
 
-    let therapy = index.concept(&names.text_of(&Term::sym("PhysicalTherapy")).unwrap()).unwrap();
-    let facts = index.facts_about(therapy, &["IsA"], 2.0, 1, &names).unwrap();
+    let therapy = index
+        .concept(&names.text_of(&Term::sym("PhysicalTherapy")).unwrap())
+        .unwrap();
+    let facts = index
+        .facts_about(therapy, &["IsA"], 2.0, 1, &names)
+        .unwrap();
     assert_eq!(facts.len(), 1);
     assert_eq!(facts[0].term.to_string(), "(IsA PhysicalTherapy therapy)");
 }
@@ -47,6 +55,10 @@ fn clock_times_and_locations_become_facts() {
     let facts = index.facts_about(one_pm, &["IsA"], 2.0, 5, &names).unwrap();
     assert_eq!(facts[0].term.to_string(), "(IsA \"1pm\" afternoon)");
     let pill = index.concept("pill").unwrap();
-    let facts = index.facts_about(pill, &["AtLocation"], 0.0, 10, &names).unwrap();
-    assert!(facts.iter().any(|f| f.term.to_string() == "(AtLocation pill cabinet)"));
+    let facts = index
+        .facts_about(pill, &["AtLocation"], 0.0, 10, &names)
+        .unwrap();
+    assert!(facts
+        .iter()
+        .any(|f| f.term.to_string() == "(AtLocation pill cabinet)"));
 }

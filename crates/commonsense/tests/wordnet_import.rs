@@ -35,7 +35,10 @@ fn pointers_become_relations_between_lemmas() {
     assert_eq!(related(&index, "wed", "IsA"), ["weekday"]);
     assert_eq!(related(&index, "paris", "InstanceOf"), ["city"]);
     assert_eq!(related(&index, "day", "PartOf"), ["hebdomad", "week"]);
-    assert_eq!(related(&index, "parent", "MemberOf"), ["family", "household"]);
+    assert_eq!(
+        related(&index, "parent", "MemberOf"),
+        ["family", "household"]
+    );
     assert_eq!(related(&index, "good", "Antonym"), ["bad"]);
     let pill = index.concept("pill").unwrap();
     let medicine = index.concept("medicine").unwrap();
@@ -51,7 +54,10 @@ fn edges_carry_the_wordnet_label_part_of_speech_and_gloss() {
     let edge = index.out_edges(wednesday).unwrap()[0];
     let details = index.details(&edge).unwrap();
     assert_eq!(details.label, "WordNet");
-    assert_eq!(details.surface_text, Some("the fourth day of the week; the third working day"));
+    assert_eq!(
+        details.surface_text,
+        Some("the fourth day of the week; the third working day")
+    );
     assert_eq!(edge.start_pos.map(|p| p.code()), Some("n"));
     assert_eq!(edge.weight, 2.0);
 }

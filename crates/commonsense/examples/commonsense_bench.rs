@@ -1,0 +1,213 @@
+//! The look-up benchmark behind `bench/commonsense.sh`: imports a ConceptNet
+//! file into the index and into a SQLite table (indexes on start and end, as
+//! conceptnet-lite stores ConceptNet), then runs the same random look-ups
+//! (a concept's out-edges with relation, end and weight) against both.
+//! `cargo run --release --features sqlite-bench --example commonsense_bench -- FILE WORKDIR [LOOKUPS]`
+
+use std::error::Error;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use candor_commonsense::{
+    import_conceptnet, ConceptId, ConceptUri, ImportOptions, Index, IndexBuilder,
+};
+
+/// A seeded generator, so both peers see the same concepts in the same order.
+struct XorShift(u64);
+
+impl XorShift {
+    fn below(&mut self, n: usize) -> usize {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 % n as u64) as usize
+    }
+}
+
+/// Latency percentiles of one peer, in nanoseconds.
+struct Latency {
+    p50: f64,
+    p99: f64,
+    mean: f64,
+}
+
+fn percentiles(mut samples: Vec<u64>) -> Latency {
+    samples.sort_unstable();
+    let at = |q: f64| samples[((samples.len() as f64 * q) as usize).min(samples.len() - 1)] as f64;
+    Latency {
+        p50: at(0.50),
+        p99: at(0.99),
+        mean: samples.iter().sum::<u64>() as f64 / samples.len() as f64,
+    }
+}
+
+fn build_sqlite(input: &Path, db: &Path) -> Result<(u64, Duration), Box<dyn Error>> {
+    let _ = std::fs::remove_file(db);
+    let started = Instant::now();
+    let mut conn = rusqlite::Connection::open(db)?;
+    conn.execute_batch(
+        "PRAGMA journal_mode = OFF; PRAGMA synchronous = OFF;
+         CREATE TABLE edge (start TEXT NOT NULL, rel TEXT NOT NULL, end TEXT NOT NULL,
+                            weight REAL NOT NULL, data TEXT NOT NULL);",
+    )?;
+    let text = std::fs::read_to_string(input)?;
+    let tx = conn.transaction()?;
+    let mut rows = 0u64;
+    {
+        let mut insert = tx.prepare("INSERT INTO edge VALUES (?1, ?2, ?3, ?4, ?5)")?;
+        let (mut start_key, mut end_key) = (String::new(), String::new());
+        for line in text.lines() {
+            let c: Vec<&str> = line.split('\t').collect();
+            let (Some(rel), Some(start), Some(end), Some(json)) =
+                (c.get(1), c.get(2), c.get(3), c.get(4))
+            else {
+                continue;
+            };
+            let (Ok(start), Ok(end)) = (ConceptUri::parse(start), ConceptUri::parse(end)) else {
+                continue;
+            };
+            start.write_key(&mut start_key);
+            end.write_key(&mut end_key);
+            let data: serde_json::Value = serde_json::from_str(json)?;
+            let weight = data["weight"].as_f64().unwrap_or(1.0);
+            insert.execute(rusqlite::params![
+                start_key,
+                rel.trim_start_matches("/r/"),
+                end_key,
+                weight,
+                json
+            ])?;
+            rows += 1;
+        }
+    }
+    tx.commit()?;
+    conn.execute_batch(
+        "CREATE INDEX edge_start ON edge(start); CREATE INDEX edge_end ON edge(end);",
+    )?;
+    Ok((rows, started.elapsed()))
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let mut args = std::env::args().skip(1);
+    let (Some(input), Some(work)) = (args.next(), args.next()) else {
+        return Err("usage: commonsense_bench FILE WORKDIR [LOOKUPS]".into());
+    };
+    let lookups: usize = args
+        .next()
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1_000_000);
+    let (input, work) = (Path::new(&input), Path::new(&work));
+    std::fs::create_dir_all(work)?;
+
+    // Import into the index.
+    let index_path = work.join("bench.idx");
+    let started = Instant::now();
+    let mut builder = IndexBuilder::new();
+    let options = ImportOptions {
+        progress: false,
+        ..ImportOptions::default()
+    };
+    let summary = import_conceptnet(input, &mut builder, &options)?;
+    let parsed = started.elapsed();
+    let stats = builder.write(&index_path)?;
+    let import_time = started.elapsed();
+    let index = Index::open(&index_path)?;
+    let edges = stats.edges as f64;
+    println!(
+        "input: {} ({} edges, {} concepts)",
+        input.display(),
+        stats.edges,
+        stats.concepts
+    );
+    println!(
+        "index import: {:.2} s ({:.2} s parsing, {:.2} s writing) = {:.0} edges/s; {} malformed",
+        import_time.as_secs_f64(),
+        parsed.as_secs_f64(),
+        (import_time - parsed).as_secs_f64(),
+        edges / import_time.as_secs_f64(),
+        summary.malformed
+    );
+    // Edge records + both CSR tables, without the concept names and pooled strings.
+    let structure = stats.edges * (40 + 4) + stats.concepts * (4 + 4 + 8);
+    println!(
+        "index size: {} bytes = {:.1} bytes/edge; {:.1} bytes/edge without strings",
+        stats.bytes,
+        stats.bytes as f64 / edges,
+        structure as f64 / edges
+    );
+
+    // The same random concepts for both peers, drawn from the index's own keys.
+    let mut rng = XorShift(0x2545_f491_4f6c_dd1d);
+    let keys: Vec<String> = (0..lookups)
+        .map(|_| {
+            let id = ConceptId(rng.below(index.concept_count()) as u32);
+            index.concept_key(id).map(str::to_string)
+        })
+        .collect::<Result<_, _>>()?;
+
+    let mut found_index = 0usize;
+    let mut samples = Vec::with_capacity(lookups);
+    for key in &keys {
+        let t = Instant::now();
+        let concept = index.concept_by_key(key).ok_or("concept vanished")?;
+        for edge in index.out_edges(concept)? {
+            let relation = index.relation_name(edge.relation)?;
+            let end = index.concept_key(edge.end)?;
+            found_index += relation.len() + end.len() + (edge.weight > 0.0) as usize;
+        }
+        samples.push(t.elapsed().as_nanos() as u64);
+    }
+    let ours = percentiles(samples);
+
+    let db = work.join("bench.sqlite");
+    let (rows, sqlite_time) = build_sqlite(input, &db)?;
+    println!(
+        "sqlite import: {:.2} s = {:.0} edges/s ({rows} rows, indexes on start and end)",
+        sqlite_time.as_secs_f64(),
+        rows as f64 / sqlite_time.as_secs_f64()
+    );
+    let conn = rusqlite::Connection::open(&db)?;
+    let mut query = conn.prepare("SELECT rel, end, weight FROM edge WHERE start = ?1")?;
+    let mut found_sqlite = 0usize;
+    let mut samples = Vec::with_capacity(lookups);
+    for key in &keys {
+        let t = Instant::now();
+        let mut rows = query.query([key])?;
+        while let Some(row) = rows.next()? {
+            let relation = row.get_ref(0)?.as_str()?.len();
+            let end = row.get_ref(1)?.as_str()?.len();
+            let weight: f64 = row.get(2)?;
+            found_sqlite += relation + end + (weight > 0.0) as usize;
+        }
+        samples.push(t.elapsed().as_nanos() as u64);
+    }
+    let theirs = percentiles(samples);
+    if found_index != found_sqlite {
+        return Err(format!("peers disagree: index {found_index}, sqlite {found_sqlite}").into());
+    }
+
+    println!("{lookups} random out-edge look-ups (same concepts, same answers):");
+    println!(
+        "  index : p50 {:.2} us  p99 {:.2} us  mean {:.2} us",
+        ours.p50 / 1e3,
+        ours.p99 / 1e3,
+        ours.mean / 1e3
+    );
+    println!(
+        "  sqlite: p50 {:.2} us  p99 {:.2} us  mean {:.2} us",
+        theirs.p50 / 1e3,
+        theirs.p99 / 1e3,
+        theirs.mean / 1e3
+    );
+    println!(
+        "  ratio (sqlite / index): p50 {:.1}x  p99 {:.1}x  mean {:.1}x",
+        theirs.p50 / ours.p50,
+        theirs.p99 / ours.p99,
+        theirs.mean / ours.mean
+    );
+    println!(
+        "  import ratio (index / sqlite edges/s): {:.1}x",
+        sqlite_time.as_secs_f64() / import_time.as_secs_f64()
+    );
+    Ok(())
+}
