@@ -1,6 +1,7 @@
 //! The `candor` command: the one entry point to Candor's knowledge base,
 //! planner, explanations and robot mind, for people and for scripts.
 
+mod commonsense;
 mod demo;
 mod kb;
 mod knowledge;
@@ -35,6 +36,9 @@ enum Command {
     /// Query, explain and forward-chain knowledge files.
     #[command(subcommand)]
     Kb(kb::KbCommand),
+    /// Commonsense knowledge: build an index from ConceptNet and WordNet, look concepts up.
+    #[command(subcommand)]
+    Commonsense(commonsense::CommonsenseCommand),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +53,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Demo(args) => demo::run(args),
         Command::Kb(cmd) => kb::run(cmd),
+        Command::Commonsense(cmd) => commonsense::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
