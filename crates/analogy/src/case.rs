@@ -346,11 +346,9 @@ impl Case {
                 height,
             },
         );
-        let mut seen = FxHashSet::default();
+        // An item that is an argument twice has its parent twice, as in SME.
         for a in args {
-            if seen.insert(a) {
-                self.parents[a as usize].push(id);
-            }
+            self.parents[a as usize].push(id);
         }
         Ok(id)
     }

@@ -50,11 +50,6 @@ impl Evaluator {
         }
         total
     }
-
-    /// The score each member of the last evaluated set received.
-    pub(crate) fn score_of(&self, m: MhId) -> f64 {
-        self.score[m as usize]
-    }
 }
 
 /// A kernel: a root hypothesis with its descendants, and its score alone.
