@@ -26,10 +26,12 @@ mod dgr;
 mod error;
 mod lisp;
 mod sme;
+mod synthetic;
 mod vocabulary;
 
 pub use case::{Case, ItemId};
 pub use dgr::{parse_dgr, read_dgr};
 pub use error::AnalogyError;
 pub use sme::{match_cases, self_score, Mapping, Match, SmeParams, SKOLEM};
+pub use synthetic::{synthetic_pair, SyntheticPair};
 pub use vocabulary::{PredicateInfo, PredicateKind, Vocabulary};
