@@ -201,6 +201,11 @@ impl Pool {
         &self.params
     }
 
+    /// Changes the pool's parameters for the cases added from now on.
+    pub fn set_params(&mut self, params: SageParams) {
+        self.params = params;
+    }
+
     /// The generalizations.
     pub fn generalizations(&self) -> &[Generalization] {
         &self.generalizations

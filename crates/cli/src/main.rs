@@ -1,6 +1,7 @@
 //! The `candor` command: the one entry point to Candor's knowledge base,
 //! planner, explanations and robot mind, for people and for scripts.
 
+mod analogy;
 mod demo;
 mod kb;
 mod knowledge;
@@ -26,6 +27,9 @@ enum Command {
     /// Query, explain and forward-chain knowledge files.
     #[command(subcommand)]
     Kb(kb::KbCommand),
+    /// Match, retrieve and generalize cases by analogy (SME, MAC/FAC, SAGE).
+    #[command(subcommand)]
+    Analogy(analogy::AnalogyCommand),
 }
 
 fn main() -> ExitCode {
@@ -40,6 +44,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Demo(args) => demo::run(args),
         Command::Kb(cmd) => kb::run(cmd),
+        Command::Analogy(cmd) => analogy::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
