@@ -2,6 +2,7 @@
 //! planner, explanations and robot mind, for people and for scripts.
 
 mod commonsense;
+mod analogy;
 mod demo;
 mod kb;
 mod knowledge;
@@ -39,6 +40,9 @@ enum Command {
     /// Commonsense knowledge: build an index from ConceptNet and WordNet, look concepts up.
     #[command(subcommand)]
     Commonsense(commonsense::CommonsenseCommand),
+    /// Match, retrieve and generalize cases by analogy (SME, MAC/FAC, SAGE).
+    #[command(subcommand)]
+    Analogy(analogy::AnalogyCommand),
 }
 
 fn main() -> ExitCode {
@@ -54,6 +58,7 @@ fn main() -> ExitCode {
         Command::Demo(args) => demo::run(args),
         Command::Kb(cmd) => kb::run(cmd),
         Command::Commonsense(cmd) => commonsense::run(cmd),
+        Command::Analogy(cmd) => analogy::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
