@@ -1,0 +1,114 @@
+//! `candor say` and `candor understand`: the dialogue layer from the command line.
+
+use std::path::{Path, PathBuf};
+
+use candor_dialogue::{say, understand, DialogueContext, Level, Lexicon};
+use candor_kb::read_term;
+
+/// Where the lexicon is looked for when `--lexicon` is not given.
+const DEFAULT_LEXICON: &str = "knowledge/pill-sorting/lexicon.krf";
+
+/// Options for `candor say`.
+#[derive(clap::Args, Debug)]
+pub struct SayArgs {
+    /// The action term, such as '(addPill Levodopa 3 0)'.
+    pub term: String,
+    /// The assistance level: supportive, non-directive, directive or gesture.
+    #[arg(long, default_value = "directive")]
+    pub level: String,
+    /// The lexicon file.
+    #[arg(long)]
+    pub lexicon: Option<PathBuf>,
+    /// Print a JSON object with the text, level, focus and point.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Options for `candor understand`.
+#[derive(clap::Args, Debug)]
+pub struct UnderstandArgs {
+    /// What the person said.
+    pub text: String,
+    /// A .krf file with (robotSaid "…"), (robotTerm …) and (pillAt MED DAY SLOT) facts.
+    #[arg(long)]
+    pub context: Option<PathBuf>,
+    /// The lexicon file.
+    #[arg(long)]
+    pub lexicon: Option<PathBuf>,
+    /// Print a JSON object instead of the act and term.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn load_lexicon(path: Option<&Path>) -> Result<Lexicon, Box<dyn std::error::Error>> {
+    let path = match path {
+        Some(p) => p.to_path_buf(),
+        None => {
+            let here = PathBuf::from(DEFAULT_LEXICON);
+            if here.exists() {
+                here
+            } else {
+                Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("../..")
+                    .join(DEFAULT_LEXICON)
+            }
+        }
+    };
+    Ok(Lexicon::load_file(path)?)
+}
+
+/// Runs `candor say`.
+pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let lexicon = load_lexicon(args.lexicon.as_deref())?;
+    let level = Level::from_name(&args.level).ok_or_else(|| {
+        format!(
+            "unknown level {:?}: use supportive, non-directive, directive or gesture",
+            args.level
+        )
+    })?;
+    let term = read_term(&args.term, "<term>")?;
+    let said = say(&lexicon, &term, level)?;
+    if args.json {
+        let mut out = serde_json::json!({
+            "action": "say",
+            "text": said.text,
+            "level": said.level.name(),
+            "focus": said.focus.to_string(),
+        });
+        if let Some((day, slot)) = said.point {
+            out["point"] = serde_json::json!({"day": day.as_str(), "slot": slot.as_str()});
+        }
+        println!("{out}");
+    } else {
+        println!("{}", said.text);
+    }
+    Ok(())
+}
+
+/// Runs `candor understand`.
+pub fn run_understand(args: UnderstandArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let lexicon = load_lexicon(args.lexicon.as_deref())?;
+    let context = match &args.context {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            DialogueContext::from_krf(&text, &path.display().to_string())?
+        }
+        None => DialogueContext::new(),
+    };
+    let got = understand(&lexicon, &args.text, &context);
+    if args.json {
+        let out = serde_json::json!({
+            "act": got.act.name(),
+            "term": got.term.to_string(),
+            "facts": got.facts().iter().map(ToString::to_string).collect::<Vec<_>>(),
+            "unknown": got.unknown,
+            "corrections": got.corrections.iter().map(|(from, to)| serde_json::json!({"written": from, "read": to})).collect::<Vec<_>>(),
+            "truncated": got.truncated,
+        });
+        println!("{out}");
+    } else {
+        println!("{}\t{}", got.act, got.term);
+    }
+    Ok(())
+}

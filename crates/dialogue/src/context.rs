@@ -1,0 +1,132 @@
+//! The dialogue context: what the robot last said, the term it said, and the
+//! grid, against which "that pill", "it" and a bare "Why?" are resolved.
+
+use candor_kb::{read_knowledge, Statement, Symbol, Term};
+
+use crate::error::DialogueError;
+use crate::lexicon::{Lexicon, Meaning};
+use crate::reading::read;
+
+/// A pill on the grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Placement {
+    /// The medication.
+    pub med: Symbol,
+    /// The day, such as `Wednesday`.
+    pub day: Symbol,
+    /// The slot, such as `noon`.
+    pub slot: Symbol,
+}
+
+/// What the person's words are understood against.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DialogueContext {
+    /// The robot's last utterance.
+    pub last_utterance: Option<String>,
+    /// The term of the robot's last utterance, such as `(removePill Levodopa 3 1)`.
+    pub last_term: Option<Term>,
+    /// The pills on the grid, in the order they were placed.
+    pub grid: Vec<Placement>,
+}
+
+/// The medication, day and slot a context is about; each may be unknown.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Focus {
+    /// The medication.
+    pub med: Option<Symbol>,
+    /// The day.
+    pub day: Option<Symbol>,
+    /// The slot.
+    pub slot: Option<Symbol>,
+    /// True when the robot's last utterance named a time of day.
+    pub slot_said: bool,
+}
+
+impl DialogueContext {
+    /// An empty context: nothing said yet, an empty grid.
+    pub fn new() -> DialogueContext {
+        DialogueContext::default()
+    }
+
+    /// The context after the robot said `text` meaning `term`.
+    pub fn after_saying(mut self, text: &str, term: Term) -> DialogueContext {
+        self.last_utterance = Some(text.to_owned());
+        self.last_term = Some(term);
+        self
+    }
+
+    /// Reads a context from `.krf` text: `(robotSaid "TEXT")`,
+    /// `(robotTerm TERM)` and `(pillAt MED DAY SLOT)` facts; `origin` names
+    /// the text in errors.
+    pub fn from_krf(text: &str, origin: &str) -> Result<DialogueContext, DialogueError> {
+        let mut ctx = DialogueContext::new();
+        for item in read_knowledge(text, origin)? {
+            let Statement::Fact(fact) = item.statement else {
+                continue;
+            };
+            let bad = |why: &str| DialogueError::BadContext {
+                origin: format!("{}:{}", origin, item.location.line),
+                fact: fact.to_string(),
+                why: why.to_owned(),
+            };
+            match (fact.functor().map(Symbol::as_str), fact.args()) {
+                (Some("robotSaid"), [Term::Str(s)]) => ctx.last_utterance = Some(s.to_string()),
+                (Some("robotSaid"), _) => return Err(bad("robotSaid takes one string")),
+                (Some("robotTerm"), [term]) => ctx.last_term = Some(term.clone()),
+                (Some("robotTerm"), _) => return Err(bad("robotTerm takes one term")),
+                (Some("pillAt"), [Term::Sym(med), Term::Sym(day), Term::Sym(slot)]) => {
+                    ctx.grid.push(Placement {
+                        med: *med,
+                        day: *day,
+                        slot: *slot,
+                    })
+                }
+                (Some("pillAt"), _) => {
+                    return Err(bad("pillAt takes a medication, a day and a slot"))
+                }
+                _ => {}
+            }
+        }
+        Ok(ctx)
+    }
+
+    /// What the robot's last term is about, with indexes read as day and slot
+    /// names; when the robot has said nothing, the last pill placed.
+    pub fn focus(&self, lexicon: &Lexicon) -> Focus {
+        let Some(term) = &self.last_term else {
+            return self
+                .grid
+                .last()
+                .map(|p| Focus {
+                    med: Some(p.med),
+                    day: Some(p.day),
+                    slot: Some(p.slot),
+                    slot_said: false,
+                })
+                .unwrap_or_default();
+        };
+        let args = term.args();
+        let med = args.first().and_then(Term::as_sym);
+        let day = args.get(1).and_then(|t| match t {
+            Term::Int(i) => lexicon.day(*i),
+            Term::Sym(s) => Some(*s),
+            _ => None,
+        });
+        let slot = args.get(2).and_then(|t| match t {
+            Term::Int(i) => lexicon.slot(*i),
+            Term::Sym(s) => Some(*s),
+            _ => None,
+        });
+        let slot_said = self.last_utterance.as_deref().is_some_and(|said| {
+            read(lexicon, said).units.iter().any(|u| {
+                u.time.is_some() || u.meanings.iter().any(|m| matches!(m, Meaning::Slot(_)))
+            })
+        });
+        Focus {
+            med,
+            day,
+            slot,
+            slot_said,
+        }
+    }
+}

@@ -1,0 +1,448 @@
+//! The lexicon: words, phrases and templates read from `lexicon.krf` facts,
+//! with the indexes understanding and realization use, built once at load.
+
+use std::collections::BTreeMap;
+use std::ops::ControlFlow;
+use std::path::Path;
+
+use candor_kb::{Context, Pred, Symbol, Term};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+use crate::error::DialogueError;
+use crate::spelling::SpellingIndex;
+use crate::template::Template;
+
+/// What a word or phrase of the lexicon means.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Meaning {
+    /// A medication.
+    Med(Symbol),
+    /// A pill colour.
+    Colour(Symbol),
+    /// A pill shape.
+    Shape(Symbol),
+    /// A day of the week.
+    Day(Symbol),
+    /// A time-of-day slot.
+    Slot(Symbol),
+    /// A kind of activity.
+    Activity(Symbol),
+    /// How many slots before an activity.
+    Distance(i64),
+    /// A sorting order.
+    Order(Symbol),
+    /// A number.
+    Number(i64),
+    /// am (false) or pm (true).
+    Meridiem(bool),
+    /// "o'clock".
+    OClock,
+    /// "at", "around": a clock time may follow.
+    ClockPreposition,
+    /// A word that signals a dialogue act or part of one.
+    Cue(Symbol),
+    /// "it", "that pill": resolved from the dialogue context.
+    Anaphor,
+    /// "pill", "tablet".
+    PillNoun,
+    /// A word that carries no content of its own.
+    Function,
+    /// A word that starts a new clause, such as "but".
+    Boundary,
+}
+
+/// A phrase of the lexicon: its tokens and its meanings.
+#[derive(Clone, Debug)]
+pub(crate) struct Phrase {
+    pub tokens: Vec<String>,
+    pub meanings: Vec<Meaning>,
+}
+
+/// The lexicon with its indexes.
+#[derive(Clone, Debug)]
+pub struct Lexicon {
+    /// Phrases by their first token, longest first.
+    pub(crate) phrases: FxHashMap<String, Vec<Phrase>>,
+    pub(crate) spelling: SpellingIndex,
+    pub(crate) contractions: FxHashMap<String, Vec<String>>,
+    pub(crate) days: Vec<Symbol>,
+    pub(crate) slots: Vec<Symbol>,
+    /// Slot starts as (hour, slot), by hour.
+    pub(crate) slot_starts: Vec<(i64, Symbol)>,
+    pub(crate) slot_pm: FxHashMap<Symbol, bool>,
+    pub(crate) bare_hour_pm_up_to: i64,
+    pub(crate) colour_of: FxHashMap<Symbol, Symbol>,
+    pub(crate) shape_of: FxHashMap<Symbol, Symbol>,
+    pub(crate) meds: Vec<Symbol>,
+    pub(crate) spoken: FxHashMap<Symbol, String>,
+    pub(crate) slot_phrase: FxHashMap<Symbol, String>,
+    pub(crate) explanation_slot_phrase: FxHashMap<Symbol, String>,
+    pub(crate) distance_phrase: BTreeMap<i64, String>,
+    pub(crate) activity_noun: FxHashMap<Symbol, String>,
+    pub(crate) order_phrase: FxHashMap<Symbol, String>,
+    pub(crate) hint_templates: FxHashMap<(Symbol, Symbol), Template>,
+    pub(crate) explanation_templates: FxHashMap<Symbol, Template>,
+}
+
+impl Lexicon {
+    /// Loads the lexicon from a `.krf` file.
+    pub fn load_file(path: impl AsRef<Path>) -> Result<Lexicon, DialogueError> {
+        let path = path.as_ref();
+        let mut kb = Context::new();
+        kb.load_file(path)?;
+        Lexicon::from_context(&kb, &path.display().to_string())
+    }
+
+    /// Loads the lexicon from `.krf` text; `origin` names it in errors.
+    pub fn from_krf(text: &str, origin: &str) -> Result<Lexicon, DialogueError> {
+        let mut kb = Context::new();
+        kb.load_str(text, origin)?;
+        Lexicon::from_context(&kb, origin)
+    }
+
+    /// Builds the lexicon from the lexicon facts visible in `kb`.
+    pub fn from_context(kb: &Context, origin: &str) -> Result<Lexicon, DialogueError> {
+        let facts = LexiconFacts { kb, origin };
+        let mut phrases: FxHashMap<String, Vec<Phrase>> = FxHashMap::default();
+        let mut by_text: FxHashMap<Vec<String>, Vec<Meaning>> = FxHashMap::default();
+        facts.each("word", 2, |fact, args| {
+            let text = facts.string(fact, &args[0])?;
+            let meaning = facts.meaning(fact, &args[1])?;
+            let tokens: Vec<String> = text.split_whitespace().map(str::to_owned).collect();
+            if tokens.is_empty() {
+                return Err(facts.bad(fact, "the phrase is empty"));
+            }
+            let meanings = by_text.entry(tokens).or_default();
+            if !meanings.contains(&meaning) {
+                meanings.push(meaning);
+            }
+            Ok(())
+        })?;
+        let mut single_words = FxHashSet::default();
+        for (tokens, meanings) in by_text {
+            single_words.extend(tokens.iter().cloned());
+            phrases
+                .entry(tokens[0].clone())
+                .or_default()
+                .push(Phrase { tokens, meanings });
+        }
+        for list in phrases.values_mut() {
+            list.sort_by(|a, b| {
+                b.tokens
+                    .len()
+                    .cmp(&a.tokens.len())
+                    .then(a.tokens.cmp(&b.tokens))
+            });
+        }
+
+        let mut contractions = FxHashMap::default();
+        facts.each("contraction", 2, |fact, args| {
+            let form = facts.string(fact, &args[0])?;
+            let expansion = facts.string(fact, &args[1])?;
+            contractions.insert(
+                form.to_owned(),
+                expansion.split_whitespace().map(str::to_owned).collect(),
+            );
+            Ok(())
+        })?;
+
+        let days = facts.indexed("dayIndex", 7)?;
+        let slots = facts.indexed("slotIndex", 4)?;
+
+        let mut slot_starts = Vec::new();
+        facts.each("slotStartsAt", 2, |fact, args| {
+            slot_starts.push((facts.int(fact, &args[1])?, facts.sym(fact, &args[0])?));
+            Ok(())
+        })?;
+        slot_starts.sort();
+        if slot_starts.first().is_none_or(|(h, _)| *h != 0) {
+            return Err(DialogueError::Missing {
+                what: "slotStartsAt fact for hour 0".into(),
+            });
+        }
+        let mut slot_pm = FxHashMap::default();
+        facts.each("slotMeridiem", 2, |fact, args| {
+            let pm = match facts.sym(fact, &args[1])?.as_str() {
+                "am" => false,
+                "pm" => true,
+                _ => return Err(facts.bad(fact, "the meridiem is am or pm")),
+            };
+            slot_pm.insert(facts.sym(fact, &args[0])?, pm);
+            Ok(())
+        })?;
+        let mut bare_hour_pm_up_to = 0;
+        facts.each("bareHourPmUpTo", 1, |fact, args| {
+            bare_hour_pm_up_to = facts.int(fact, &args[0])?;
+            Ok(())
+        })?;
+
+        let mut colour_of = FxHashMap::default();
+        let mut meds = Vec::new();
+        facts.each("colourOf", 2, |fact, args| {
+            let med = facts.sym(fact, &args[0])?;
+            meds.push(med);
+            colour_of.insert(med, facts.sym(fact, &args[1])?);
+            Ok(())
+        })?;
+        meds.sort();
+        let mut shape_of = FxHashMap::default();
+        facts.each("shapeOf", 2, |fact, args| {
+            shape_of.insert(facts.sym(fact, &args[0])?, facts.sym(fact, &args[1])?);
+            Ok(())
+        })?;
+
+        let spoken = facts.strings_by_sym("spoken")?;
+        let slot_phrase = facts.strings_by_sym("slotPhrase")?;
+        let explanation_slot_phrase = facts.strings_by_sym("explanationSlotPhrase")?;
+        let activity_noun = facts.strings_by_sym("activityNoun")?;
+        let order_phrase = facts.strings_by_sym("orderPhrase")?;
+        let mut distance_phrase = BTreeMap::new();
+        facts.each("distancePhrase", 2, |fact, args| {
+            distance_phrase.insert(
+                facts.int(fact, &args[0])?,
+                facts.string(fact, &args[1])?.to_owned(),
+            );
+            Ok(())
+        })?;
+
+        let mut hint_templates = FxHashMap::default();
+        facts.each("hintTemplate", 3, |fact, args| {
+            let template = facts.template(fact, &args[2])?;
+            hint_templates.insert(
+                (facts.sym(fact, &args[0])?, facts.sym(fact, &args[1])?),
+                template,
+            );
+            Ok(())
+        })?;
+        let mut explanation_templates = FxHashMap::default();
+        facts.each("explanationTemplate", 2, |fact, args| {
+            let template = facts.template(fact, &args[1])?;
+            explanation_templates.insert(facts.sym(fact, &args[0])?, template);
+            Ok(())
+        })?;
+
+        Ok(Lexicon {
+            phrases,
+            spelling: SpellingIndex::new(single_words.iter().map(String::as_str)),
+            contractions,
+            days,
+            slots,
+            slot_starts,
+            slot_pm,
+            bare_hour_pm_up_to,
+            colour_of,
+            shape_of,
+            meds,
+            spoken,
+            slot_phrase,
+            explanation_slot_phrase,
+            distance_phrase,
+            activity_noun,
+            order_phrase,
+            hint_templates,
+            explanation_templates,
+        })
+    }
+
+    /// The day with grid index `index` (Sunday = 0).
+    pub fn day(&self, index: i64) -> Option<Symbol> {
+        usize::try_from(index)
+            .ok()
+            .and_then(|i| self.days.get(i))
+            .copied()
+    }
+
+    /// The slot with grid index `index` (morning = 0).
+    pub fn slot(&self, index: i64) -> Option<Symbol> {
+        usize::try_from(index)
+            .ok()
+            .and_then(|i| self.slots.get(i))
+            .copied()
+    }
+
+    /// The grid index of a day.
+    pub fn day_index(&self, day: Symbol) -> Option<i64> {
+        self.days.iter().position(|d| *d == day).map(|i| i as i64)
+    }
+
+    /// The grid index of a slot.
+    pub fn slot_index(&self, slot: Symbol) -> Option<i64> {
+        self.slots.iter().position(|s| *s == slot).map(|i| i as i64)
+    }
+
+    /// The slot a clock time (24-hour) falls in.
+    pub fn slot_of_hour(&self, hour: i64) -> Symbol {
+        self.slot_starts
+            .iter()
+            .rev()
+            .find(|(start, _)| *start <= hour)
+            .or(self.slot_starts.first())
+            .map(|(_, slot)| *slot)
+            .unwrap_or_else(|| Symbol::new("morning"))
+    }
+
+    /// The medications whose colour (when given) and shape (when given) match.
+    pub fn meds_looking(&self, colour: Option<Symbol>, shape: Option<Symbol>) -> Vec<Symbol> {
+        self.meds
+            .iter()
+            .copied()
+            .filter(|m| colour.is_none_or(|c| self.colour_of.get(m) == Some(&c)))
+            .filter(|m| shape.is_none_or(|s| self.shape_of.get(m) == Some(&s)))
+            .collect()
+    }
+
+    /// How a symbol is spoken: its `spoken` form, or its name.
+    pub fn spoken(&self, sym: Symbol) -> String {
+        self.spoken
+            .get(&sym)
+            .cloned()
+            .unwrap_or_else(|| sym.as_str().to_owned())
+    }
+
+    /// The words for a distance in slots: the phrase of the largest distance
+    /// in the lexicon not above it.
+    pub fn distance_words(&self, distance: i64) -> Option<&str> {
+        self.distance_phrase
+            .range(..=distance)
+            .next_back()
+            .or_else(|| self.distance_phrase.iter().next())
+            .map(|(_, p)| p.as_str())
+    }
+}
+
+/// Reading typed lexicon facts, with errors that name the fact.
+struct LexiconFacts<'a> {
+    kb: &'a Context,
+    origin: &'a str,
+}
+
+type Check<T> = Result<T, DialogueError>;
+
+impl LexiconFacts<'_> {
+    fn bad(&self, fact: &Term, why: &str) -> DialogueError {
+        DialogueError::BadLexicon {
+            origin: self.origin.to_owned(),
+            fact: fact.to_string(),
+            why: why.to_owned(),
+        }
+    }
+
+    fn each(
+        &self,
+        name: &str,
+        arity: usize,
+        mut visit: impl FnMut(&Term, &[Term]) -> Check<()>,
+    ) -> Check<()> {
+        let mut result = Ok(());
+        let pred = Pred {
+            name: Symbol::new(name),
+            arity,
+        };
+        let _ = self
+            .kb
+            .for_each_fact(pred, &[], &mut |_, fact| match visit(fact, fact.args()) {
+                Ok(()) => ControlFlow::Continue(()),
+                Err(e) => {
+                    result = Err(e);
+                    ControlFlow::Break(())
+                }
+            });
+        result
+    }
+
+    fn string<'t>(&self, fact: &Term, arg: &'t Term) -> Check<&'t str> {
+        match arg {
+            Term::Str(s) => Ok(s),
+            _ => Err(self.bad(fact, &format!("{arg} should be a string"))),
+        }
+    }
+
+    fn sym(&self, fact: &Term, arg: &Term) -> Check<Symbol> {
+        arg.as_sym()
+            .ok_or_else(|| self.bad(fact, &format!("{arg} should be a name")))
+    }
+
+    fn int(&self, fact: &Term, arg: &Term) -> Check<i64> {
+        match arg {
+            Term::Int(i) => Ok(*i),
+            _ => Err(self.bad(fact, &format!("{arg} should be a whole number"))),
+        }
+    }
+
+    fn template(&self, fact: &Term, arg: &Term) -> Check<Template> {
+        Template::parse(self.string(fact, arg)?, "template").map_err(|why| self.bad(fact, &why))
+    }
+
+    fn strings_by_sym(&self, name: &str) -> Check<FxHashMap<Symbol, String>> {
+        let mut out = FxHashMap::default();
+        self.each(name, 2, |fact, args| {
+            out.insert(
+                self.sym(fact, &args[0])?,
+                self.string(fact, &args[1])?.to_owned(),
+            );
+            Ok(())
+        })?;
+        Ok(out)
+    }
+
+    /// The names at indexes 0..count of an index predicate such as `dayIndex`.
+    fn indexed(&self, name: &str, count: usize) -> Check<Vec<Symbol>> {
+        let mut out: Vec<Option<Symbol>> = vec![None; count];
+        self.each(name, 2, |fact, args| {
+            let index = self.int(fact, &args[1])?;
+            let slot = usize::try_from(index)
+                .ok()
+                .and_then(|i| out.get_mut(i))
+                .ok_or_else(|| self.bad(fact, &format!("the index is 0 to {}", count - 1)))?;
+            *slot = Some(self.sym(fact, &args[0])?);
+            Ok(())
+        })?;
+        out.into_iter()
+            .enumerate()
+            .map(|(i, s)| {
+                s.ok_or_else(|| DialogueError::Missing {
+                    what: format!("{name} fact for index {i}"),
+                })
+            })
+            .collect()
+    }
+
+    fn meaning(&self, fact: &Term, meaning: &Term) -> Check<Meaning> {
+        let Some(kind) = meaning.functor() else {
+            return Err(self.bad(fact, "the meaning is a term such as (med Levodopa)"));
+        };
+        let args = meaning.args();
+        let one_sym = || match args {
+            [Term::Sym(s)] => Ok(*s),
+            _ => Err(self.bad(fact, &format!("({kind} …) takes one name"))),
+        };
+        let one_int = || match args {
+            [Term::Int(i)] => Ok(*i),
+            _ => Err(self.bad(fact, &format!("({kind} …) takes one whole number"))),
+        };
+        Ok(match kind.as_str() {
+            "med" => Meaning::Med(one_sym()?),
+            "colour" => Meaning::Colour(one_sym()?),
+            "shape" => Meaning::Shape(one_sym()?),
+            "day" => Meaning::Day(one_sym()?),
+            "slot" => Meaning::Slot(one_sym()?),
+            "activity" => Meaning::Activity(one_sym()?),
+            "order" => Meaning::Order(one_sym()?),
+            "cue" => Meaning::Cue(one_sym()?),
+            "distance" => Meaning::Distance(one_int()?),
+            "number" => Meaning::Number(one_int()?),
+            "meridiem" => match one_sym()?.as_str() {
+                "am" => Meaning::Meridiem(false),
+                "pm" => Meaning::Meridiem(true),
+                _ => return Err(self.bad(fact, "the meridiem is am or pm")),
+            },
+            "oclock" => Meaning::OClock,
+            "clockPreposition" => Meaning::ClockPreposition,
+            "anaphor" => Meaning::Anaphor,
+            "pillNoun" => Meaning::PillNoun,
+            "function" => Meaning::Function,
+            "boundary" => Meaning::Boundary,
+            other => return Err(self.bad(fact, &format!("unknown kind of meaning {other}"))),
+        })
+    }
+}
