@@ -120,7 +120,8 @@ impl Library {
 
     /// Adds a case and returns its index.
     pub fn add(&mut self, case: Case) -> usize {
-        self.vectors.push(ContentVector::of(&case, &self.ubiquitous));
+        self.vectors
+            .push(ContentVector::of(&case, &self.ubiquitous));
         self.cases.push(case);
         self.cases.len() - 1
     }
@@ -197,7 +198,11 @@ mod tests {
     use candor_kb::read_terms;
 
     fn case(name: &str, text: &str) -> Case {
-        let facts: Vec<_> = read_terms(text, name).unwrap().into_iter().map(|s| s.term).collect();
+        let facts: Vec<_> = read_terms(text, name)
+            .unwrap()
+            .into_iter()
+            .map(|s| s.term)
+            .collect();
         Case::from_facts(name, &facts, &Vocabulary::default()).unwrap()
     }
 

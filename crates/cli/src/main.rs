@@ -1,9 +1,11 @@
 //! The `candor` command: the one entry point to Candor's knowledge base,
-//! planner, explanations and robot mind, for people and for scripts.
+//! planner, commonsense, analogy, language and robot mind, for people and
+//! for scripts.
 
-mod commonsense;
 mod analogy;
+mod commonsense;
 mod demo;
+mod dialogue;
 mod kb;
 mod knowledge;
 
@@ -12,7 +14,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 // Forward chaining allocates many small terms and justifications; mimalloc
-// handles that load several times faster than the system allocator.
+// handles that load faster than the system allocator.
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
@@ -43,6 +45,10 @@ enum Command {
     /// Match, retrieve and generalize cases by analogy (SME, MAC/FAC, SAGE).
     #[command(subcommand)]
     Analogy(analogy::AnalogyCommand),
+    /// Say a robot action term as a hint at an assistance level.
+    Say(dialogue::SayArgs),
+    /// Understand what the person said as a dialogue act with a term.
+    Understand(dialogue::UnderstandArgs),
 }
 
 fn main() -> ExitCode {
@@ -59,6 +65,8 @@ fn main() -> ExitCode {
         Command::Kb(cmd) => kb::run(cmd),
         Command::Commonsense(cmd) => commonsense::run(cmd),
         Command::Analogy(cmd) => analogy::run(cmd),
+        Command::Say(args) => dialogue::run_say(args),
+        Command::Understand(args) => dialogue::run_understand(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -74,7 +74,8 @@ impl Match {
                 .map(|(b, t)| [b.to_string(), t.to_string()])
                 .collect()
         };
-        let strings = |terms: &[Term]| -> Vec<String> { terms.iter().map(|t| t.to_string()).collect() };
+        let strings =
+            |terms: &[Term]| -> Vec<String> { terms.iter().map(|t| t.to_string()).collect() };
         serde_json::json!({
             "mh-count": self.hypothesis_count,
             "mapping-count": self.mappings.len(),
@@ -196,7 +197,10 @@ fn describe(
                 ) {
                     functor_pairs.insert((f, g));
                 }
-                if !hyps.parents[m as usize].iter().any(|&p| in_mapping[p as usize]) {
+                if !hyps.parents[m as usize]
+                    .iter()
+                    .any(|&p| in_mapping[p as usize])
+                {
                     roots.push((mh.base, mh.target));
                 }
             }
@@ -232,4 +236,3 @@ fn describe(
         correspondences,
     }
 }
-
