@@ -26,6 +26,8 @@ pub enum Builtin {
     Isa,
     /// `(clockHour "1pm" h)`: h is the hour of the day a clock time names, 0 to 24.
     ClockHour,
+    /// `(count n goal)`: n is how many distinct solutions the goal has.
+    Count,
 }
 
 /// A numeric comparison.
@@ -76,6 +78,7 @@ const BUILTINS: &[(&str, Option<usize>, Builtin)] = &[
     ("member", Some(2), Builtin::Member),
     ("isa", Some(2), Builtin::Isa),
     ("clockHour", Some(2), Builtin::ClockHour),
+    ("count", Some(2), Builtin::Count),
 ];
 
 impl Builtin {

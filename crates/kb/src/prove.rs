@@ -1148,6 +1148,34 @@ impl<'k, 'v> Solver<'k, 'v> {
                 flow
             }
             Builtin::Isa => self.isa(args, base, next, depth),
+            Builtin::Count => {
+                // The counted goal's own variables are local to it; those bound
+                // outside are fixed by resolving the goal first.
+                let inner = self.env.resolve(&args[1], base);
+                let query = Query::new(&inner)?;
+                let options = QueryOptions {
+                    proofs: false,
+                    distinct: true,
+                    ..self.options.clone()
+                };
+                let mut solutions: i64 = 0;
+                self.kb.solve(&query, &[], &options, &mut |_| {
+                    solutions += 1;
+                    ControlFlow::Continue(())
+                })?;
+                let mark = self.env.trail.len();
+                let flow =
+                    if self
+                        .env
+                        .unify(&args[0], base, &PTerm::Ground(Term::Int(solutions)), 0)
+                    {
+                        self.succeed(builtin, args, base, next, depth)
+                    } else {
+                        fail
+                    };
+                self.env.undo_to(mark);
+                flow
+            }
         }
     }
 
@@ -1303,6 +1331,7 @@ fn builtin_name(builtin: Builtin) -> Symbol {
         Builtin::Member => "member",
         Builtin::Isa => "isa",
         Builtin::ClockHour => "clockHour",
+        Builtin::Count => "count",
     })
 }
 

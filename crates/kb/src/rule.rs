@@ -74,6 +74,11 @@ impl Goal {
                 }),
             },
             _ => match Builtin::lookup(name, args.len(), term)? {
+                Some(Builtin::Count) => {
+                    // Check the counted goal now, so a bad one is a load-time error.
+                    Goal::from_term(&args[1])?;
+                    Ok(Goal::Builtin(Builtin::Count, term.clone()))
+                }
                 Some(builtin) => Ok(Goal::Builtin(builtin, term.clone())),
                 None => Ok(Goal::Atom(term.clone())),
             },
@@ -84,6 +89,13 @@ impl Goal {
     /// whether it stands under a negation.
     pub fn visit_atoms(&self, negated: bool, visit: &mut impl FnMut(&Term, bool)) {
         match self {
+            // Counting a goal, like negating it, needs it complete first.
+            Goal::Builtin(Builtin::Count, t) => {
+                visit(t, negated);
+                if let Ok(inner) = Goal::from_term(&t.args()[1]) {
+                    inner.visit_atoms(true, visit);
+                }
+            }
             Goal::Atom(t) | Goal::Builtin(_, t) => visit(t, negated),
             Goal::And(goals) | Goal::Or(goals) => {
                 goals.iter().for_each(|g| g.visit_atoms(negated, visit))

@@ -268,3 +268,16 @@ fn lookups_use_any_bound_argument() {
     assert_eq!(answers(&kb, "(edge ?x n1500)", "x"), ["n1499"]);
     assert_eq!(answers(&kb, "(edge n7 ?y)", "y"), ["n8"]);
 }
+
+#[test]
+fn count_gives_the_number_of_distinct_solutions() {
+    let kb = kb("(pillAt L Wed morning) (pillAt L Wed noon) (pillAt L Fri evening) (maxPerDay L 1)
+        (<- (tooMany ?m ?d) (maxPerDay ?m ?max) (pillAt ?m ?d ?s) (count ?n (pillAt ?m ?d ?any)) (> ?n ?max))");
+    assert_eq!(answers(&kb, "(count ?n (pillAt L Wed ?s))", "n"), ["2"]);
+    assert_eq!(answers(&kb, "(count ?n (pillAt L Sat ?s))", "n"), ["0"]);
+    assert_eq!(answers(&kb, "(tooMany L ?d)", "d"), ["Wed"]);
+    let mut forward = kb.clone();
+    forward.derive().unwrap();
+    assert!(forward.contains(&t("(tooMany L Wed)")));
+    assert!(!forward.contains(&t("(tooMany L Fri)")));
+}
