@@ -1,0 +1,93 @@
+//! candor-assist: the Hint Engine, which decides how much help the person
+//! needs and which robot action gives it.
+//!
+//! It owns three models, each read from knowledge files rather than written
+//! in Rust:
+//! - the need model (`knowledge/pill-sorting/need.krf`): observed cues become
+//!   a need level from 0 to 5, with the proof that justifies it;
+//! - the assistance model (`assistance.krf`): levels of help, which robot
+//!   action gives which level for which user action, and when help escalates
+//!   or fades;
+//! - the safety guard (`safety.krf`): prescription constraints a hint must
+//!   never break.
+//!
+//! It does not plan (candor-htn gives the plan whose first action is the
+//! focus), word the hint (candor-dialogue) or keep the session (candor-agent).
+//!
+//! ```
+//! use candor_assist::{AssistState, Cues, HintEngine};
+//! use candor_kb::read_term;
+//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
+//! let engine = HintEngine::load(dir).unwrap();
+//! let cues = Cues { hesitation_seconds: 8.0, errors: 1, ..Cues::default() };
+//! let need = engine.assess_need(&cues).unwrap();
+//! assert_eq!(need.level, 3);
+//! let plan = [read_term("(removePill Levodopa 3 1)", "<doc>").unwrap(),
+//!             read_term("(addPill Levodopa 3 0)", "<doc>").unwrap()];
+//! let help = engine.choose(&need, &plan, &AssistState::default(), 45.0).unwrap().unwrap();
+//! assert_eq!(help.level.as_str(), "directive");
+//! assert_eq!(help.robot_action.as_str(), "say");
+//! ```
+
+mod assistance;
+mod error;
+mod need;
+mod safety;
+
+use std::path::Path;
+
+pub use assistance::{AssistState, Assistance, AssistanceModel};
+pub use error::AssistError;
+pub use need::{Cues, Gaze, Need, NeedModel};
+pub use safety::{apply, SafetyGuard, Violation};
+
+/// The three models together, as the agent uses them.
+#[derive(Debug)]
+pub struct HintEngine {
+    /// Cues to need level.
+    pub need: NeedModel,
+    /// Need and focus to robot action.
+    pub assistance: AssistanceModel,
+    /// Prescription constraints.
+    pub safety: SafetyGuard,
+}
+
+impl HintEngine {
+    /// Loads `need.krf`, `assistance.krf` and `safety.krf` from a domain's
+    /// knowledge folder (with its vocabulary and medication rules).
+    pub fn load(dir: impl AsRef<Path>) -> Result<HintEngine, AssistError> {
+        let dir = dir.as_ref();
+        Ok(HintEngine {
+            need: NeedModel::load(dir.join("need.krf"))?,
+            assistance: AssistanceModel::load(dir.join("assistance.krf"))?,
+            safety: SafetyGuard::load(dir)?,
+        })
+    }
+
+    /// How much help the cues call for.
+    pub fn assess_need(&self, cues: &Cues) -> Result<Need, AssistError> {
+        self.need.assess(cues)
+    }
+
+    /// The help to give for the plan's first action, or `None` when the
+    /// level comes to none.
+    pub fn choose(
+        &self,
+        need: &Need,
+        plan: &[candor_kb::Term],
+        state: &AssistState,
+        now: f64,
+    ) -> Result<Option<Assistance>, AssistError> {
+        self.assistance.choose(need, plan, state, now)
+    }
+
+    /// Checks that following `hint` in the organizer `grid` (the case with
+    /// its `pillAt` facts) breaks no prescription constraint.
+    pub fn check_safe(
+        &self,
+        grid: &std::sync::Arc<candor_kb::Context>,
+        hint: &candor_kb::Term,
+    ) -> Result<(), AssistError> {
+        self.safety.check(grid, hint)
+    }
+}

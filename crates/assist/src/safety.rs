@@ -1,0 +1,156 @@
+//! The safety guard: a hint may never lead to a placement that breaks a
+//! prescription constraint.
+
+use std::fmt;
+use std::path::Path;
+use std::sync::Arc;
+
+use candor_kb::{read_knowledge, read_term, Context, Item, Pred, Source, Statement, Symbol, Term};
+
+use crate::error::AssistError;
+
+/// A broken prescription constraint: `(violation KIND MED DAY SLOT)`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Violation {
+    /// The fact that states it.
+    pub fact: Term,
+}
+
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.fact)
+    }
+}
+
+/// Checks hints against the prescription constraints of `safety.krf`.
+#[derive(Debug)]
+pub struct SafetyGuard {
+    /// The constraint rules, added to the grid being checked.
+    rules: Vec<Item>,
+    /// The vocabulary and medication rules, for grids that lack them.
+    domain: Vec<Item>,
+}
+
+impl SafetyGuard {
+    /// Loads `safety.krf`, with `vocabulary.krf` and `medication-rules.krf`,
+    /// from a domain folder.
+    pub fn load(dir: impl AsRef<Path>) -> Result<SafetyGuard, AssistError> {
+        let dir = dir.as_ref();
+        let read = |name: &str| -> Result<Vec<Item>, AssistError> {
+            let path = dir.join(name);
+            let text = std::fs::read_to_string(&path).map_err(|source| candor_kb::KbError::Io {
+                path: path.display().to_string(),
+                source,
+            })?;
+            Ok(read_knowledge(&text, &path.display().to_string())?)
+        };
+        let mut domain = read("vocabulary.krf")?;
+        domain.extend(read("medication-rules.krf")?);
+        Ok(SafetyGuard {
+            rules: read("safety.krf")?,
+            domain,
+        })
+    }
+
+    /// The prescription constraints the organizer `grid` breaks now.
+    pub fn violations(&self, grid: &Arc<Context>) -> Result<Vec<Violation>, AssistError> {
+        let view = self.view(grid)?;
+        Self::violations_in(&view)
+    }
+
+    /// Fails with the violations that following `hint` would add to `grid`.
+    pub fn check(&self, grid: &Arc<Context>, hint: &Term) -> Result<(), AssistError> {
+        let before = Arc::new(self.view(grid)?);
+        let known = Self::violations_in(&before)?;
+        let mut after = Context::child(&before);
+        apply(&mut after, hint)?;
+        let added: Vec<Violation> = Self::violations_in(&after)?
+            .into_iter()
+            .filter(|v| !known.contains(v))
+            .collect();
+        if added.is_empty() {
+            Ok(())
+        } else {
+            Err(AssistError::Unsafe {
+                hint: hint.clone(),
+                violations: added,
+            })
+        }
+    }
+
+    /// The grid with the constraint rules, and the domain rules if it lacks them.
+    fn view(&self, grid: &Arc<Context>) -> Result<Context, AssistError> {
+        let mut view = Context::child(grid);
+        let before_activity = Pred {
+            name: Symbol::new("beforeActivity"),
+            arity: 4,
+        };
+        let items = self.rules.iter().chain(
+            (!grid.has_rules_for(before_activity))
+                .then_some(&self.domain)
+                .into_iter()
+                .flatten(),
+        );
+        for item in items {
+            match &item.statement {
+                Statement::Fact(fact) => {
+                    view.assert(fact.clone(), Source::labelled(item.source.as_str()))?;
+                }
+                Statement::Rule(rule) => view.add_rule(rule.clone()),
+            }
+        }
+        Ok(view)
+    }
+
+    fn violations_in(view: &Context) -> Result<Vec<Violation>, AssistError> {
+        let goal = read_term("(violation ?kind ?med ?day ?slot)", "<safety>")?;
+        let mut found: Vec<Violation> = view
+            .query(&goal)?
+            .into_iter()
+            .filter_map(|a| {
+                let parts = ["kind", "med", "day", "slot"].map(|v| a.binding(v).cloned());
+                let [Some(k), Some(m), Some(d), Some(s)] = parts else {
+                    return None;
+                };
+                Some(Violation {
+                    fact: Term::app("violation", [k, m, d, s]),
+                })
+            })
+            .collect();
+        found.sort_by_key(|v| v.fact.to_string());
+        Ok(found)
+    }
+}
+
+/// Applies `(addPill MED DAY SLOT)` or `(removePill MED DAY SLOT)`, with grid
+/// indexes, to the organizer in `kb`.
+pub fn apply(kb: &mut Context, hint: &Term) -> Result<(), AssistError> {
+    let not_action = || AssistError::NotAnAction { hint: hint.clone() };
+    let (Some(kind), [med, Term::Int(day), Term::Int(slot)]) = (hint.functor(), hint.args()) else {
+        return Err(not_action());
+    };
+    let name_of = |pred: &str, index: i64| -> Result<Term, AssistError> {
+        let goal = Term::app(pred, [Term::var("name"), Term::Int(index)]);
+        kb.first_answer(&goal)?
+            .and_then(|a| a.binding("name").cloned())
+            .ok_or_else(not_action)
+    };
+    let placement = Term::app(
+        "pillAt",
+        [
+            med.clone(),
+            name_of("dayIndex", *day)?,
+            name_of("slotIndex", *slot)?,
+        ],
+    );
+    match kind.as_str() {
+        "addPill" => {
+            kb.assert(placement, Source::labelled("Observed"))?;
+        }
+        "removePill" => {
+            kb.retract(&placement);
+        }
+        _ => return Err(not_action()),
+    }
+    Ok(())
+}
