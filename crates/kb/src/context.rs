@@ -162,6 +162,18 @@ impl Context {
         fact: Term,
         support: Support,
     ) -> Result<FactRef, KbError> {
+        let existing = self.store.find(&fact);
+        self.assert_known(fact, support, existing)
+    }
+
+    /// As `assert_support`, when the caller has already looked the fact up
+    /// in this layer's store.
+    pub(crate) fn assert_known(
+        &mut self,
+        fact: Term,
+        support: Support,
+        existing: Option<FactIndex>,
+    ) -> Result<FactRef, KbError> {
         if Pred::of(&fact).is_none() {
             return Err(KbError::BadFact {
                 fact: fact.to_string(),
@@ -177,7 +189,6 @@ impl Context {
         if fact.functor() == Some(crate::symbol::genls()) {
             self.check_genls(&fact)?;
         }
-        let existing = self.store.find(&fact);
         let index = existing.unwrap_or(self.store.len() as FactIndex);
         if let Support::Derived(just) = &support {
             for premise in just.premises.iter() {

@@ -165,27 +165,26 @@ impl Context {
     /// Stores one derived fact, unless it is already visible; a known fact of
     /// this layer gains the justification if it is new.
     fn add_derived(&mut self, fact: Term, justification: Justification) -> Result<Added, KbError> {
-        if let Some(index) = self.store.find(&fact) {
-            if let Some(entry) = self.store.entry(index) {
-                let alive = entry.alive();
-                let duplicate = entry.supports.iter().any(|s| match s {
-                    Support::Derived(j) => {
-                        Arc::ptr_eq(&j.rule, &justification.rule)
-                            && j.premises == justification.premises
-                    }
-                    Support::Given(_) => false,
-                });
-                if duplicate {
-                    return Ok(Added::Known);
+        let existing = self.store.find(&fact);
+        if let Some(entry) = existing.and_then(|index| self.store.entry(index)) {
+            let alive = entry.alive();
+            let duplicate = entry.supports.iter().any(|s| match s {
+                Support::Derived(j) => {
+                    Arc::ptr_eq(&j.rule, &justification.rule)
+                        && j.premises == justification.premises
                 }
-                self.assert_support(fact, Support::Derived(Box::new(justification)))?;
-                return Ok(if alive { Added::Known } else { Added::Revived });
+                Support::Given(_) => false,
+            });
+            if duplicate {
+                return Ok(Added::Known);
             }
+            self.assert_known(fact, Support::Derived(Box::new(justification)), existing)?;
+            return Ok(if alive { Added::Known } else { Added::Revived });
         }
         if self.parent().is_some_and(|p| p.find(&fact).is_some()) && self.find(&fact).is_some() {
             return Ok(Added::Known);
         }
-        self.assert_support(fact, Support::Derived(Box::new(justification)))?;
+        self.assert_known(fact, Support::Derived(Box::new(justification)), None)?;
         Ok(Added::New)
     }
 

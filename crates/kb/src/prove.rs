@@ -11,6 +11,7 @@ use std::ops::{ControlFlow, Range};
 use std::sync::Arc;
 
 use rustc_hash::{FxHashMap, FxHashSet};
+use smallvec::SmallVec;
 
 use crate::builtin::{clock_hour, solve_arithmetic, Builtin, Number, Solved};
 use crate::compiled::{CGoal, PTerm, VarTable};
@@ -600,7 +601,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                         .map(|a| self.env.resolve(a, 0))
                         .collect(),
                 );
-                let mut premises = Vec::new();
+                let mut premises = Vec::with_capacity(rule.compiled.body.len());
                 let mut absent = Vec::new();
                 for item in &self.items[*start..] {
                     match item {
@@ -744,7 +745,7 @@ impl<'k, 'v> Solver<'k, 'v> {
     }
 
     /// The ground arguments of a goal, by position, for index look-ups.
-    fn bound_args(&self, args: &[PTerm], base: u32) -> Vec<(usize, Term)> {
+    fn bound_args(&self, args: &[PTerm], base: u32) -> SmallVec<[(usize, Term); 4]> {
         args.iter()
             .enumerate()
             .filter_map(|(i, a)| self.env.ground(a, base).map(|t| (i, t)))
@@ -776,7 +777,8 @@ impl<'k, 'v> Solver<'k, 'v> {
         window: Option<Range<FactIndex>>,
     ) -> Result<Flow, KbError> {
         let bound = self.bound_args(args, base);
-        let bound_refs: Vec<(usize, &Term)> = bound.iter().map(|(i, t)| (*i, t)).collect();
+        let bound_refs: SmallVec<[(usize, &Term); 4]> =
+            bound.iter().map(|(i, t)| (*i, t)).collect();
         let kb = self.kb;
         let mut error = None;
         let mut visit = |fact: FactRef, term: &Term| {
