@@ -7,10 +7,11 @@
 //! are never copied to be renamed.
 
 use std::cell::RefCell;
-use std::ops::ControlFlow;
+use std::ops::{ControlFlow, Range};
 use std::sync::Arc;
 
 use rustc_hash::{FxHashMap, FxHashSet};
+use smallvec::SmallVec;
 
 use crate::builtin::{clock_hour, solve_arithmetic, Builtin, Number, Solved};
 use crate::compiled::{CGoal, PTerm, VarTable};
@@ -18,8 +19,9 @@ use crate::context::Context;
 use crate::error::KbError;
 use crate::graph::RuleGraph;
 use crate::proof::{Proof, Step};
-use crate::provenance::FactRef;
+use crate::provenance::{FactRef, Justification};
 use crate::rule::{Goal, Pred, Rule};
+use crate::store::FactIndex;
 use crate::symbol::Symbol;
 use crate::term::Term;
 
@@ -161,21 +163,7 @@ impl Context {
         visit: &mut dyn FnMut(Answer) -> ControlFlow<()>,
     ) -> Result<(), KbError> {
         let graph = self.rule_graph()?;
-        let mut solver = Solver {
-            kb: self,
-            graph: &graph,
-            options,
-            env: Env::default(),
-            items: Vec::new(),
-            steps: 0,
-            tables: FxHashMap::default(),
-            fixpoint: None,
-            query_vars: query.vars.len() as u32,
-            names: &query.vars,
-            visit,
-            seen: FxHashSet::default(),
-        };
-        solver.env.slots.resize(query.vars.len(), None);
+        let mut solver = Solver::new(self, &graph, options, &query.vars, visit);
         for (name, value) in given {
             if let Some(slot) = query.vars.iter().position(|v| v == name) {
                 solver.env.slots[slot] = Some((PTerm::Ground(value.clone()), 0));
@@ -297,7 +285,12 @@ enum Item {
         goal: Term,
         start: usize,
     },
-    Builtin(Term),
+    /// A built-in that held, resolved only if a proof is built.
+    Builtin {
+        builtin: Builtin,
+        args: Arc<[PTerm]>,
+        base: u32,
+    },
     Absent(Term),
     Tabled(Arc<Proof>),
 }
@@ -331,6 +324,8 @@ enum Cont<'c> {
         seen: &'c RefCell<FxHashSet<(Term, Term)>>,
         next: &'c Cont<'c>,
     },
+    /// A rule body is satisfied in forward chaining: record the conclusion.
+    Derive { rule: &'c Arc<Rule>, start: usize },
     /// Record the solved goal as an answer of a table.
     Collect {
         key: &'c Term,
@@ -375,14 +370,88 @@ struct Solver<'k, 'v> {
     names: &'k [Symbol],
     visit: &'v mut dyn FnMut(Answer) -> ControlFlow<()>,
     seen: FxHashSet<Vec<Term>>,
+    /// Set when evaluating rule bodies for forward chaining.
+    forward: Option<Forward>,
+}
+
+/// Forward-chaining mode: body atoms match stored facts only, one body goal
+/// may be restricted to the newest facts, and conclusions are collected.
+struct Forward {
+    delta: Option<(*const CGoal, Range<FactIndex>)>,
+    derived: Vec<(Term, Justification)>,
+}
+
+/// Evaluates one rule's body over the stored facts of `kb` and returns each
+/// conclusion with its justification. With `delta`, body goal `i` matches
+/// only this layer's facts in the range: the semi-naive step.
+pub(crate) fn fire_rule(
+    kb: &Context,
+    graph: &RuleGraph,
+    rule: &Arc<Rule>,
+    delta: Option<(usize, Range<FactIndex>)>,
+) -> Result<Vec<(Term, Justification)>, KbError> {
+    let options = QueryOptions {
+        max_steps: usize::MAX,
+        ..QueryOptions::default()
+    };
+    let mut ignore = |_: Answer| ControlFlow::Continue(());
+    let mut solver = Solver::new(kb, graph, &options, &[], &mut ignore);
+    solver.forward = Some(Forward {
+        delta: delta.map(|(i, range)| (&rule.compiled.body[i] as *const CGoal, range)),
+        derived: Vec::new(),
+    });
+    solver.env.slots.resize(rule.compiled.slots as usize, None);
+    let k = Cont::Derive { rule, start: 0 };
+    let _ = solver.seq(&rule.compiled.body, 0, &k, 0)?;
+    Ok(solver.forward.map(|f| f.derived).unwrap_or_default())
 }
 
 fn call_term(name: Symbol, args: Vec<Term>) -> Term {
     Term::List(std::iter::once(Term::Sym(name)).chain(args).collect())
 }
 
-impl Solver<'_, '_> {
+impl<'k, 'v> Solver<'k, 'v> {
+    fn new(
+        kb: &'k Context,
+        graph: &'k RuleGraph,
+        options: &'k QueryOptions,
+        names: &'k [Symbol],
+        visit: &'v mut dyn FnMut(Answer) -> ControlFlow<()>,
+    ) -> Self {
+        let mut env = Env::default();
+        env.slots.resize(names.len(), None);
+        Solver {
+            kb,
+            graph,
+            options,
+            env,
+            items: Vec::new(),
+            steps: 0,
+            tables: FxHashMap::default(),
+            fixpoint: None,
+            query_vars: names.len() as u32,
+            names,
+            visit,
+            seen: FxHashSet::default(),
+            forward: None,
+        }
+    }
+
+    /// Solves one goal. Continuation passing nests the Rust stack as deeply
+    /// as the proof, so the stack grows on demand instead of overflowing.
     fn goal(
+        &mut self,
+        goal: &CGoal,
+        base: u32,
+        next: &Cont,
+        depth: usize,
+    ) -> Result<Flow, KbError> {
+        stacker::maybe_grow(1024 * 1024, 8 * 1024 * 1024, || {
+            self.solve_goal(goal, base, next, depth)
+        })
+    }
+
+    fn solve_goal(
         &mut self,
         goal: &CGoal,
         base: u32,
@@ -423,6 +492,15 @@ impl Solver<'_, '_> {
             }
             CGoal::Builtin(builtin, args) => self.builtin(*builtin, args, base, next, depth),
             CGoal::Atom(pred, args) => {
+                if let Some(forward) = &self.forward {
+                    let window = match &forward.delta {
+                        Some((restricted, range)) if std::ptr::eq(*restricted, goal) => {
+                            Some(range.clone())
+                        }
+                        _ => None,
+                    };
+                    return self.facts(*pred, args, base, next, depth, window);
+                }
                 if self.graph.recursive.contains(pred) {
                     self.tabled(*pred, args, base, next, depth)
                 } else {
@@ -474,7 +552,7 @@ impl Solver<'_, '_> {
     ) -> Result<Flow, KbError> {
         match goals.split_first() {
             None => self.cont(next, depth),
-            Some((first, rest)) if rest.is_empty() => self.goal(first, base, next, depth + 1),
+            Some((first, [])) => self.goal(first, base, next, depth + 1),
             Some((first, rest)) => {
                 let k = Cont::Seq {
                     goals: rest,
@@ -514,6 +592,42 @@ impl Solver<'_, '_> {
                 seen,
                 next,
             } => self.isa_up(*frame, class, *class_base, *start, seen, next, depth),
+            Cont::Derive { rule, start } => {
+                let head = call_term(
+                    rule.pred().name,
+                    rule.compiled
+                        .head
+                        .iter()
+                        .map(|a| self.env.resolve(a, 0))
+                        .collect(),
+                );
+                let mut premises = Vec::with_capacity(rule.compiled.body.len());
+                let mut absent = Vec::new();
+                for item in &self.items[*start..] {
+                    match item {
+                        Item::Fact(fact) => premises.push(*fact),
+                        Item::Absent(term) => absent.push(term.clone()),
+                        _ => {}
+                    }
+                }
+                if !head.is_ground() {
+                    return Err(KbError::BadRule {
+                        rule: rule.to_string(),
+                        why: format!("it concludes {head}, which is not ground: every head variable must be bound by the body"),
+                    });
+                }
+                if let Some(forward) = &mut self.forward {
+                    forward.derived.push((
+                        head,
+                        Justification {
+                            rule: Arc::clone(rule),
+                            premises: premises.into(),
+                            absent: absent.into(),
+                        },
+                    ));
+                }
+                Ok(ControlFlow::Continue(()))
+            }
             Cont::Collect {
                 key,
                 pred,
@@ -612,8 +726,12 @@ impl Solver<'_, '_> {
                         step: Step::Inherited { premises },
                     });
                 }
-                Item::Builtin(goal) => stack.push(Proof {
-                    goal: goal.clone(),
+                Item::Builtin {
+                    builtin,
+                    args,
+                    base,
+                } => stack.push(Proof {
+                    goal: self.instance(builtin_name(*builtin), args, *base),
                     step: Step::Builtin,
                 }),
                 Item::Absent(goal) => stack.push(Proof {
@@ -627,7 +745,7 @@ impl Solver<'_, '_> {
     }
 
     /// The ground arguments of a goal, by position, for index look-ups.
-    fn bound_args(&self, args: &[PTerm], base: u32) -> Vec<(usize, Term)> {
+    fn bound_args(&self, args: &[PTerm], base: u32) -> SmallVec<[(usize, Term); 4]> {
         args.iter()
             .enumerate()
             .filter_map(|(i, a)| self.env.ground(a, base).map(|t| (i, t)))
@@ -643,7 +761,7 @@ impl Solver<'_, '_> {
         next: &Cont,
         depth: usize,
     ) -> Result<Flow, KbError> {
-        if self.facts(pred, args, base, next, depth)?.is_break() {
+        if self.facts(pred, args, base, next, depth, None)?.is_break() {
             return Ok(ControlFlow::Break(()));
         }
         self.rules(pred, args, base, next, depth)
@@ -656,12 +774,14 @@ impl Solver<'_, '_> {
         base: u32,
         next: &Cont,
         depth: usize,
+        window: Option<Range<FactIndex>>,
     ) -> Result<Flow, KbError> {
         let bound = self.bound_args(args, base);
-        let bound_refs: Vec<(usize, &Term)> = bound.iter().map(|(i, t)| (*i, t)).collect();
+        let bound_refs: SmallVec<[(usize, &Term); 4]> =
+            bound.iter().map(|(i, t)| (*i, t)).collect();
         let kb = self.kb;
         let mut error = None;
-        let flow = kb.for_each_fact(pred, &bound_refs, &mut |fact, term| {
+        let mut visit = |fact: FactRef, term: &Term| {
             let mark = self.env.trail.len();
             let unified =
                 term.args().iter().zip(args.iter()).all(|(value, arg)| {
@@ -681,7 +801,11 @@ impl Solver<'_, '_> {
             }
             self.env.undo_to(mark);
             flow
-        });
+        };
+        let flow = match window {
+            Some(range) => kb.for_each_own_fact_in(pred, &bound_refs, range, &mut visit),
+            None => kb.for_each_fact(pred, &bound_refs, &mut visit),
+        };
         match error {
             Some(e) => Err(e),
             None => Ok(flow),
@@ -822,7 +946,7 @@ impl Solver<'_, '_> {
                 start: self.items.len(),
             };
             let pass = self
-                .facts(pred, args, base, &collect, depth + 1)
+                .facts(pred, args, base, &collect, depth + 1, None)
                 .and_then(|_| self.rules(pred, args, base, &collect, depth + 1));
             if let Some(table) = self.tables.get_mut(key) {
                 table.state = TableState::Incomplete;
@@ -846,8 +970,19 @@ impl Solver<'_, '_> {
         Ok(())
     }
 
-    fn succeed(&mut self, goal: Term, next: &Cont, depth: usize) -> Result<Flow, KbError> {
-        self.items.push(Item::Builtin(goal));
+    fn succeed(
+        &mut self,
+        builtin: Builtin,
+        args: &Arc<[PTerm]>,
+        base: u32,
+        next: &Cont,
+        depth: usize,
+    ) -> Result<Flow, KbError> {
+        self.items.push(Item::Builtin {
+            builtin,
+            args: Arc::clone(args),
+            base,
+        });
         let flow = self.cont(next, depth + 1);
         self.items.pop();
         flow
@@ -856,7 +991,7 @@ impl Solver<'_, '_> {
     fn builtin(
         &mut self,
         builtin: Builtin,
-        args: &[PTerm],
+        args: &Arc<[PTerm]>,
         base: u32,
         next: &Cont,
         depth: usize,
@@ -867,8 +1002,7 @@ impl Solver<'_, '_> {
             Builtin::Equal => {
                 let mark = self.env.trail.len();
                 let flow = if self.env.unify(&args[0], base, &args[1], base) {
-                    let goal = self.instance(name, args, base);
-                    self.succeed(goal, next, depth)
+                    self.succeed(builtin, args, base, next, depth)
                 } else {
                     fail
                 };
@@ -877,7 +1011,7 @@ impl Solver<'_, '_> {
             }
             Builtin::Different => {
                 let mut values = Vec::with_capacity(args.len());
-                for arg in args {
+                for arg in args.iter() {
                     match self.env.ground(arg, base) {
                         Some(v) => values.push(v),
                         None => {
@@ -894,7 +1028,7 @@ impl Solver<'_, '_> {
                     .enumerate()
                     .all(|(i, v)| !values[i + 1..].contains(v));
                 if distinct {
-                    self.succeed(self.instance(name, args, base), next, depth)
+                    self.succeed(builtin, args, base, next, depth)
                 } else {
                     fail
                 }
@@ -904,7 +1038,7 @@ impl Solver<'_, '_> {
                 let b = self.number_arg(&args[1], base, name, args)?;
                 match (a, b) {
                     (Some(a), Some(b)) if a.compare(b, how) => {
-                        self.succeed(self.instance(name, args, base), next, depth)
+                        self.succeed(builtin, args, base, next, depth)
                     }
                     (Some(_), Some(_)) => fail,
                     _ => Err(KbError::Unbound {
@@ -937,9 +1071,7 @@ impl Solver<'_, '_> {
                             ),
                         })
                     }
-                    Some(Solved::Check(true)) => {
-                        self.succeed(self.instance(name, args, base), next, depth)
-                    }
+                    Some(Solved::Check(true)) => self.succeed(builtin, args, base, next, depth),
                     Some(Solved::Check(false)) | Some(Solved::Fails) => fail,
                     Some(Solved::Bind(i, value)) => {
                         let Some(value) = value.to_term() else {
@@ -947,8 +1079,7 @@ impl Solver<'_, '_> {
                         };
                         let mark = self.env.trail.len();
                         let flow = if self.env.unify(&args[i], base, &PTerm::Ground(value), 0) {
-                            let goal = self.instance(name, args, base);
-                            self.succeed(goal, next, depth)
+                            self.succeed(builtin, args, base, next, depth)
                         } else {
                             fail
                         };
@@ -970,11 +1101,10 @@ impl Solver<'_, '_> {
                         why: format!("member's second argument must be a list, not {list}"),
                     });
                 };
-                for item in items.to_vec() {
+                for item in items.iter().cloned() {
                     let mark = self.env.trail.len();
                     let flow = if self.env.unify(&args[0], base, &PTerm::Ground(item), 0) {
-                        let goal = self.instance(name, args, base);
-                        self.succeed(goal, next, depth)
+                        self.succeed(builtin, args, base, next, depth)
                     } else {
                         Ok(ControlFlow::Continue(()))
                     };
@@ -1012,8 +1142,7 @@ impl Solver<'_, '_> {
                 };
                 let mark = self.env.trail.len();
                 let flow = if self.env.unify(&args[1], base, &PTerm::Ground(hour), 0) {
-                    let goal = self.instance(name, args, base);
-                    self.succeed(goal, next, depth)
+                    self.succeed(builtin, args, base, next, depth)
                 } else {
                     fail
                 };
@@ -1021,6 +1150,34 @@ impl Solver<'_, '_> {
                 flow
             }
             Builtin::Isa => self.isa(args, base, next, depth),
+            Builtin::Count => {
+                // The counted goal's own variables are local to it; those bound
+                // outside are fixed by resolving the goal first.
+                let inner = self.env.resolve(&args[1], base);
+                let query = Query::new(&inner)?;
+                let options = QueryOptions {
+                    proofs: false,
+                    distinct: true,
+                    ..self.options.clone()
+                };
+                let mut solutions: i64 = 0;
+                self.kb.solve(&query, &[], &options, &mut |_| {
+                    solutions += 1;
+                    ControlFlow::Continue(())
+                })?;
+                let mark = self.env.trail.len();
+                let flow =
+                    if self
+                        .env
+                        .unify(&args[0], base, &PTerm::Ground(Term::Int(solutions)), 0)
+                    {
+                        self.succeed(builtin, args, base, next, depth)
+                    } else {
+                        fail
+                    };
+                self.env.undo_to(mark);
+                flow
+            }
         }
     }
 
@@ -1053,7 +1210,7 @@ impl Solver<'_, '_> {
         depth: usize,
     ) -> Result<Flow, KbError> {
         let isa = Pred {
-            name: Symbol::new("isa"),
+            name: crate::symbol::isa(),
             arity: 2,
         };
         let frame = self.env.slots.len() as u32;
@@ -1097,7 +1254,7 @@ impl Solver<'_, '_> {
             return Ok(ControlFlow::Continue(()));
         };
         let genls = Pred {
-            name: Symbol::new("genls"),
+            name: crate::symbol::genls(),
             arity: 2,
         };
         // Breadth-first up the genls hierarchy, remembering how each class was reached.
@@ -1176,6 +1333,7 @@ fn builtin_name(builtin: Builtin) -> Symbol {
         Builtin::Member => "member",
         Builtin::Isa => "isa",
         Builtin::ClockHour => "clockHour",
+        Builtin::Count => "count",
     })
 }
 
