@@ -8,6 +8,7 @@ mod demo;
 mod dialogue;
 mod kb;
 mod knowledge;
+mod plan;
 
 use std::process::ExitCode;
 
@@ -49,6 +50,8 @@ enum Command {
     Say(dialogue::SayArgs),
     /// Understand what the person said as a dialogue act with a term.
     Understand(dialogue::UnderstandArgs),
+    /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
+    Plan(plan::PlanArgs),
 }
 
 fn main() -> ExitCode {
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
         Command::Analogy(cmd) => analogy::run(cmd),
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
+        Command::Plan(args) => plan::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

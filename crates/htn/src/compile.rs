@@ -43,6 +43,13 @@ impl<'a> Compiler<'a> {
         let args: Vec<Pat> = term.args().iter().map(|t| self.vars.pat(t)).collect();
         if !self.defined.contains(&pred) {
             if let Some(b) = builtin_named(name, pred.arity, term) {
+                if b == candor_kb::Builtin::Count {
+                    let inner = match Goal::from_term(&term.args()[1]) {
+                        Ok(g) => self.goal(&g),
+                        Err(_) => self.atom(&term.args()[1]),
+                    };
+                    return Cond::Count(args[0].clone(), args[1].clone(), Box::new(inner));
+                }
                 return Cond::Builtin(b, args.into());
             }
         }
@@ -281,6 +288,9 @@ pub fn cond_vars(cond: &Cond, out: &mut FxHashSet<u32>) {
             out.insert(*v);
         }
         Cond::Test(_) => {}
+        Cond::Count(n, _, _) => n.visit_vars(&mut |v| {
+            out.insert(v);
+        }),
     }
 }
 

@@ -47,6 +47,8 @@ pub enum Cond {
     Test(Expr),
     /// A knowledge-base built-in such as `difference` or `isa`.
     Builtin(Builtin, Arc<[Pat]>),
+    /// `(count n goal)`: n is how many distinct instances of the goal hold.
+    Count(Pat, Pat, Box<Cond>),
 }
 
 /// A Lisp-style expression for `eval`, `call` and `assign`.

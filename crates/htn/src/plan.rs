@@ -94,6 +94,7 @@ pub fn show_cond(c: &Cond, env: &Env, base: u32, vars: &VarTable) -> Term {
         Cond::SortBy { inner, .. } => list(":sort-by", std::slice::from_ref(inner)),
         Cond::Assign(v, _) => Term::list([Term::sym("assign"), Term::Var(vars.name(*v))]),
         Cond::Test(_) => Term::sym("(eval ...)"),
+        Cond::Count(n, goal, _) => Term::list([Term::sym("count"), env.show(n, base, vars), env.show(goal, base, vars)]),
     }
 }
 

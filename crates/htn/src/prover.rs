@@ -189,6 +189,20 @@ impl<'a> Prover<'a> {
                 _ => Flow::Continue(()),
             },
             Cond::Builtin(b, args) => self.builtin(*b, args, base, k),
+            Cond::Count(n, goal, inner) => {
+                let mut seen: Vec<Term> = Vec::new();
+                for a in self.answers(inner, base, usize::MAX) {
+                    let m = self.env.mark();
+                    self.env.restore(&a.bindings);
+                    if let Some(t) = self.env.ground(goal, base) {
+                        if !seen.contains(&t) {
+                            seen.push(t);
+                        }
+                    }
+                    self.env.undo(m);
+                }
+                self.bind_then(n, base, &Term::Int(seen.len() as i64), k)
+            }
         }
     }
 
@@ -348,6 +362,7 @@ impl<'a> Prover<'a> {
                 None => Flow::Continue(()),
             },
             Builtin::Isa => self.isa(args, base, k),
+            Builtin::Count => Flow::Continue(()),
             Builtin::ClockHour => match g(self, 0) {
                 Some(Term::Str(text)) => match clock_hour(&text) {
                     Some(h) => self.bind_then(&args[1], base, &h.term(), k),
