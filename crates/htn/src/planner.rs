@@ -407,10 +407,20 @@ impl Search<'_> {
             self.fail(|| format!("no method or operator for task {}", task.term));
             return Flow::Continue(());
         };
+        // A network seen before on this path, or the same task again in the
+        // same state, is a loop: expanding it again cannot find anything new.
         let key = hash_network(net) ^ self.state.hash().rotate_left(17);
-        if !self.path.insert(key) {
+        let task_key = {
+            use std::hash::{Hash, Hasher};
+            let mut h = rustc_hash::FxHasher::default();
+            task.term.hash(&mut h);
+            h.finish() ^ self.state.hash().rotate_left(29) ^ 0x9e37_79b9_7f4a_7c15
+        };
+        if self.path.contains(&key) || self.path.contains(&task_key) {
             return Flow::Continue(());
         }
+        self.path.insert(key);
+        self.path.insert(task_key);
         let mut result = Flow::Continue(());
         'methods: for method in methods {
             for branch in &method.branches {
@@ -487,6 +497,7 @@ impl Search<'_> {
             }
         }
         self.path.remove(&key);
+        self.path.remove(&task_key);
         result
     }
 
