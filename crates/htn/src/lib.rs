@@ -22,6 +22,7 @@ pub mod prover;
 pub mod sexpr;
 pub mod shop;
 pub mod state;
+pub mod tables;
 pub mod validate;
 
 pub use domain::{Domain, Problem};

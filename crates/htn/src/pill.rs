@@ -15,10 +15,11 @@ use crate::domain::{Axiom, Cond, Domain, Problem, TaskTree};
 use crate::error::{HtnError, Result, Span};
 use crate::pattern::VarTable;
 use crate::plan::Plan;
-use crate::planner::{plan, Options};
+use crate::planner::{plan_here, Options};
 use crate::sexpr::Case;
 use crate::shop::read_shop;
 use crate::state::State;
+use crate::tables::mentions;
 
 /// The HTN file inside a pill-sorting knowledge folder.
 pub const DOMAIN_FILE: &str = "sorting.shop";
@@ -126,12 +127,62 @@ pub fn load_pill_domain(dir: &Path) -> Result<PillDomain> {
     Ok(PillDomain { domain, knowledge })
 }
 
-/// The domain with the context's rules added as axioms.
-pub fn with_rules(domain: &Domain, ctx: &Context) -> Domain {
+/// The predicates planning in `domain` can ask about: those its operators and
+/// methods name, and those of the context's rules for them, transitively.
+pub fn relevant_preds(domain: &Domain, ctx: &Context) -> FxHashSet<Pred> {
+    let mut asked = Vec::new();
+    for op in domain.operators.values() {
+        mentions(&op.pre, &mut asked);
+        effect_preds(&op.effects, &mut asked);
+    }
+    for ms in domain.methods.values() {
+        for m in ms {
+            m.branches.iter().for_each(|b| mentions(&b.pre, &mut asked));
+        }
+    }
+    for axs in domain.axioms.values() {
+        for a in axs {
+            a.branches.iter().for_each(|b| mentions(b, &mut asked));
+        }
+    }
+    let rules = ctx.rules();
+    let defined: FxHashSet<Pred> = rules.iter().map(|r| r.pred()).collect();
+    let mut out: FxHashSet<Pred> = FxHashSet::default();
+    while let Some(p) = asked.pop() {
+        if out.insert(p) {
+            for rule in rules.iter().filter(|r| r.pred() == p) {
+                let mut c = Compiler::new(&defined);
+                rule.body.iter().for_each(|g| mentions(&c.goal(g), &mut asked));
+            }
+        }
+    }
+    out
+}
+
+fn effect_preds(effects: &[crate::domain::Effect], out: &mut Vec<Pred>) {
+    use crate::domain::Effect;
+    for e in effects {
+        match e {
+            Effect::Add(p) | Effect::Del(p) => {
+                if let Some(name) = p.functor() {
+                    out.push(Pred { name, arity: p.arity() });
+                }
+            }
+            Effect::Forall(c, inner) | Effect::When(c, inner) => {
+                mentions(c, out);
+                effect_preds(inner, out);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The domain with the context's rules for the `relevant` predicates added as axioms.
+pub fn with_rules(domain: &Domain, ctx: &Context, relevant: &FxHashSet<Pred>) -> Domain {
     let mut out = domain.clone();
     let rules = ctx.rules();
     let defined: FxHashSet<Pred> = rules.iter().map(|r| r.pred()).collect();
-    for rule in rules {
+    for rule in rules.into_iter().filter(|r| relevant.contains(&r.pred())) {
         let mut c = Compiler::new(&defined);
         let params = rule.head.args().iter().map(|t| c.vars.pat(t)).collect();
         let body = Cond::And(rule.body.iter().map(|g| c.goal(g)).collect());
@@ -145,16 +196,24 @@ pub fn with_rules(domain: &Domain, ctx: &Context) -> Domain {
     out
 }
 
-/// The planning state of a context: its facts with their source labels.
-pub fn state_of(ctx: &Context) -> State {
-    State::new(ctx.facts().into_iter().map(|f| {
-        let label = ctx
-            .supports(&f)
-            .first()
-            .map(|s| s.label())
-            .unwrap_or_else(|| Symbol::new("Given"));
-        (f, label)
-    }))
+/// The planning state of a context: its facts of the `relevant` predicates,
+/// with their source labels.
+pub fn state_of(ctx: &Context, relevant: &FxHashSet<Pred>) -> State {
+    let given = Symbol::new("Given");
+    let mut preds: Vec<Pred> = ctx.preds().into_iter().filter(|p| relevant.contains(p)).collect();
+    preds.sort();
+    let mut facts = Vec::new();
+    for pred in preds {
+        let _ = ctx.for_each_fact(pred, &[], &mut |r, t| {
+            let label = ctx
+                .fact(r)
+                .and_then(|(_, supports)| supports.first().map(|s| s.label()))
+                .unwrap_or(given);
+            facts.push((t.clone(), label));
+            std::ops::ControlFlow::Continue(())
+        });
+    }
+    State::new(facts)
 }
 
 fn root_task(ctx: &Context) -> Result<Term> {
@@ -200,11 +259,13 @@ pub fn problem_of(ctx: &Context) -> Result<Problem> {
 }
 
 /// Plans the pill domain over a context holding the domain knowledge, the
-/// case and the grid.
+/// case and the grid. Plans on the calling thread: a week's decomposition
+/// is a few hundred frames deep.
 pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<Plan> {
-    let full = with_rules(domain, ctx);
+    let relevant = relevant_preds(domain, ctx);
+    let full = with_rules(domain, ctx, &relevant);
     let problem = problem_of(ctx)?;
-    let outcome = plan(&full, &problem, state_of(ctx), options);
+    let outcome = plan_here(&full, &problem, state_of(ctx, &relevant), options);
     match outcome.plans.into_iter().next() {
         Some(p) => Ok(p),
         None => Err(HtnError::BadPlan(

@@ -16,6 +16,7 @@ use crate::pattern::{Env, VarTable};
 use crate::plan::{NodeKind, Plan, Step, TreeNode};
 use crate::prover::{Prover, Support};
 use crate::state::State;
+use crate::tables::Tables;
 
 type Flow = ControlFlow<()>;
 
@@ -82,6 +83,35 @@ impl Outcome {
     }
 }
 
+/// Where the search failed, kept cheap until it is printed.
+enum Failure {
+    Goal,
+    NotATask(Term),
+    NoMethod(Term),
+    Operator(Term),
+    Branch {
+        task: Term,
+        method: Symbol,
+        branch: Symbol,
+        condition: Term,
+    },
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Goal => write!(f, "the goal does not hold after the tasks"),
+            Failure::NotATask(t) => write!(f, "{t} is not a task"),
+            Failure::NoMethod(t) => write!(f, "no method or operator for task {t}"),
+            Failure::Operator(t) => write!(f, "operator {t}: precondition does not hold"),
+            Failure::Branch { task, method, branch, condition } => write!(
+                f,
+                "task {task}: method {method} branch {branch}: precondition {condition} does not hold"
+            ),
+        }
+    }
+}
+
 enum Event {
     Reduce {
         task: Arc<TaskNode>,
@@ -138,6 +168,7 @@ pub fn plan_here(domain: &Domain, problem: &Problem, state: State, options: &Opt
         limit_hit: false,
         next_id: 0,
         roots: Vec::new(),
+        tables: Tables::for_domain(domain),
     };
     let env = Env::default();
     let mut next = 0;
@@ -161,7 +192,7 @@ pub fn plan_here(domain: &Domain, problem: &Problem, state: State, options: &Opt
         plans: search.plans,
         nodes: search.nodes,
         limit_hit: search.limit_hit,
-        deepest_failure: search.failure.map(|(_, f)| f),
+        deepest_failure: search.failure.map(|(_, f)| f.to_string()),
     }
 }
 
@@ -248,10 +279,11 @@ struct Search<'a> {
     events: Vec<Event>,
     steps: Vec<Step>,
     path: FxHashSet<u64>,
-    failure: Option<(usize, String)>,
+    failure: Option<(usize, Failure)>,
     limit_hit: bool,
     next_id: u32,
     roots: Vec<u32>,
+    tables: Tables,
 }
 
 impl Search<'_> {
@@ -270,7 +302,7 @@ impl Search<'_> {
         false
     }
 
-    fn fail(&mut self, why: impl FnOnce() -> String) {
+    fn fail(&mut self, why: impl FnOnce() -> Failure) {
         let depth = self.events.len();
         if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
             self.failure = Some((depth, why()));
@@ -296,10 +328,10 @@ impl Search<'_> {
 
     fn found(&mut self, cost: f64) -> Flow {
         if let Some((goal, vars)) = self.goal {
-            let mut p = Prover::new(self.domain, &self.state);
+            let mut p = Prover::with_tables(self.domain, &self.state, &self.tables);
             let base = p.env.alloc(vars.len());
             if !p.holds(goal, base) {
-                self.fail(|| "the goal does not hold after the tasks".into());
+                self.fail(|| Failure::Goal);
                 return Flow::Continue(());
             }
         }
@@ -396,7 +428,7 @@ impl Search<'_> {
 
     fn expand(&mut self, net: &Seq, top: &[Arc<TaskNode>], task: &Arc<TaskNode>, cost: f64) -> Flow {
         let Some(name) = task.term.functor() else {
-            self.fail(|| format!("{} is not a task", task.term));
+            self.fail(|| Failure::NotATask(task.term.clone()));
             return Flow::Continue(());
         };
         let domain = self.domain;
@@ -404,7 +436,7 @@ impl Search<'_> {
             return self.apply(op, net, top, task, cost);
         }
         let Some(methods) = domain.methods.get(&name) else {
-            self.fail(|| format!("no method or operator for task {}", task.term));
+            self.fail(|| Failure::NoMethod(task.term.clone()));
             return Flow::Continue(());
         };
         // A network seen before on this path, or the same task again in the
@@ -426,22 +458,28 @@ impl Search<'_> {
             for branch in &method.branches {
                 let mut next = self.next_id;
                 let reductions = {
-                    let mut p = Prover::new(domain, &self.state);
+                    let mut p = Prover::with_tables(domain, &self.state, &self.tables);
                     let base = p.env.alloc(method.vars.len());
                     if !p.env.unify_args(&method.params, base, task.term.args()) {
                         break;
                     }
-                    let answers = p.answers(&branch.pre, base, usize::MAX);
+                    let (answers, blocked) = p.answers_or_blocker(&branch.pre, base);
                     if answers.is_empty() {
-                        let why = failed_conjunct(&mut p, &branch.pre, base, &method.vars);
                         let depth = self.events.len();
                         if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
+                            let conjunct = match (&branch.pre, blocked) {
+                                (Cond::And(cs), Some(i)) if i < cs.len() => &cs[i],
+                                _ => &branch.pre,
+                            };
+                            let shown = crate::plan::show_cond(conjunct, &p.env, base, &method.vars);
                             self.failure = Some((
                                 depth,
-                                format!(
-                                    "task {}: method {} branch {}: precondition {} does not hold",
-                                    task.term, method.name, branch.name, why
-                                ),
+                                Failure::Branch {
+                                    task: task.term.clone(),
+                                    method: method.name,
+                                    branch: branch.name,
+                                    condition: shown,
+                                },
                             ));
                         }
                         continue;
@@ -503,8 +541,8 @@ impl Search<'_> {
 
     fn apply(&mut self, op: &Operator, net: &Seq, top: &[Arc<TaskNode>], task: &Arc<TaskNode>, cost: f64) -> Flow {
         let mark = self.state.mark();
-        let Some((action, step_cost, support)) = apply_operator(self.domain, &mut self.state, op, &task.term) else {
-            self.fail(|| format!("operator {}: precondition does not hold", task.term));
+        let Some((action, step_cost, support)) = apply_operator_with(self.domain, &mut self.state, op, &task.term, Some(&self.tables)) else {
+            self.fail(|| Failure::Operator(task.term.clone()));
             return Flow::Continue(());
         };
         if self.options.mode == Mode::Cheapest && cost + step_cost >= self.best {
@@ -533,36 +571,19 @@ impl Search<'_> {
     }
 }
 
-/// The first conjunct of a failed precondition with no answer after the
-/// ones before it, shown with the bindings it had.
-fn failed_conjunct(p: &mut Prover, pre: &Cond, base: u32, vars: &VarTable) -> String {
-    let Cond::And(cs) = pre else {
-        return crate::plan::show_cond(pre, &p.env, base, vars).to_string();
-    };
-    for i in 0..cs.len() {
-        let prefix = Cond::And(cs[..=i].to_vec());
-        if !p.holds(&prefix, base) {
-            // Show it under the bindings of the first answer of what came before.
-            let before = Cond::And(cs[..i].to_vec());
-            let answers = p.answers(&before, base, 1);
-            let m = p.env.mark();
-            if let Some(a) = answers.first() {
-                p.env.restore(&a.bindings);
-            }
-            let shown = crate::plan::show_cond(&cs[i], &p.env, base, vars).to_string();
-            p.env.undo(m);
-            return shown;
-        }
-    }
-    crate::plan::show_cond(pre, &p.env, base, vars).to_string()
-}
-
 /// Applies an operator to a ground task: checks its precondition, applies
 /// its effects and protections. Returns the ground action, its cost and the
 /// facts that licensed it; `None` (state unchanged) when it does not apply.
 pub fn apply_operator(domain: &Domain, state: &mut State, op: &Operator, task: &Term) -> Option<(Term, f64, Vec<Support>)> {
+    apply_operator_with(domain, state, op, task, None)
+}
+
+fn apply_operator_with(domain: &Domain, state: &mut State, op: &Operator, task: &Term, tables: Option<&Tables>) -> Option<(Term, f64, Vec<Support>)> {
     let (action, cost, support, dels, adds, unprotect, protect) = {
-        let mut p = Prover::new(domain, state);
+        let mut p = match tables {
+            Some(t) => Prover::with_tables(domain, state, t),
+            None => Prover::new(domain, state),
+        };
         let base = p.env.alloc(op.vars.len());
         if !p.env.unify_args(&op.params, base, task.args()) {
             return None;

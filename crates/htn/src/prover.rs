@@ -10,6 +10,7 @@ use candor_kb::{Builtin, Comparison, Operation, Pred, Symbol, Term};
 use crate::domain::{Axiom, Cond, Domain, Expr, Fun};
 use crate::pattern::{Env, Pat, Slot};
 use crate::state::State;
+use crate::tables::Tables;
 
 type Flow = ControlFlow<()>;
 
@@ -43,6 +44,7 @@ pub struct Prover<'a> {
     depth: u32,
     /// Goals tried, for the planner's limits.
     pub steps: u64,
+    tables: Option<&'a Tables>,
 }
 
 const MAX_AXIOM_DEPTH: u32 = 400;
@@ -57,6 +59,15 @@ impl<'a> Prover<'a> {
             support: Vec::new(),
             depth: 0,
             steps: 0,
+            tables: None,
+        }
+    }
+
+    /// A prover that reuses the answers of static derived predicates from `tables`.
+    pub fn with_tables(domain: &'a Domain, state: &'a State, tables: &'a Tables) -> Prover<'a> {
+        Prover {
+            tables: Some(tables),
+            ..Prover::new(domain, state)
         }
     }
 
@@ -79,6 +90,39 @@ impl<'a> Prover<'a> {
         self.env.undo(mark);
         self.support.truncate(sup);
         out
+    }
+
+    /// Every answer of `cond`; when it has none and is a conjunction, also
+    /// the index of the first conjunct that no answer got past.
+    pub fn answers_or_blocker(&mut self, cond: &Cond, base: u32) -> (Vec<Answer>, Option<usize>) {
+        let Cond::And(cs) = cond else {
+            let a = self.answers(cond, base, usize::MAX);
+            let blocked = a.is_empty().then_some(0);
+            return (a, blocked);
+        };
+        let mark = self.env.mark();
+        let sup = self.support.len();
+        let mut out = Vec::new();
+        let mut reached = 0;
+        let _ = self.chain(cs, 0, base, &mut reached, &mut |p| {
+            out.push(Answer {
+                bindings: p.env.since(mark),
+                support: p.support[sup..].to_vec(),
+            });
+            Flow::Continue(())
+        });
+        self.env.undo(mark);
+        self.support.truncate(sup);
+        let blocked = out.is_empty().then_some(reached);
+        (out, blocked)
+    }
+
+    fn chain(&mut self, cs: &[Cond], i: usize, base: u32, reached: &mut usize, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        *reached = (*reached).max(i);
+        match cs.get(i) {
+            None => k(self),
+            Some(c) => self.prove(c, base, &mut |p| p.chain(cs, i + 1, base, reached, k)),
+        }
     }
 
     /// True when `cond` has an answer; leaves no bindings.
@@ -226,6 +270,52 @@ impl<'a> Prover<'a> {
     }
 
     fn atom(&mut self, pred: Pred, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        if let Some(tables) = self.tables.filter(|t| t.is_static(pred)) {
+            let pattern: Vec<Option<Term>> = args.iter().map(|a| self.env.ground(a, base)).collect();
+            let answers = match tables.get(pred, &pattern) {
+                Some(a) => a,
+                None => {
+                    let mut found: Vec<(Vec<Term>, Vec<Support>)> = Vec::new();
+                    let mut complete = true;
+                    let sup = self.support.len();
+                    let _ = self.atom_untabled(pred, args, base, &mut |p| {
+                        match args.iter().map(|a| p.env.ground(a, base)).collect::<Option<Vec<_>>>() {
+                            Some(ground) => {
+                                if !found.iter().any(|(g, _)| *g == ground) {
+                                    found.push((ground, p.support[sup..].to_vec()));
+                                }
+                            }
+                            None => complete = false,
+                        }
+                        Flow::Continue(())
+                    });
+                    if !complete {
+                        return self.atom_untabled(pred, args, base, k);
+                    }
+                    let found = std::rc::Rc::new(found);
+                    tables.put(pred, pattern, std::rc::Rc::clone(&found));
+                    found
+                }
+            };
+            for (ground, support) in answers.iter() {
+                let mark = self.env.mark();
+                if self.env.unify_args(args, base, ground) {
+                    let sup = self.support.len();
+                    self.support.extend(support.iter().cloned());
+                    let r = k(self);
+                    self.support.truncate(sup);
+                    self.env.undo(mark);
+                    r?;
+                } else {
+                    self.env.undo(mark);
+                }
+            }
+            return Flow::Continue(());
+        }
+        self.atom_untabled(pred, args, base, k)
+    }
+
+    fn atom_untabled(&mut self, pred: Pred, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
         let state = self.state;
         let first = args.first().and_then(|a| self.env.ground(a, base));
         for fact in state.candidates(pred, first.as_ref()) {
@@ -377,6 +467,39 @@ impl<'a> Prover<'a> {
     fn isa(&mut self, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
         let isa = Pred { name: Symbol::new("isa"), arity: 2 };
         let genls = Pred { name: Symbol::new("genls"), arity: 2 };
+        // A class asked about with its members unknown: walk down from the
+        // class, which visits far fewer facts than walking up from each member.
+        if let (None, Some(class)) = (self.env.ground(&args[0], base), self.env.ground(&args[1], base)) {
+            if !self.domain.axioms.contains_key(&isa) && !self.domain.axioms.contains_key(&genls) {
+                let state = self.state;
+                let mut classes = vec![class];
+                let mut i = 0;
+                while i < classes.len() {
+                    for f in state.candidates(genls, None) {
+                        if f.args()[1] == classes[i] && !classes.contains(&f.args()[0]) {
+                            classes.push(f.args()[0].clone());
+                        }
+                    }
+                    i += 1;
+                }
+                let mut members: Vec<(&Term, &Term)> = Vec::new();
+                for f in state.candidates(isa, None) {
+                    if classes.contains(&f.args()[1]) && !members.iter().any(|(m, _)| *m == &f.args()[0]) {
+                        members.push((&f.args()[0], f));
+                    }
+                }
+                for (member, fact) in members {
+                    self.support.push(Support {
+                        fact: fact.clone(),
+                        label: state.label(fact).unwrap_or_else(|| Symbol::new("Plan step")),
+                    });
+                    let r = self.bind_then(&args[0], base, member, k);
+                    self.support.pop();
+                    r?;
+                }
+                return Flow::Continue(());
+            }
+        }
         let frame = self.env.alloc(1);
         let direct = [args[0].clone(), Pat::Var(frame - base)];
         // The fresh variable lives in its own frame: address it from `base`.
