@@ -8,6 +8,8 @@
 //! It does not own the knowledge base (candor-kb), the domain knowledge
 //! (`knowledge/pill-sorting/`), hint selection or explanations.
 
+#![warn(missing_docs)]
+
 pub mod check;
 pub mod compile;
 pub mod domain;

@@ -62,7 +62,12 @@ impl PillPlan {
             ])]),
             None => Term::list([]),
         };
-        Term::list([Term::sym(head), Term::sym(&self.case), prefs, Term::list(self.steps())])
+        Term::list([
+            Term::sym(head),
+            Term::sym(&self.case),
+            prefs,
+            Term::list(self.steps()),
+        ])
     }
 }
 
@@ -79,7 +84,11 @@ impl PillPlans {
     /// The lines `(planFor …)` and `(alternativePlanFor …)`.
     pub fn lines(&self) -> Vec<String> {
         std::iter::once(self.main.to_term("planFor").to_string())
-            .chain(self.alternatives.iter().map(|a| a.to_term("alternativePlanFor").to_string()))
+            .chain(
+                self.alternatives
+                    .iter()
+                    .map(|a| a.to_term("alternativePlanFor").to_string()),
+            )
             .collect()
     }
 }
@@ -152,7 +161,9 @@ pub fn relevant_preds(domain: &Domain, ctx: &Context) -> FxHashSet<Pred> {
         if out.insert(p) {
             for rule in rules.iter().filter(|r| r.pred() == p) {
                 let mut c = Compiler::new(&defined);
-                rule.body.iter().for_each(|g| mentions(&c.goal(g), &mut asked));
+                rule.body
+                    .iter()
+                    .for_each(|g| mentions(&c.goal(g), &mut asked));
             }
         }
     }
@@ -165,7 +176,10 @@ fn effect_preds(effects: &[crate::domain::Effect], out: &mut Vec<Pred>) {
         match e {
             Effect::Add(p) | Effect::Del(p) => {
                 if let Some(name) = p.functor() {
-                    out.push(Pred { name, arity: p.arity() });
+                    out.push(Pred {
+                        name,
+                        arity: p.arity(),
+                    });
                 }
             }
             Effect::Forall(c, inner) | Effect::When(c, inner) => {
@@ -200,7 +214,11 @@ pub fn with_rules(domain: &Domain, ctx: &Context, relevant: &FxHashSet<Pred>) ->
 /// with their source labels.
 pub fn state_of(ctx: &Context, relevant: &FxHashSet<Pred>) -> State {
     let given = Symbol::new("Given");
-    let mut preds: Vec<Pred> = ctx.preds().into_iter().filter(|p| relevant.contains(p)).collect();
+    let mut preds: Vec<Pred> = ctx
+        .preds()
+        .into_iter()
+        .filter(|p| relevant.contains(p))
+        .collect();
     preds.sort();
     let mut facts = Vec::new();
     for pred in preds {
@@ -268,14 +286,19 @@ pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<P
     let outcome = plan_here(&full, &problem, state_of(ctx, &relevant), options);
     match outcome.plans.into_iter().next() {
         Some(p) => Ok(p),
-        None => Err(HtnError::BadPlan(
-            outcome_message(&outcome.deepest_failure, outcome.limit_hit),
-        )),
+        None => Err(HtnError::BadPlan(outcome_message(
+            &outcome.deepest_failure,
+            outcome.limit_hit,
+        ))),
     }
 }
 
 fn outcome_message(failure: &Option<String>, limit: bool) -> String {
-    let head = if limit { "no plan within the limits" } else { "no plan" };
+    let head = if limit {
+        "no plan within the limits"
+    } else {
+        "no plan"
+    };
     match failure {
         Some(f) => format!("{head}; deepest failure: {f}"),
         None => head.into(),
@@ -328,7 +351,11 @@ fn values_of(ctx: &Context, kind: Symbol) -> Vec<Term> {
 
 /// The plan for the case in `ctx`, and for each other value of the deciding
 /// preference the plan in a child context where that preference is replaced.
-pub fn plan_with_alternatives(domain: &Domain, ctx: &Arc<Context>, options: &Options) -> Result<PillPlans> {
+pub fn plan_with_alternatives(
+    domain: &Domain,
+    ctx: &Arc<Context>,
+    options: &Options,
+) -> Result<PillPlans> {
     let case = case_name(ctx);
     let prefs = deciding_preferences(ctx);
     let value_of = |fact: &Term| fact.args()[1].args().last().cloned();
@@ -353,7 +380,11 @@ pub fn plan_with_alternatives(domain: &Domain, ctx: &Arc<Context>, options: &Opt
             if let Some(last) = items.last_mut() {
                 *last = value.clone();
             }
-            let replaced = Term::list([Term::sym("prefers"), fact.args()[0].clone(), Term::list(items)]);
+            let replaced = Term::list([
+                Term::sym("prefers"),
+                fact.args()[0].clone(),
+                Term::list(items),
+            ]);
             child.assert(replaced, Source::labelled("Given preference"))?;
             alternatives.push(PillPlan {
                 case: case.clone(),

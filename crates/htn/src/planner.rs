@@ -11,7 +11,9 @@ use candor_kb::{Symbol, Term};
 use rustc_hash::FxHashSet;
 
 use crate::domain::{Cond, Domain, Effect, Operator, Problem, TaskTree};
-use crate::network::{force_immediate, group, hash_network, replace, sequence, tops, Item, Seq, TaskNode};
+use crate::network::{
+    force_immediate, group, hash_network, replace, sequence, tops, Item, Seq, TaskNode,
+};
 use crate::pattern::{Env, VarTable};
 use crate::plan::{NodeKind, Plan, Step, TreeNode};
 use crate::prover::{Prover, Support};
@@ -222,8 +224,21 @@ fn cell_tail(cell: &crate::network::Cons) -> &Seq {
 
 /// A task tree with the frame's bindings filled in, as a network; `ids`
 /// collects the new tasks' identities in order.
-fn instantiate(tree: &TaskTree, env: &Env, base: u32, next: &mut u32, ids: &mut Vec<u32>) -> Option<Seq> {
-    fn items(tree: &TaskTree, env: &Env, base: u32, next: &mut u32, ids: &mut Vec<u32>, out: &mut Vec<Item>) -> Option<()> {
+fn instantiate(
+    tree: &TaskTree,
+    env: &Env,
+    base: u32,
+    next: &mut u32,
+    ids: &mut Vec<u32>,
+) -> Option<Seq> {
+    fn items(
+        tree: &TaskTree,
+        env: &Env,
+        base: u32,
+        next: &mut u32,
+        ids: &mut Vec<u32>,
+        out: &mut Vec<Item>,
+    ) -> Option<()> {
         match tree {
             TaskTree::Task { pat, immediate, .. } => {
                 let term = env.ground(pat, base)?;
@@ -292,7 +307,7 @@ impl Search<'_> {
         if self.nodes > self.options.max_nodes {
             return true;
         }
-        if self.nodes % 512 == 0 {
+        if self.nodes.is_multiple_of(512) {
             if let Some(t) = self.options.max_time {
                 if self.start.elapsed() > t {
                     return true;
@@ -375,16 +390,16 @@ impl Search<'_> {
                 } => {
                     reductions.push(task.id);
                     nodes.push(TreeNode {
-                    id: task.id,
-                    task: task.term.clone(),
-                    kind: NodeKind::Compound {
-                        method: *method,
-                        branch: *branch,
-                        children: children.clone(),
-                        support: support.clone(),
-                        at_step: *at,
-                    },
-                })
+                        id: task.id,
+                        task: task.term.clone(),
+                        kind: NodeKind::Compound {
+                            method: *method,
+                            branch: *branch,
+                            children: children.clone(),
+                            support: support.clone(),
+                            at_step: *at,
+                        },
+                    })
                 }
                 Event::Apply { task } => {
                     nodes.push(TreeNode {
@@ -406,7 +421,13 @@ impl Search<'_> {
         }
     }
 
-    fn next_tops(top: &[Arc<TaskNode>], done: u32, net: &Seq, added_first: bool, reduction: &Seq) -> Vec<Arc<TaskNode>> {
+    fn next_tops(
+        top: &[Arc<TaskNode>],
+        done: u32,
+        net: &Seq,
+        added_first: bool,
+        reduction: &Seq,
+    ) -> Vec<Arc<TaskNode>> {
         let mut out: Vec<Arc<TaskNode>> = top.iter().filter(|t| t.id != done).cloned().collect();
         let mut fresh = Vec::new();
         if added_first {
@@ -426,7 +447,13 @@ impl Search<'_> {
         out
     }
 
-    fn expand(&mut self, net: &Seq, top: &[Arc<TaskNode>], task: &Arc<TaskNode>, cost: f64) -> Flow {
+    fn expand(
+        &mut self,
+        net: &Seq,
+        top: &[Arc<TaskNode>],
+        task: &Arc<TaskNode>,
+        cost: f64,
+    ) -> Flow {
         let Some(name) = task.term.functor() else {
             self.fail(|| Failure::NotATask(task.term.clone()));
             return Flow::Continue(());
@@ -456,79 +483,106 @@ impl Search<'_> {
         let mut result = Flow::Continue(());
         'methods: for method in methods {
             for branch in &method.branches {
-                let mut next = self.next_id;
-                let reductions = {
-                    let mut p = Prover::with_tables(domain, &self.state, &self.tables);
-                    let base = p.env.alloc(method.vars.len());
-                    if !p.env.unify_args(&method.params, base, task.term.args()) {
+                let mut applied = false;
+                // Answers are fetched in growing batches, so that a branch with
+                // very many answers is not enumerated in full before the first
+                // is tried; the state is the same each time the batch is asked for.
+                let mut seen: FxHashSet<u64> = FxHashSet::default();
+                let mut skip = 0usize;
+                let mut batch = 4usize;
+                loop {
+                    let (answers, mut env, base) = {
+                        let mut p = Prover::with_tables(domain, &self.state, &self.tables);
+                        let base = p.env.alloc(method.vars.len());
+                        if !p.env.unify_args(&method.params, base, task.term.args()) {
+                            break;
+                        }
+                        let answers = if skip == 0 {
+                            let (answers, blocked) = p.answers_or_blocker(&branch.pre, base, batch);
+                            if answers.is_empty() {
+                                let depth = self.events.len();
+                                if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
+                                    let conjunct = match (&branch.pre, blocked) {
+                                        (Cond::And(cs), Some(i)) if i < cs.len() => &cs[i],
+                                        _ => &branch.pre,
+                                    };
+                                    let shown = crate::plan::show_cond(
+                                        conjunct,
+                                        &p.env,
+                                        base,
+                                        &method.vars,
+                                    );
+                                    self.failure = Some((
+                                        depth,
+                                        Failure::Branch {
+                                            task: task.term.clone(),
+                                            method: method.name,
+                                            branch: branch.name,
+                                            condition: shown,
+                                        },
+                                    ));
+                                }
+                            }
+                            answers
+                        } else {
+                            p.answers_after(&branch.pre, base, skip, batch)
+                        };
+                        (answers, std::mem::take(&mut p.env), base)
+                    };
+                    if answers.is_empty() {
                         break;
                     }
-                    let (answers, blocked) = p.answers_or_blocker(&branch.pre, base);
-                    if answers.is_empty() {
-                        let depth = self.events.len();
-                        if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
-                            let conjunct = match (&branch.pre, blocked) {
-                                (Cond::And(cs), Some(i)) if i < cs.len() => &cs[i],
-                                _ => &branch.pre,
-                            };
-                            let shown = crate::plan::show_cond(conjunct, &p.env, base, &method.vars);
-                            self.failure = Some((
-                                depth,
-                                Failure::Branch {
-                                    task: task.term.clone(),
-                                    method: method.name,
-                                    branch: branch.name,
-                                    condition: shown,
-                                },
-                            ));
-                        }
-                        continue;
-                    }
-                    let mut seen: Vec<Vec<Term>> = Vec::new();
-                    let mut out = Vec::new();
-                    for a in answers {
-                        let m = p.env.mark();
-                        p.env.restore(&a.bindings);
+                    let complete = answers.len() < batch;
+                    skip += answers.len();
+                    batch = batch.saturating_mul(4);
+                    applied = true;
+                    for answer in answers {
+                        let m = env.mark();
+                        env.restore(&answer.bindings);
                         let mut ids = Vec::new();
-                        let start = next;
-                        if let Some(seq) = instantiate(&branch.tasks, &p.env, base, &mut next, &mut ids) {
-                            let mut terms = Vec::new();
-                            let mut top_terms = Vec::new();
-                            crate::network::terms(&seq, &mut terms);
-                            tops(&seq, &mut top_terms);
-                            if seen.contains(&terms) {
-                                next = start;
-                            } else {
-                                seen.push(terms);
-                                out.push((seq, ids, a.support));
+                        let made =
+                            instantiate(&branch.tasks, &env, base, &mut self.next_id, &mut ids);
+                        env.undo(m);
+                        let Some(seq) = made else { continue };
+                        let mut terms = Vec::new();
+                        crate::network::terms(&seq, &mut terms);
+                        let h = {
+                            use std::hash::{Hash, Hasher};
+                            let mut h = rustc_hash::FxHasher::default();
+                            terms.hash(&mut h);
+                            h.finish()
+                        };
+                        if !seen.insert(h) {
+                            continue;
+                        }
+                        let support = answer.support;
+                        for variant in force_immediate(&seq) {
+                            let Some(new_net) = replace(net, task.id, &variant) else {
+                                continue;
+                            };
+                            let new_top = Self::next_tops(top, task.id, &new_net, true, &variant);
+                            self.events.push(Event::Reduce {
+                                task: Arc::clone(task),
+                                method: method.name,
+                                branch: branch.name,
+                                children: ids.clone(),
+                                support: support.clone(),
+                                at: self.steps.len(),
+                            });
+                            let r = self.seek(&new_net, &new_top, cost);
+                            self.events.pop();
+                            if r.is_break() {
+                                result = r;
+                                break 'methods;
                             }
                         }
-                        p.env.undo(m);
                     }
-                    out
-                };
-                self.next_id = next;
-                for (seq, ids, support) in reductions {
-                    for variant in force_immediate(&seq) {
-                        let Some(new_net) = replace(net, task.id, &variant) else {
-                            continue;
-                        };
-                        let new_top = Self::next_tops(top, task.id, &new_net, true, &variant);
-                        self.events.push(Event::Reduce {
-                            task: Arc::clone(task),
-                            method: method.name,
-                            branch: branch.name,
-                            children: ids.clone(),
-                            support: support.clone(),
-                            at: self.steps.len(),
-                        });
-                        let r = self.seek(&new_net, &new_top, cost);
-                        self.events.pop();
-                        if r.is_break() {
-                            result = r;
-                            break 'methods;
-                        }
+                    if complete {
+                        break;
                     }
+                }
+                if !applied {
+                    continue;
                 }
                 // The first applicable branch is the method's only choice.
                 break;
@@ -539,9 +593,22 @@ impl Search<'_> {
         result
     }
 
-    fn apply(&mut self, op: &Operator, net: &Seq, top: &[Arc<TaskNode>], task: &Arc<TaskNode>, cost: f64) -> Flow {
+    fn apply(
+        &mut self,
+        op: &Operator,
+        net: &Seq,
+        top: &[Arc<TaskNode>],
+        task: &Arc<TaskNode>,
+        cost: f64,
+    ) -> Flow {
         let mark = self.state.mark();
-        let Some((action, step_cost, support)) = apply_operator_with(self.domain, &mut self.state, op, &task.term, Some(&self.tables)) else {
+        let Some((action, step_cost, support)) = apply_operator_with(
+            self.domain,
+            &mut self.state,
+            op,
+            &task.term,
+            Some(&self.tables),
+        ) else {
             self.fail(|| Failure::Operator(task.term.clone()));
             return Flow::Continue(());
         };
@@ -574,11 +641,22 @@ impl Search<'_> {
 /// Applies an operator to a ground task: checks its precondition, applies
 /// its effects and protections. Returns the ground action, its cost and the
 /// facts that licensed it; `None` (state unchanged) when it does not apply.
-pub fn apply_operator(domain: &Domain, state: &mut State, op: &Operator, task: &Term) -> Option<(Term, f64, Vec<Support>)> {
+pub fn apply_operator(
+    domain: &Domain,
+    state: &mut State,
+    op: &Operator,
+    task: &Term,
+) -> Option<(Term, f64, Vec<Support>)> {
     apply_operator_with(domain, state, op, task, None)
 }
 
-fn apply_operator_with(domain: &Domain, state: &mut State, op: &Operator, task: &Term, tables: Option<&Tables>) -> Option<(Term, f64, Vec<Support>)> {
+fn apply_operator_with(
+    domain: &Domain,
+    state: &mut State,
+    op: &Operator,
+    task: &Term,
+    tables: Option<&Tables>,
+) -> Option<(Term, f64, Vec<Support>)> {
     let (action, cost, support, dels, adds, unprotect, protect) = {
         let mut p = match tables {
             Some(t) => Prover::with_tables(domain, state, t),
@@ -626,7 +704,12 @@ fn apply_operator_with(domain: &Domain, state: &mut State, op: &Operator, task: 
     Some((action, cost, support))
 }
 
-fn collect_effects(p: &mut Prover, effects: &[Effect], base: u32, lists: &mut [Vec<Term>; 4]) -> Option<()> {
+fn collect_effects(
+    p: &mut Prover,
+    effects: &[Effect],
+    base: u32,
+    lists: &mut [Vec<Term>; 4],
+) -> Option<()> {
     for e in effects {
         match e {
             Effect::Del(pat) => lists[0].push(p.env.ground(pat, base)?),
