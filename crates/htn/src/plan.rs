@@ -199,14 +199,14 @@ impl Plan {
                 branch, children, ..
             } = &n.kind
             {
-                let _ = writeln!(
-                    out,
+                let line = format!(
                     "{} {} -> {} {}",
                     id_of(n.id).unwrap_or(0),
                     ipc_task(&n.task),
                     branch,
                     list(children)
                 );
+                let _ = writeln!(out, "{}", line.trim_end());
             }
         }
         out.push_str("<==\n");
@@ -234,17 +234,12 @@ impl Plan {
                 write_support(&s.support, depth + 2, out);
             }
             NodeKind::Compound {
-                method,
                 branch,
                 children,
                 support,
                 ..
             } => {
-                if method == branch {
-                    let _ = writeln!(out, "{pad}{} by {method}", n.task);
-                } else {
-                    let _ = writeln!(out, "{pad}{} by {method}, branch {branch}", n.task);
-                }
+                let _ = writeln!(out, "{pad}{} by {branch}", n.task);
                 write_support(support, depth + 2, out);
                 for &c in children {
                     self.write_node(c, depth + 1, out);

@@ -107,3 +107,74 @@ fn state8_gives_the_papers_two_plans() {
         ]
     );
 }
+
+/// The planner answers the knowledge base's rules itself (its fast path);
+/// its answers must be the knowledge base's own.
+#[test]
+fn the_planner_answers_rules_as_the_knowledge_base_does() {
+    use candor_htn::compile::Compiler;
+    use candor_htn::pill::{relevant_preds, state_of, with_rules};
+    use candor_htn::prover::Prover;
+    use std::collections::BTreeSet;
+
+    let (pill, ctx) = case("(pillAt Levodopa Monday bedtime) (takenAt Aspirin evening)");
+    let relevant = relevant_preds(&pill.domain, &ctx);
+    let domain = with_rules(&pill.domain, &ctx, &relevant);
+    let state = state_of(&ctx, &relevant);
+    for goal in [
+        "(beforeActivity ?m ?d ?s ?a)",
+        "(requiredAt ?m ?d ?s)",
+        "(misplacedAt ?m ?d ?s)",
+        "(missingAt ?m ?d ?s)",
+        "(fullOn ?m ?d)",
+        "(activityAt ?a ?d ?s)",
+    ] {
+        let term = candor_kb::read_term(goal, "<test>").unwrap();
+        let kb: BTreeSet<String> = ctx
+            .query(&term)
+            .unwrap()
+            .iter()
+            .map(|a| {
+                term.vars()
+                    .iter()
+                    .map(|v| {
+                        a.binding(v.as_str())
+                            .map(|t| t.to_string())
+                            .unwrap_or_default()
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+            .collect();
+        let defined = Default::default();
+        let mut c = Compiler::new(&defined);
+        let cond = c.atom(&term);
+        let vars = c.vars;
+        let mut p = Prover::new(&domain, &state);
+        let base = p.env.alloc(vars.len());
+        let ours: BTreeSet<String> = p
+            .answers(&cond, base, usize::MAX)
+            .into_iter()
+            .map(|a| {
+                let m = p.env.mark();
+                p.env.restore(&a.bindings);
+                let row = (0..vars.len())
+                    .map(|v| {
+                        p.env
+                            .value(v, base)
+                            .map(|t| t.to_string())
+                            .unwrap_or_default()
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                p.env.undo(m);
+                row
+            })
+            .collect();
+        assert!(
+            !kb.is_empty() || goal.starts_with("(fullOn"),
+            "{goal} has no answers"
+        );
+        assert_eq!(ours, kb, "{goal}");
+    }
+}
