@@ -86,30 +86,48 @@ impl Outcome {
 }
 
 /// Where the search failed, kept cheap until it is printed.
-enum Failure {
+enum Failure<'a> {
     Goal,
     NotATask(Term),
     NoMethod(Term),
     Operator(Term),
     Branch {
         task: Term,
-        method: Symbol,
-        branch: Symbol,
-        condition: Term,
+        method: &'a crate::domain::Method,
+        branch: usize,
+        conjunct: Option<usize>,
     },
 }
 
-impl std::fmt::Display for Failure {
+impl std::fmt::Display for Failure<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Failure::Goal => write!(f, "the goal does not hold after the tasks"),
             Failure::NotATask(t) => write!(f, "{t} is not a task"),
             Failure::NoMethod(t) => write!(f, "no method or operator for task {t}"),
             Failure::Operator(t) => write!(f, "operator {t}: precondition does not hold"),
-            Failure::Branch { task, method, branch, condition } => write!(
-                f,
-                "task {task}: method {method} branch {branch}: precondition {condition} does not hold"
-            ),
+            Failure::Branch {
+                task,
+                method,
+                branch,
+                conjunct,
+            } => {
+                let b = &method.branches[*branch];
+                let shown = match (&b.pre, conjunct) {
+                    (Cond::And(cs), Some(i)) if *i < cs.len() => &cs[*i],
+                    (pre, _) => pre,
+                };
+                let mut env = Env::default();
+                let base = env.alloc(method.vars.len());
+                env.unify_args(&method.params, base, task.args());
+                write!(
+                    f,
+                    "task {task}: method {} branch {}: precondition {} does not hold",
+                    method.name,
+                    b.name,
+                    crate::plan::show_cond(shown, &env, base, &method.vars)
+                )
+            }
         }
     }
 }
@@ -294,14 +312,14 @@ struct Search<'a> {
     events: Vec<Event>,
     steps: Vec<Step>,
     path: FxHashSet<u64>,
-    failure: Option<(usize, Failure)>,
+    failure: Option<(usize, Failure<'a>)>,
     limit_hit: bool,
     next_id: u32,
     roots: Vec<u32>,
     tables: Tables,
 }
 
-impl Search<'_> {
+impl<'a> Search<'a> {
     fn out_of_limits(&mut self) -> bool {
         self.nodes += 1;
         if self.nodes > self.options.max_nodes {
@@ -317,7 +335,7 @@ impl Search<'_> {
         false
     }
 
-    fn fail(&mut self, why: impl FnOnce() -> Failure) {
+    fn fail(&mut self, why: impl FnOnce() -> Failure<'a>) {
         let depth = self.events.len();
         if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
             self.failure = Some((depth, why()));
@@ -482,7 +500,7 @@ impl Search<'_> {
         self.path.insert(task_key);
         let mut result = Flow::Continue(());
         'methods: for method in methods {
-            for branch in &method.branches {
+            for (branch_index, branch) in method.branches.iter().enumerate() {
                 let mut applied = false;
                 // Answers are fetched in growing batches, so that a branch with
                 // very many answers is not enumerated in full before the first
@@ -502,23 +520,13 @@ impl Search<'_> {
                             if answers.is_empty() {
                                 let depth = self.events.len();
                                 if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
-                                    let conjunct = match (&branch.pre, blocked) {
-                                        (Cond::And(cs), Some(i)) if i < cs.len() => &cs[i],
-                                        _ => &branch.pre,
-                                    };
-                                    let shown = crate::plan::show_cond(
-                                        conjunct,
-                                        &p.env,
-                                        base,
-                                        &method.vars,
-                                    );
                                     self.failure = Some((
                                         depth,
                                         Failure::Branch {
                                             task: task.term.clone(),
-                                            method: method.name,
-                                            branch: branch.name,
-                                            condition: shown,
+                                            method,
+                                            branch: branch_index,
+                                            conjunct: blocked,
                                         },
                                     ));
                                 }

@@ -45,6 +45,9 @@ pub struct Prover<'a> {
     /// Goals tried, for the planner's limits.
     pub steps: u64,
     tables: Option<&'a Tables>,
+    /// Whether answers record the facts they used; off inside negations,
+    /// whose facts are never kept.
+    recording: bool,
 }
 
 const MAX_AXIOM_DEPTH: u32 = 400;
@@ -60,6 +63,7 @@ impl<'a> Prover<'a> {
             depth: 0,
             steps: 0,
             tables: None,
+            recording: true,
         }
     }
 
@@ -177,11 +181,13 @@ impl<'a> Prover<'a> {
     pub fn holds(&mut self, cond: &Cond, base: u32) -> bool {
         let mark = self.env.mark();
         let sup = self.support.len();
+        let recording = std::mem::replace(&mut self.recording, false);
         let mut found = false;
         let _ = self.prove(cond, base, &mut |_| {
             found = true;
             Flow::Break(())
         });
+        self.recording = recording;
         self.env.undo(mark);
         self.support.truncate(sup);
         found
@@ -344,6 +350,8 @@ impl<'a> Prover<'a> {
                     let mut found: Vec<(Vec<Term>, Vec<Support>)> = Vec::new();
                     let mut complete = true;
                     let sup = self.support.len();
+                    // The table keeps the facts behind each answer, whoever asks.
+                    let recording = std::mem::replace(&mut self.recording, true);
                     let _ = self.atom_untabled(pred, args, base, &mut |p| {
                         match args
                             .iter()
@@ -359,6 +367,7 @@ impl<'a> Prover<'a> {
                         }
                         Flow::Continue(())
                     });
+                    self.recording = recording;
                     if !complete {
                         return self.atom_untabled(pred, args, base, k);
                     }
@@ -371,7 +380,9 @@ impl<'a> Prover<'a> {
                 let mark = self.env.mark();
                 if self.env.unify_args(args, base, ground) {
                     let sup = self.support.len();
-                    self.support.extend(support.iter().cloned());
+                    if self.recording {
+                        self.support.extend(support.iter().cloned());
+                    }
                     let r = k(self);
                     self.support.truncate(sup);
                     self.env.undo(mark);
@@ -397,14 +408,19 @@ impl<'a> Prover<'a> {
         for fact in state.candidates(pred, first.as_ref()) {
             let mark = self.env.mark();
             if self.env.unify_args(args, base, fact.args()) {
-                self.support.push(Support {
-                    fact: fact.clone(),
-                    label: state
-                        .label(fact)
-                        .unwrap_or_else(|| Symbol::new("Plan step")),
-                });
+                let recording = self.recording;
+                if recording {
+                    self.support.push(Support {
+                        fact: fact.clone(),
+                        label: state
+                            .label(fact)
+                            .unwrap_or_else(|| Symbol::new("Plan step")),
+                    });
+                }
                 let r = k(self);
-                self.support.pop();
+                if recording {
+                    self.support.pop();
+                }
                 self.env.undo(mark);
                 r?;
             } else {
@@ -448,10 +464,13 @@ impl<'a> Prover<'a> {
                 let mut any = false;
                 let r = self.prove(branch, frame, &mut |p| {
                     any = true;
-                    let head = args
-                        .iter()
-                        .map(|a| p.env.ground(a, base))
-                        .collect::<Option<Vec<_>>>();
+                    let head = if p.recording {
+                        args.iter()
+                            .map(|a| p.env.ground(a, base))
+                            .collect::<Option<Vec<_>>>()
+                    } else {
+                        None
+                    };
                     let pushed = head.is_some();
                     if let Some(items) = head {
                         p.support.push(Support {
