@@ -42,4 +42,49 @@ fn main() {
             plan_pills(&pill.domain, &ctx, &Options::default()).unwrap(),
         ))
     });
+    // The benchmark's week: ten medications, half the pills in, some misplaced.
+    let mut week = Context::child(&Arc::new(pill.knowledge.clone()));
+    week.load_str(&ten_medications(), "<week>").unwrap();
+    time("10 medications, 7x4", &mut || {
+        drop(std::hint::black_box(
+            plan_pills(&pill.domain, &week, &Options::default()).unwrap(),
+        ))
+    });
+}
+
+fn ten_medications() -> String {
+    const SLOTS: [&str; 4] = ["morning", "noon", "evening", "bedtime"];
+    const WEEK: [&str; 7] = [
+        "Sunday",
+        "Monday",
+        "Tuesday",
+        "Wednesday",
+        "Thursday",
+        "Friday",
+        "Saturday",
+    ];
+    let mut out = String::from(
+        "(caseName bench) (isa user Patient) (prefers user (sortOrder byMedication))\n",
+    );
+    for m in 0..10 {
+        out += &format!("(isa Med{m} Medication) (maxPerDay Med{m} 3)\n");
+        if m < 6 {
+            out += &format!("(takenAt Med{m} {}) (dosesPerDay Med{m} 1)\n", SLOTS[m % 4]);
+        } else {
+            out += &format!("(takenBeforeActivity Med{m}) (prefers user (medicationBeforeActivityBy Med{m} {}))\n", m % 2);
+        }
+    }
+    for d in (1..7).step_by(3) {
+        out += &format!(
+            "(isa act{d} PhysicalTherapy) (onDay act{d} {}) (atTime act{d} \"1pm\")\n",
+            WEEK[d]
+        );
+    }
+    for m in 0..6 {
+        for d in (0..7).filter(|d| (d + m) % 2 == 0) {
+            let slot = if (d + m) % 5 == 0 { (m + 1) % 4 } else { m % 4 };
+            out += &format!("(pillAt Med{m} {} {})\n", WEEK[d], SLOTS[slot]);
+        }
+    }
+    out
 }

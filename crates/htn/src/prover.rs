@@ -344,7 +344,8 @@ impl<'a> Prover<'a> {
         if let Some(tables) = self.tables.filter(|t| t.is_static(pred)) {
             let pattern: Vec<Option<Term>> =
                 args.iter().map(|a| self.env.ground(a, base)).collect();
-            let answers = match tables.get(pred, &pattern) {
+            let key = Tables::key(pred, &pattern);
+            let answers = match tables.get(key, pred, &pattern) {
                 Some(a) => a,
                 None => {
                     let mut found: Vec<(Vec<Term>, Vec<Support>)> = Vec::new();
@@ -372,7 +373,7 @@ impl<'a> Prover<'a> {
                         return self.atom_untabled(pred, args, base, k);
                     }
                     let found = std::rc::Rc::new(found);
-                    tables.put(pred, pattern, std::rc::Rc::clone(&found));
+                    tables.put(key, pred, pattern, std::rc::Rc::clone(&found));
                     found
                 }
             };

@@ -16,14 +16,14 @@ use crate::prover::Support;
 /// The answers of one call pattern: each answer's arguments and the facts it used.
 pub type Answers = Rc<Vec<(Vec<Term>, Vec<Support>)>>;
 
-/// A call pattern: the predicate and which arguments are bound to what.
-type CallPattern = (Pred, Vec<Option<Term>>);
+/// Stored answers under one hash: the call patterns and their answers.
+type Bucket = Vec<(Pred, Vec<Option<Term>>, Answers)>;
 
 /// Which derived predicates are static, and their answers so far.
 #[derive(Default)]
 pub struct Tables {
     static_preds: FxHashSet<Pred>,
-    answers: RefCell<FxHashMap<CallPattern, Answers>>,
+    answers: RefCell<FxHashMap<u64, Bucket>>,
 }
 
 /// The predicates a condition asks about (`isa` asks about `isa` and `genls`).
@@ -117,16 +117,31 @@ impl Tables {
         self.static_preds.contains(&pred)
     }
 
+    /// The hash a call pattern is stored under.
+    pub fn key(pred: Pred, pattern: &[Option<Term>]) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = rustc_hash::FxHasher::default();
+        pred.hash(&mut h);
+        pattern.hash(&mut h);
+        h.finish()
+    }
+
     /// The answers stored for a call pattern.
-    pub fn get(&self, pred: Pred, pattern: &[Option<Term>]) -> Option<Answers> {
+    pub fn get(&self, key: u64, pred: Pred, pattern: &[Option<Term>]) -> Option<Answers> {
         self.answers
             .borrow()
-            .get(&(pred, pattern.to_vec()))
-            .cloned()
+            .get(&key)?
+            .iter()
+            .find(|(p, pat, _)| *p == pred && pat.as_slice() == pattern)
+            .map(|(_, _, a)| Rc::clone(a))
     }
 
     /// Stores the answers of a call pattern.
-    pub fn put(&self, pred: Pred, pattern: Vec<Option<Term>>, answers: Answers) {
-        self.answers.borrow_mut().insert((pred, pattern), answers);
+    pub fn put(&self, key: u64, pred: Pred, pattern: Vec<Option<Term>>, answers: Answers) {
+        self.answers
+            .borrow_mut()
+            .entry(key)
+            .or_default()
+            .push((pred, pattern, answers));
     }
 }
