@@ -970,6 +970,30 @@ impl<'k, 'v> Solver<'k, 'v> {
         Ok(())
     }
 
+    /// Succeeds when two terms unify, undoing the bindings afterwards.
+    #[allow(clippy::too_many_arguments)]
+    fn succeed_if_unified(
+        &mut self,
+        a: &PTerm,
+        a_base: u32,
+        b: &PTerm,
+        b_base: u32,
+        builtin: Builtin,
+        args: &Arc<[PTerm]>,
+        base: u32,
+        next: &Cont,
+        depth: usize,
+    ) -> Result<Flow, KbError> {
+        let mark = self.env.trail.len();
+        let flow = if self.env.unify(a, a_base, b, b_base) {
+            self.succeed(builtin, args, base, next, depth)
+        } else {
+            Ok(ControlFlow::Continue(()))
+        };
+        self.env.undo_to(mark);
+        flow
+    }
+
     fn succeed(
         &mut self,
         builtin: Builtin,
@@ -999,16 +1023,9 @@ impl<'k, 'v> Solver<'k, 'v> {
         let name = builtin_name(builtin);
         let fail = Ok(ControlFlow::Continue(()));
         match builtin {
-            Builtin::Equal => {
-                let mark = self.env.trail.len();
-                let flow = if self.env.unify(&args[0], base, &args[1], base) {
-                    self.succeed(builtin, args, base, next, depth)
-                } else {
-                    fail
-                };
-                self.env.undo_to(mark);
-                flow
-            }
+            Builtin::Equal => self.succeed_if_unified(
+                &args[0], base, &args[1], base, builtin, args, base, next, depth,
+            ),
             Builtin::Different => {
                 let mut values = Vec::with_capacity(args.len());
                 for arg in args.iter() {
@@ -1077,14 +1094,17 @@ impl<'k, 'v> Solver<'k, 'v> {
                         let Some(value) = value.to_term() else {
                             return fail;
                         };
-                        let mark = self.env.trail.len();
-                        let flow = if self.env.unify(&args[i], base, &PTerm::Ground(value), 0) {
-                            self.succeed(builtin, args, base, next, depth)
-                        } else {
-                            fail
-                        };
-                        self.env.undo_to(mark);
-                        flow
+                        self.succeed_if_unified(
+                            &args[i],
+                            base,
+                            &PTerm::Ground(value),
+                            0,
+                            builtin,
+                            args,
+                            base,
+                            next,
+                            depth,
+                        )
                     }
                 }
             }
@@ -1102,13 +1122,10 @@ impl<'k, 'v> Solver<'k, 'v> {
                     });
                 };
                 for item in items.iter().cloned() {
-                    let mark = self.env.trail.len();
-                    let flow = if self.env.unify(&args[0], base, &PTerm::Ground(item), 0) {
-                        self.succeed(builtin, args, base, next, depth)
-                    } else {
-                        Ok(ControlFlow::Continue(()))
-                    };
-                    self.env.undo_to(mark);
+                    let item = PTerm::Ground(item);
+                    let flow = self.succeed_if_unified(
+                        &args[0], base, &item, 0, builtin, args, base, next, depth,
+                    );
                     if flow?.is_break() {
                         return Ok(ControlFlow::Break(()));
                     }
@@ -1140,14 +1157,17 @@ impl<'k, 'v> Solver<'k, 'v> {
                         why: format!("\"{text}\" is not a clock time such as \"1pm\", \"8:30pm\" or \"13:00\""),
                     });
                 };
-                let mark = self.env.trail.len();
-                let flow = if self.env.unify(&args[1], base, &PTerm::Ground(hour), 0) {
-                    self.succeed(builtin, args, base, next, depth)
-                } else {
-                    fail
-                };
-                self.env.undo_to(mark);
-                flow
+                self.succeed_if_unified(
+                    &args[1],
+                    base,
+                    &PTerm::Ground(hour),
+                    0,
+                    builtin,
+                    args,
+                    base,
+                    next,
+                    depth,
+                )
             }
             Builtin::Isa => self.isa(args, base, next, depth),
             Builtin::Count => {
@@ -1165,18 +1185,10 @@ impl<'k, 'v> Solver<'k, 'v> {
                     solutions += 1;
                     ControlFlow::Continue(())
                 })?;
-                let mark = self.env.trail.len();
-                let flow =
-                    if self
-                        .env
-                        .unify(&args[0], base, &PTerm::Ground(Term::Int(solutions)), 0)
-                    {
-                        self.succeed(builtin, args, base, next, depth)
-                    } else {
-                        fail
-                    };
-                self.env.undo_to(mark);
-                flow
+                let solutions = PTerm::Ground(Term::Int(solutions));
+                self.succeed_if_unified(
+                    &args[0], base, &solutions, 0, builtin, args, base, next, depth,
+                )
             }
         }
     }
