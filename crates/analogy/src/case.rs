@@ -206,7 +206,11 @@ impl Case {
     }
 
     /// Adds a fact; `vocabulary` types its predicates.
-    pub fn add_fact(&mut self, fact: &Term, vocabulary: &Vocabulary) -> Result<ItemId, AnalogyError> {
+    pub fn add_fact(
+        &mut self,
+        fact: &Term,
+        vocabulary: &Vocabulary,
+    ) -> Result<ItemId, AnalogyError> {
         self.add_fact_at(fact, vocabulary, &origin_only(&self.name.clone()))
     }
 
@@ -408,8 +412,11 @@ mod tests {
         let v = Vocabulary::default();
         let facts = [
             read_term("(greater (pressure beaker) (pressure vial))", "t").unwrap(),
-            read_term("(cause (greater (pressure beaker) (pressure vial)) (flow beaker))", "t")
-                .unwrap(),
+            read_term(
+                "(cause (greater (pressure beaker) (pressure vial)) (flow beaker))",
+                "t",
+            )
+            .unwrap(),
         ];
         let case = Case::from_facts("c", &facts, &v).unwrap();
         assert_eq!(case.fact_count(), 2);
@@ -422,7 +429,9 @@ mod tests {
     fn refuses_variables_and_atoms_as_facts() {
         let v = Vocabulary::default();
         let mut case = Case::new("c");
-        let err = case.add_fact(&read_term("(likes ?x tea)", "t").unwrap(), &v).unwrap_err();
+        let err = case
+            .add_fact(&read_term("(likes ?x tea)", "t").unwrap(), &v)
+            .unwrap_err();
         assert!(err.to_string().contains("ground"), "{err}");
         assert!(case.add_fact(&Term::sym("tea"), &v).is_err());
     }
@@ -431,10 +440,16 @@ mod tests {
     fn unknown_predicates_warn_when_a_vocabulary_is_given() {
         let v = Vocabulary::parse_vcb("(defpredicate likes (a b) relation)", "v").unwrap();
         let mut case = Case::new("c");
-        case.add_fact(&read_term("(adores ann tea)", "t").unwrap(), &v).unwrap();
+        case.add_fact(&read_term("(adores ann tea)", "t").unwrap(), &v)
+            .unwrap();
         assert_eq!(case.warnings().len(), 1);
         assert!(case.warnings()[0].contains("adores"));
-        let err = case.add_fact(&read_term("(likes ann)", "t").unwrap(), &v).unwrap_err();
-        assert!(err.to_string().contains("likes takes 2 argument(s)"), "{err}");
+        let err = case
+            .add_fact(&read_term("(likes ann)", "t").unwrap(), &v)
+            .unwrap_err();
+        assert!(
+            err.to_string().contains("likes takes 2 argument(s)"),
+            "{err}"
+        );
     }
 }

@@ -25,7 +25,10 @@ pub fn parse_dgr(text: &str, origin: &str, vocabulary: &Vocabulary) -> Result<Ca
     let mut description = None;
     for form in lisp::read_all(text, origin)? {
         let Some(items) = form.list() else {
-            return Err(syntax(&form.location, format!("expected a definition, found {form}")));
+            return Err(syntax(
+                &form.location,
+                format!("expected a definition, found {form}"),
+            ));
         };
         match items.first().and_then(Datum::head_name) {
             Some("defdescription") => {
@@ -69,11 +72,19 @@ fn syntax(location: &Location, message: String) -> AnalogyError {
 fn read_description(form: &Datum, vocabulary: &Vocabulary) -> Result<Case, AnalogyError> {
     let items = form.list().unwrap_or(&[]);
     let Some(name) = items.get(1) else {
-        return Err(syntax(&form.location, "a defdescription needs a name".into()));
+        return Err(syntax(
+            &form.location,
+            "a defdescription needs a name".into(),
+        ));
     };
     let name = match &name.value {
         Value::Atom(text) | Value::Str(text) => text.clone(),
-        Value::List(_) => return Err(syntax(&name.location, "a description's name is a symbol".into())),
+        Value::List(_) => {
+            return Err(syntax(
+                &name.location,
+                "a description's name is a symbol".into(),
+            ))
+        }
     };
     let options = &items[2..];
     let mut expressions = None;
@@ -92,13 +103,19 @@ fn read_description(form: &Datum, vocabulary: &Vocabulary) -> Result<Case, Analo
         at += 2;
     }
     let Some(expressions) = expressions.and_then(Datum::list) else {
-        return Err(syntax(&form.location, format!("description {name} has no expressions list")));
+        return Err(syntax(
+            &form.location,
+            format!("description {name} has no expressions list"),
+        ));
     };
     let mut named: FxHashMap<&str, &Datum> = FxHashMap::default();
     let mut listed = Vec::with_capacity(expressions.len());
     for entry in expressions {
         let Some(parts) = entry.list() else {
-            return Err(syntax(&entry.location, format!("expected an expression, found {entry}")));
+            return Err(syntax(
+                &entry.location,
+                format!("expected an expression, found {entry}"),
+            ));
         };
         let expression = match parts.first() {
             Some(first) if first.list().is_some() => {
@@ -110,7 +127,10 @@ fn read_description(form: &Datum, vocabulary: &Vocabulary) -> Result<Case, Analo
                                 named.insert(n, first);
                             }
                             None => {
-                                return Err(syntax(&parts[at].location, ":name needs a symbol".into()))
+                                return Err(syntax(
+                                    &parts[at].location,
+                                    ":name needs a symbol".into(),
+                                ))
                             }
                         }
                     }
@@ -156,15 +176,18 @@ impl<'a> Builder<'a> {
         }
         let parts = datum.list().unwrap_or(&[]);
         let Some(functor) = parts.first().and_then(Datum::atom) else {
-            return Err(syntax(&datum.location, format!("an expression starts with a predicate, not {datum}")));
+            return Err(syntax(
+                &datum.location,
+                format!("an expression starts with a predicate, not {datum}"),
+            ));
         };
         let mut args = Vec::with_capacity(parts.len().saturating_sub(1));
         for arg in &parts[1..] {
             args.push(self.argument(arg)?);
         }
-        let id = self
-            .case
-            .add_expr(Symbol::new(functor), args, self.vocabulary, &datum.location)?;
+        let id =
+            self.case
+                .add_expr(Symbol::new(functor), args, self.vocabulary, &datum.location)?;
         self.resolved.insert(datum as *const Datum, id);
         Ok(id)
     }
@@ -177,7 +200,8 @@ impl<'a> Builder<'a> {
                 None => Ok(self.case.add_entity(atom_term(text))),
                 Some(target) => {
                     if let Some(at) = self.resolving.iter().position(|(n, _)| *n == text.as_str()) {
-                        let mut cycle: Vec<&str> = self.resolving[at..].iter().map(|(n, _)| *n).collect();
+                        let mut cycle: Vec<&str> =
+                            self.resolving[at..].iter().map(|(n, _)| *n).collect();
                         cycle.push(text);
                         return Err(AnalogyError::CyclicNames {
                             location: self.resolving[at].1.location.clone(),
@@ -211,7 +235,8 @@ fn atom_term(text: &str) -> Term {
 mod tests {
     use super::*;
 
-    const VOCAB: &str = "(defpredicate greater (a b) relation)\n(defpredicate pressure (a) function)";
+    const VOCAB: &str =
+        "(defpredicate greater (a b) relation)\n(defpredicate pressure (a) function)";
 
     #[test]
     fn names_refer_to_expressions() {
@@ -223,7 +248,14 @@ mod tests {
         )
         .unwrap();
         let facts: Vec<String> = case.facts().iter().map(|f| f.to_string()).collect();
-        assert_eq!(facts, ["(pressure b)", "(pressure v)", "(greater (pressure b) (pressure v))"]);
+        assert_eq!(
+            facts,
+            [
+                "(pressure b)",
+                "(pressure v)",
+                "(greater (pressure b) (pressure v))"
+            ]
+        );
     }
 
     #[test]
@@ -237,14 +269,21 @@ mod tests {
         .unwrap_err();
         assert!(matches!(err, AnalogyError::CyclicNames { .. }), "{err}");
         assert!(err.to_string().starts_with("d.dgr:"), "{err}");
-        assert!(err.to_string().contains("a -> b -> a") || err.to_string().contains("b -> a -> b"), "{err}");
+        assert!(
+            err.to_string().contains("a -> b -> a") || err.to_string().contains("b -> a -> b"),
+            "{err}"
+        );
     }
 
     #[test]
     fn arity_mismatch_is_an_error_with_the_line() {
         let v = Vocabulary::parse_vcb(VOCAB, "v").unwrap();
-        let err = parse_dgr("(defdescription d expressions (\n\n((greater b) :name g)))", "d.dgr", &v)
-            .unwrap_err();
+        let err = parse_dgr(
+            "(defdescription d expressions (\n\n((greater b) :name g)))",
+            "d.dgr",
+            &v,
+        )
+        .unwrap_err();
         assert_eq!(
             err.to_string(),
             "d.dgr:3:2: greater takes 2 argument(s) but (greater b) gives 1"

@@ -213,9 +213,7 @@ impl Reader<'_> {
                         Some('"') => break,
                         Some('\\') => match self.bump() {
                             Some(c) => text.push(c),
-                            None => {
-                                return Err(self.error(location, "this string is never closed"))
-                            }
+                            None => return Err(self.error(location, "this string is never closed")),
                         },
                         Some(c) => text.push(c),
                     }
@@ -256,7 +254,8 @@ mod tests {
 
     #[test]
     fn reads_lists_atoms_and_skips_comments() {
-        let text = "; a comment\n#|| block\n (ignored) ||#\n(sme:defentity water :type inanimate)\n\"s\"";
+        let text =
+            "; a comment\n#|| block\n (ignored) ||#\n(sme:defentity water :type inanimate)\n\"s\"";
         let data = read_all(text, "t").unwrap();
         assert_eq!(data.len(), 2);
         assert_eq!(data[0].to_string(), "(sme:defentity water :type inanimate)");

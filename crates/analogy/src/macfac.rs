@@ -59,7 +59,7 @@ impl ContentVector {
             .into_iter()
             .map(|(s, c)| (s, if norm > 0.0 { c / norm } else { 0.0 }))
             .collect();
-        entries.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        entries.sort_unstable_by_key(|e| e.0);
         ContentVector { entries }
     }
 
@@ -120,7 +120,8 @@ impl Library {
 
     /// Adds a case and returns its index.
     pub fn add(&mut self, case: Case) -> usize {
-        self.vectors.push(ContentVector::of(&case, &self.ubiquitous));
+        self.vectors
+            .push(ContentVector::of(&case, &self.ubiquitous));
         self.cases.push(case);
         self.cases.len() - 1
     }
@@ -197,7 +198,11 @@ mod tests {
     use candor_kb::read_terms;
 
     fn case(name: &str, text: &str) -> Case {
-        let facts: Vec<_> = read_terms(text, name).unwrap().into_iter().map(|s| s.term).collect();
+        let facts: Vec<_> = read_terms(text, name)
+            .unwrap()
+            .into_iter()
+            .map(|s| s.term)
+            .collect();
         Case::from_facts(name, &facts, &Vocabulary::default()).unwrap()
     }
 

@@ -76,7 +76,10 @@ impl Generalization {
 
     /// The facts at least as probable as `cutoff`.
     pub fn summary(&self, cutoff: f64) -> Vec<(Term, f64)> {
-        self.facts().into_iter().filter(|(_, p)| *p >= cutoff).collect()
+        self.facts()
+            .into_iter()
+            .filter(|(_, p)| *p >= cutoff)
+            .collect()
     }
 
     fn update_probabilities(&mut self) {
@@ -87,7 +90,12 @@ impl Generalization {
     }
 
     /// Merges `case` in, through `mapping` from this generalization (base) to the case (target).
-    fn assimilate(&mut self, case: &Case, mapping: &Mapping, vocabulary: &Vocabulary) -> Result<(), AnalogyError> {
+    fn assimilate(
+        &mut self,
+        case: &Case,
+        mapping: &Mapping,
+        vocabulary: &Vocabulary,
+    ) -> Result<(), AnalogyError> {
         let mut into: FxHashMap<ItemId, ItemId> = FxHashMap::default();
         for &(g, c) in &mapping.correspondences {
             into.insert(c, g);
@@ -133,7 +141,8 @@ impl Generalization {
                     translated.push(self.translate(case, a, into, vocabulary)?);
                 }
                 let location = origin_only(self.case.name());
-                self.case.add_expr(*functor, translated, vocabulary, &location)?
+                self.case
+                    .add_expr(*functor, translated, vocabulary, &location)?
             }
         };
         into.insert(id, g);
@@ -236,7 +245,9 @@ impl Pool {
         }
         let Some((is_generalization, index, similarity)) = best else {
             self.examples.push(case);
-            return Ok(Assimilation::Kept { best_similarity: None });
+            return Ok(Assimilation::Kept {
+                best_similarity: None,
+            });
         };
         if similarity < self.params.assimilation_threshold {
             self.examples.push(case);
@@ -302,7 +313,12 @@ impl Pool {
             decimal(self.params.probability_cutoff)
         );
         for g in &self.generalizations {
-            let _ = writeln!(out, "(sageGeneralization {name} {} {})", Term::sym(g.name()), g.size);
+            let _ = writeln!(
+                out,
+                "(sageGeneralization {name} {} {})",
+                Term::sym(g.name()),
+                g.size
+            );
         }
         for e in &self.examples {
             let _ = writeln!(out, "(sageExample {name} {})", Term::sym(e.name()));
@@ -332,7 +348,11 @@ impl Pool {
     }
 
     /// Reads a pool from a `.krf` file written by [`Pool::write_krf`].
-    pub fn read_krf(path: &Path, sme: SmeParams, vocabulary: Vocabulary) -> Result<Pool, AnalogyError> {
+    pub fn read_krf(
+        path: &Path,
+        sme: SmeParams,
+        vocabulary: Vocabulary,
+    ) -> Result<Pool, AnalogyError> {
         let text = std::fs::read_to_string(path).map_err(|source| AnalogyError::Io {
             path: path.display().to_string(),
             source,
@@ -341,8 +361,20 @@ impl Pool {
     }
 
     /// Reads a pool from `.krf` text.
-    pub fn parse_krf(text: &str, origin: &str, sme: SmeParams, vocabulary: Vocabulary) -> Result<Pool, AnalogyError> {
-        let mut pool = Pool::new("", SageParams { sme, ..SageParams::default() }, vocabulary);
+    pub fn parse_krf(
+        text: &str,
+        origin: &str,
+        sme: SmeParams,
+        vocabulary: Vocabulary,
+    ) -> Result<Pool, AnalogyError> {
+        let mut pool = Pool::new(
+            "",
+            SageParams {
+                sme,
+                ..SageParams::default()
+            },
+            vocabulary,
+        );
         let mut sizes: Vec<(Symbol, usize, Location)> = Vec::new();
         let mut example_names: Vec<Symbol> = Vec::new();
         let mut gen_facts: FxHashMap<Symbol, Vec<(Term, usize, Location)>> = FxHashMap::default();
@@ -358,36 +390,58 @@ impl Pool {
             let head = fact.functor().map(Symbol::as_str).unwrap_or("");
             let args = fact.args();
             match (item.microtheory, head) {
-                (None, "sagePool") => pool.name = symbol_arg(args, 0).ok_or_else(|| bad("sagePool names the pool"))?.to_string(),
+                (None, "sagePool") => {
+                    pool.name = symbol_arg(args, 0)
+                        .ok_or_else(|| bad("sagePool names the pool"))?
+                        .to_string()
+                }
                 (None, "sageAssimilationThreshold") => {
-                    pool.params.assimilation_threshold =
-                        args.get(1).and_then(Term::as_number).ok_or_else(|| bad("the threshold is a number"))?
+                    pool.params.assimilation_threshold = args
+                        .get(1)
+                        .and_then(Term::as_number)
+                        .ok_or_else(|| bad("the threshold is a number"))?
                 }
                 (None, "sageProbabilityCutoff") => {
-                    pool.params.probability_cutoff =
-                        args.get(1).and_then(Term::as_number).ok_or_else(|| bad("the cutoff is a number"))?
+                    pool.params.probability_cutoff = args
+                        .get(1)
+                        .and_then(Term::as_number)
+                        .ok_or_else(|| bad("the cutoff is a number"))?
                 }
                 (None, "sageGeneralization") => {
-                    let g = symbol_arg(args, 1).ok_or_else(|| bad("sageGeneralization POOL NAME SIZE"))?;
+                    let g = symbol_arg(args, 1)
+                        .ok_or_else(|| bad("sageGeneralization POOL NAME SIZE"))?;
                     let size = args
                         .get(2)
                         .and_then(Term::as_number)
                         .filter(|s| *s >= 1.0)
-                        .ok_or_else(|| bad("a generalization's size is a whole number of at least 1"))?;
+                        .ok_or_else(|| {
+                            bad("a generalization's size is a whole number of at least 1")
+                        })?;
                     sizes.push((g, size as usize, item.location.clone()));
                 }
-                (None, "sageExample") => {
-                    example_names.push(symbol_arg(args, 1).ok_or_else(|| bad("sageExample POOL NAME"))?)
+                (None, "sageExample") => example_names
+                    .push(symbol_arg(args, 1).ok_or_else(|| bad("sageExample POOL NAME"))?),
+                (None, _) => {
+                    return Err(bad("expected sagePool, sageGeneralization or sageExample"))
                 }
-                (None, _) => return Err(bad("expected sagePool, sageGeneralization or sageExample")),
                 (Some(mt), "sageFact") if sizes.iter().any(|(g, _, _)| *g == mt) => {
                     let [fact, count] = args else {
                         return Err(bad("sageFact FACT COUNT"));
                     };
-                    let count = count.as_number().filter(|c| *c >= 0.0).ok_or_else(|| bad("a fact's count is a whole number"))?;
-                    gen_facts.entry(mt).or_default().push((fact.clone(), count as usize, item.location.clone()));
+                    let count = count
+                        .as_number()
+                        .filter(|c| *c >= 0.0)
+                        .ok_or_else(|| bad("a fact's count is a whole number"))?;
+                    gen_facts.entry(mt).or_default().push((
+                        fact.clone(),
+                        count as usize,
+                        item.location.clone(),
+                    ));
                 }
-                (Some(mt), _) => example_facts.entry(mt).or_default().push((fact.clone(), item.location.clone())),
+                (Some(mt), _) => example_facts
+                    .entry(mt)
+                    .or_default()
+                    .push((fact.clone(), item.location.clone())),
             }
         }
         if pool.name.is_empty() {
@@ -436,7 +490,11 @@ mod tests {
     use candor_kb::read_terms;
 
     fn case(name: &str, text: &str) -> Case {
-        let facts: Vec<_> = read_terms(text, name).unwrap().into_iter().map(|s| s.term).collect();
+        let facts: Vec<_> = read_terms(text, name)
+            .unwrap()
+            .into_iter()
+            .map(|s| s.term)
+            .collect();
         Case::from_facts(name, &facts, &Vocabulary::default()).unwrap()
     }
 
@@ -453,21 +511,38 @@ mod tests {
     #[test]
     fn similar_cases_form_a_generalization_with_probabilities() {
         let mut pool = Pool::new("prefs", SageParams::default(), Vocabulary::default());
-        assert_eq!(pool.add(morning_case("c1", "Levodopa", "(isa appt Walk)")).unwrap(), Assimilation::Kept { best_similarity: None });
+        assert_eq!(
+            pool.add(morning_case("c1", "Levodopa", "(isa appt Walk)"))
+                .unwrap(),
+            Assimilation::Kept {
+                best_similarity: None
+            }
+        );
         let formed = pool.add(morning_case("c2", "VitaminD", "")).unwrap();
-        assert!(matches!(formed, Assimilation::Formed { ref example, .. } if example == "c1"), "{formed:?}");
+        assert!(
+            matches!(formed, Assimilation::Formed { ref example, .. } if example == "c1"),
+            "{formed:?}"
+        );
         let joined = pool.add(morning_case("c3", "Aspirin", "")).unwrap();
         assert!(matches!(joined, Assimilation::Joined { .. }), "{joined:?}");
         let g = &pool.generalizations()[0];
         assert_eq!(g.size(), 3);
         let probability = |fact: &str| {
-            g.facts().into_iter().find(|(t, _)| t.to_string() == fact).map(|(_, p)| p)
+            g.facts()
+                .into_iter()
+                .find(|(t, _)| t.to_string() == fact)
+                .map(|(_, p)| p)
         };
         assert_eq!(probability("(prefers user (sortOrder byDay))"), Some(1.0));
         assert_eq!(probability("(isa appt Walk)"), Some(1.0 / 3.0));
-        assert!(g.summary(0.5).iter().all(|(t, _)| t.to_string() != "(isa appt Walk)"));
+        assert!(g
+            .summary(0.5)
+            .iter()
+            .all(|(t, _)| t.to_string() != "(isa appt Walk)"));
         // A dissimilar case stays an example.
-        let kept = pool.add(case("c4", "(owns bob car) (drives bob car)")).unwrap();
+        let kept = pool
+            .add(case("c4", "(owns bob car) (drives bob car)"))
+            .unwrap();
         assert!(matches!(kept, Assimilation::Kept { .. }));
         assert_eq!(pool.examples().len(), 1);
     }
@@ -475,11 +550,18 @@ mod tests {
     #[test]
     fn pools_round_trip_through_krf() {
         let mut pool = Pool::new("prefs", SageParams::default(), Vocabulary::default());
-        pool.add(morning_case("c1", "Levodopa", "(isa appt Walk)")).unwrap();
+        pool.add(morning_case("c1", "Levodopa", "(isa appt Walk)"))
+            .unwrap();
         pool.add(morning_case("c2", "VitaminD", "")).unwrap();
         pool.add(case("c4", "(owns bob car)")).unwrap();
         let text = pool.to_krf();
-        let back = Pool::parse_krf(&text, "pool.krf", SmeParams::default(), Vocabulary::default()).unwrap();
+        let back = Pool::parse_krf(
+            &text,
+            "pool.krf",
+            SmeParams::default(),
+            Vocabulary::default(),
+        )
+        .unwrap();
         assert_eq!(back.to_krf(), text);
         assert_eq!(back.generalizations()[0].size(), 2);
         assert_eq!(back.examples()[0].name(), "c4");
@@ -487,7 +569,16 @@ mod tests {
 
     #[test]
     fn bad_pool_statements_name_their_line() {
-        let err = Pool::parse_krf("(sagePool p)\n(sageGeneralization p g zero)", "p.krf", SmeParams::default(), Vocabulary::default()).unwrap_err();
-        assert!(err.to_string().starts_with("p.krf:2:1: bad pool file"), "{err}");
+        let err = Pool::parse_krf(
+            "(sagePool p)\n(sageGeneralization p g zero)",
+            "p.krf",
+            SmeParams::default(),
+            Vocabulary::default(),
+        )
+        .unwrap_err();
+        assert!(
+            err.to_string().starts_with("p.krf:2:1: bad pool file"),
+            "{err}"
+        );
     }
 }

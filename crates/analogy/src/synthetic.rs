@@ -52,7 +52,11 @@ pub fn synthetic_pair(facts: usize, noise: f64, seed: u64) -> Result<SyntheticPa
     while expressions.len() < facts {
         let higher = expressions.len() >= first_order;
         let relation = random.below(6) + if higher { 6 } else { 0 };
-        let pool = if higher { expressions.len() } else { entity_count };
+        let pool = if higher {
+            expressions.len()
+        } else {
+            entity_count
+        };
         let a = random.below(pool);
         let mut b = random.below(pool);
         if pool > 1 {
@@ -67,7 +71,13 @@ pub fn synthetic_pair(facts: usize, noise: f64, seed: u64) -> Result<SyntheticPa
     let noisy: Vec<bool> = (0..facts)
         .map(|_| (random.next() as f64 / u64::MAX as f64) < noise)
         .collect();
-    let relation_name = |r: usize| if r < 6 { FIRST_ORDER[r] } else { HIGHER_ORDER[r - 6] };
+    let relation_name = |r: usize| {
+        if r < 6 {
+            FIRST_ORDER[r]
+        } else {
+            HIGHER_ORDER[r - 6]
+        }
+    };
     let build = |entity: &dyn Fn(usize) -> Term, changed: &dyn Fn(usize) -> usize| -> Vec<Term> {
         let mut terms: Vec<Term> = Vec::with_capacity(facts);
         for (at, &(relation, [a, b])) in expressions.iter().enumerate() {

@@ -115,7 +115,10 @@ impl Vocabulary {
                 message,
             };
             let Some(items) = form.list() else {
-                return Err(fail(&form.location, format!("expected a definition, found {form}")));
+                return Err(fail(
+                    &form.location,
+                    format!("expected a definition, found {form}"),
+                ));
             };
             let head = items.first().and_then(Datum::head_name).unwrap_or("");
             match head {
@@ -154,7 +157,11 @@ fn predicate_definition(
     };
     let arity = match args.list() {
         Some(list) => list.len(),
-        None => return Err(fail(format!("{name}: the argument list must be a list, not {args}"))),
+        None => {
+            return Err(fail(format!(
+                "{name}: the argument list must be a list, not {args}"
+            )))
+        }
     };
     let kind = match kind.atom() {
         Some("relation" | "taxonomy") => PredicateKind::Relation,
@@ -209,6 +216,9 @@ mod tests {
     #[test]
     fn bad_kind_is_an_error_with_its_line() {
         let err = Vocabulary::parse_vcb("\n(defpredicate p (a) colour)", "v.vcb").unwrap_err();
-        assert!(err.to_string().starts_with("v.vcb:2:1: p: the kind is"), "{err}");
+        assert!(
+            err.to_string().starts_with("v.vcb:2:1: p: the kind is"),
+            "{err}"
+        );
     }
 }

@@ -8,7 +8,9 @@ use candor_analogy::{match_cases, read_dgr, Case, Match, SmeParams, Vocabulary};
 use serde_json::Value;
 
 fn data(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/sme").join(path)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/sme")
+        .join(path)
 }
 
 fn vocabulary() -> Vocabulary {
@@ -31,7 +33,11 @@ fn strings(value: &Value) -> BTreeSet<String> {
         .iter()
         .map(|v| match v {
             Value::String(s) => s.clone(),
-            Value::Array(pair) => format!("{} => {}", pair[0].as_str().unwrap(), pair[1].as_str().unwrap()),
+            Value::Array(pair) => format!(
+                "{} => {}",
+                pair[0].as_str().unwrap(),
+                pair[1].as_str().unwrap()
+            ),
             other => other.to_string(),
         })
         .collect();
@@ -49,10 +55,16 @@ fn close(a: f64, b: f64) -> bool {
 fn mapping_agrees(expected: &Value, actual: &Value) -> Result<(), String> {
     for key in ["mh-count", "root-mh-count"] {
         if expected[key] != actual[key] {
-            return Err(format!("{key}: expected {} got {}", expected[key], actual[key]));
+            return Err(format!(
+                "{key}: expected {} got {}",
+                expected[key], actual[key]
+            ));
         }
     }
-    let (e, a) = (expected["score"].as_f64().unwrap(), actual["score"].as_f64().unwrap());
+    let (e, a) = (
+        expected["score"].as_f64().unwrap(),
+        actual["score"].as_f64().unwrap(),
+    );
     if !close(a, e) {
         return Err(format!("score: expected {e} got {a}"));
     }
@@ -84,7 +96,10 @@ fn reproduces_sme_v4_regression_results() {
         let actual = m.to_json();
         for key in ["mh-count", "mapping-count", "kernel-count"] {
             if test[key] != actual[key] {
-                failures.push(format!("{name}: {key}: expected {} got {}", test[key], actual[key]));
+                failures.push(format!(
+                    "{name}: {key}: expected {} got {}",
+                    test[key], actual[key]
+                ));
             }
         }
         let expected_maps = test["mappings"].as_array().unwrap();
@@ -127,7 +142,10 @@ fn reproduces_current_default_best_scores() {
     ] {
         let m = run(base, target, &params);
         let best = m.best().unwrap().score;
-        assert!((best - score).abs() <= 5e-5, "{base}/{target}: expected {score} got {best}");
+        assert!(
+            (best - score).abs() <= 5e-5,
+            "{base}/{target}: expected {score} got {best}"
+        );
     }
 }
 

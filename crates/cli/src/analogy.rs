@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use candor_analogy::{
-    match_cases, read_dgr, Assimilation, Case, Library, MacFacParams, Mapping, Pool, SageParams, SmeParams,
-    Vocabulary,
+    match_cases, read_dgr, Assimilation, Case, Library, MacFacParams, Mapping, Pool, SageParams,
+    SmeParams, Vocabulary,
 };
 use clap::{Args, Subcommand};
 use serde_json::json;
@@ -82,7 +82,11 @@ impl Common {
 /// Runs an `analogy` subcommand.
 pub fn run(cmd: AnalogyCommand) -> CmdResult {
     match cmd {
-        AnalogyCommand::Map { base, target, common } => {
+        AnalogyCommand::Map {
+            base,
+            target,
+            common,
+        } => {
             let vocabulary = common.vocabulary()?;
             let params = SmeParams::named(&common.params)?;
             let base = read_case(&base, &vocabulary)?;
@@ -108,7 +112,11 @@ pub fn run(cmd: AnalogyCommand) -> CmdResult {
             }
             Ok(())
         }
-        AnalogyCommand::Retrieve { probe, library, common } => {
+        AnalogyCommand::Retrieve {
+            probe,
+            library,
+            common,
+        } => {
             let vocabulary = common.vocabulary()?;
             let params = MacFacParams {
                 sme: SmeParams::named(&common.params)?,
@@ -141,14 +149,26 @@ pub fn run(cmd: AnalogyCommand) -> CmdResult {
                 }
                 for r in &found.remindings {
                     if let Some(best) = r.comparison.best() {
-                        println!("FAC {}: score {:.4}, normalized {:.4}", name(r.case), best.score, best.normalized);
+                        println!(
+                            "FAC {}: score {:.4}, normalized {:.4}",
+                            name(r.case),
+                            best.score,
+                            best.normalized
+                        );
                         print_mapping(1, best);
                     }
                 }
             }
             Ok(())
         }
-        AnalogyCommand::Generalize { cases, pool, out, threshold, cutoff, common } => {
+        AnalogyCommand::Generalize {
+            cases,
+            pool,
+            out,
+            threshold,
+            cutoff,
+            common,
+        } => {
             let vocabulary = common.vocabulary()?;
             let sme = SmeParams::named(&common.params)?;
             let mut pool = match &pool {
@@ -158,7 +178,14 @@ pub fn run(cmd: AnalogyCommand) -> CmdResult {
                         .as_deref()
                         .and_then(Path::file_stem)
                         .map_or("pool".to_owned(), |s| s.to_string_lossy().into_owned());
-                    Pool::new(&name, SageParams { sme, ..SageParams::default() }, vocabulary.clone())
+                    Pool::new(
+                        &name,
+                        SageParams {
+                            sme,
+                            ..SageParams::default()
+                        },
+                        vocabulary.clone(),
+                    )
                 }
             };
             let mut params = pool.params().clone();
@@ -211,14 +238,25 @@ pub fn run(cmd: AnalogyCommand) -> CmdResult {
 
 fn assimilation_text(a: &Assimilation) -> String {
     match a {
-        Assimilation::Joined { generalization, similarity } => {
+        Assimilation::Joined {
+            generalization,
+            similarity,
+        } => {
             format!("joined {generalization} (similarity {similarity:.4})")
         }
-        Assimilation::Formed { generalization, example, similarity } => {
+        Assimilation::Formed {
+            generalization,
+            example,
+            similarity,
+        } => {
             format!("formed {generalization} with {example} (similarity {similarity:.4})")
         }
-        Assimilation::Kept { best_similarity: Some(s) } => format!("kept as an example (best similarity {s:.4})"),
-        Assimilation::Kept { best_similarity: None } => "kept as an example (the pool was empty)".into(),
+        Assimilation::Kept {
+            best_similarity: Some(s),
+        } => format!("kept as an example (best similarity {s:.4})"),
+        Assimilation::Kept {
+            best_similarity: None,
+        } => "kept as an example (the pool was empty)".into(),
     }
 }
 
@@ -278,7 +316,7 @@ mod tests {
         std::fs::write(dir.join("b.krf"), "(p a)").unwrap();
         std::fs::write(dir.join("a.dgr"), "").unwrap();
         std::fs::write(dir.join("notes.txt"), "").unwrap();
-        let files = case_files(&[dir.clone()]).unwrap();
+        let files = case_files(std::slice::from_ref(&dir)).unwrap();
         assert_eq!(files, [dir.join("a.dgr"), dir.join("b.krf")]);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -143,7 +143,8 @@ impl Builder<'_> {
             MhKind::Function => self.params.same_function,
         };
         let weight = 1.0
-            - (self.base.probability[base as usize] - self.target.probability[target as usize]).abs();
+            - (self.base.probability[base as usize] - self.target.probability[target as usize])
+                .abs();
         let id = self.mhs.len() as MhId;
         let terms = self.base.items[base as usize].is_function()
             && self.target.items[target as usize].is_function();
@@ -185,7 +186,9 @@ impl Builder<'_> {
     fn link_arguments(&mut self) {
         let mut next = 0;
         while next < self.mhs.len() {
-            let Mh { base, target, kind, .. } = self.mhs[next];
+            let Mh {
+                base, target, kind, ..
+            } = self.mhs[next];
             if kind != MhKind::Entity {
                 let b_item = &self.base.items[base as usize];
                 let t_item = &self.target.items[target as usize];
@@ -268,7 +271,10 @@ fn renumber_by_height(base: &Case, mhs: Vec<Mh>, links: Vec<ArgLinks>) -> (Vec<M
             }
             ArgLinks::Commutative { arity, candidates } => ArgLinks::Commutative {
                 arity: *arity,
-                candidates: candidates.iter().map(|&(i, j, m)| (i, j, remap(m))).collect(),
+                candidates: candidates
+                    .iter()
+                    .map(|&(i, j, m)| (i, j, remap(m)))
+                    .collect(),
             },
         });
     }
@@ -295,8 +301,8 @@ impl Consistency {
 
     fn run(&mut self, hyps: &mut Hypotheses, links: &[ArgLinks]) {
         let support = positional_support(hyps.mhs.len(), links);
-        for m in 0..hyps.mhs.len() {
-            let children = match &links[m] {
+        for (m, link) in links.iter().enumerate() {
+            let children = match link {
                 ArgLinks::None => Some(Vec::new()),
                 ArgLinks::Positional(args) => {
                     // A function term denotes a thing, so two function terms may
@@ -336,7 +342,8 @@ impl Consistency {
     fn union_is_one_to_one(&mut self, hyps: &Hypotheses, children: &[MhId], m: MhId) -> bool {
         self.scratch.clear();
         for &c in children {
-            self.scratch.extend_from_slice(&hyps.descendants[c as usize]);
+            self.scratch
+                .extend_from_slice(&hyps.descendants[c as usize]);
         }
         self.scratch.push(m);
         self.scratch.sort_unstable();
@@ -403,7 +410,8 @@ impl Consistency {
                 continue;
             }
             let before = self.scratch.len();
-            self.scratch.extend_from_slice(&hyps.descendants[c as usize]);
+            self.scratch
+                .extend_from_slice(&hyps.descendants[c as usize]);
             let mark = self.touched.len();
             if self.try_add(hyps, before) {
                 row_used[i] = true;

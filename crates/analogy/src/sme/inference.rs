@@ -12,18 +12,43 @@ const NONE: u32 = u32::MAX;
 
 /// The inferences `mapping` (each `from` item's counterpart in `to`, or `u32::MAX`)
 /// suggests: every top-level `from` expression outside the mapping that shares
-/// some part with it, translated into `to`'s terms.
+/// some part with it, translated into `to`'s terms. Unmapped entities become
+/// skolems, except numbers and strings, which stand for themselves.
 pub(crate) fn candidate_inferences(
     from: &Case,
     to: &Case,
     mapping: &[u32],
     entity_supported: bool,
 ) -> Vec<Term> {
+    let roots: Vec<ItemId> = (0..from.items.len() as ItemId)
+        .filter(|&id| {
+            matches!(from.items[id as usize].kind, ItemKind::Expr { .. }) && from.is_root(id)
+        })
+        .collect();
+    inferences_from(from, to, mapping, entity_supported, &roots)
+}
+
+/// Like [`candidate_inferences`], but from every stated fact of `from`, nested ones included.
+pub(crate) fn fact_inferences(
+    from: &Case,
+    to: &Case,
+    mapping: &[u32],
+    entity_supported: bool,
+) -> Vec<Term> {
+    inferences_from(from, to, mapping, entity_supported, &from.facts)
+}
+
+fn inferences_from(
+    from: &Case,
+    to: &Case,
+    mapping: &[u32],
+    entity_supported: bool,
+    starts: &[ItemId],
+) -> Vec<Term> {
     let mut supported: Vec<Option<bool>> = vec![None; from.items.len()];
     let mut out = Vec::new();
-    for id in 0..from.items.len() as ItemId {
-        let is_expr = matches!(from.items[id as usize].kind, ItemKind::Expr { .. });
-        if !is_expr || !from.is_root(id) || mapping[id as usize] != NONE {
+    for &id in starts {
+        if mapping[id as usize] != NONE {
             continue;
         }
         let has_support = from.items[id as usize]
@@ -67,6 +92,8 @@ fn translate(from: &Case, to: &Case, mapping: &[u32], id: ItemId) -> Term {
         return to.term(mapping[id as usize]);
     }
     match &from.items[id as usize].kind {
+        // Numbers and strings denote themselves, so they carry over unchanged.
+        ItemKind::Entity(literal @ (Term::Int(_) | Term::Dec(_) | Term::Str(_))) => literal.clone(),
         ItemKind::Entity(name) => Term::List(vec![Term::sym(SKOLEM), name.clone()].into()),
         ItemKind::Expr { functor, args } => Term::List(
             std::iter::once(Term::Sym(*functor))

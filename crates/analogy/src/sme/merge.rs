@@ -67,7 +67,11 @@ pub(crate) struct RawMapping {
 }
 
 /// The kernels of a match, best first.
-pub(crate) fn kernels(hyps: &Hypotheses, evaluator: &mut Evaluator, params: &SmeParams) -> Vec<Kernel> {
+pub(crate) fn kernels(
+    hyps: &Hypotheses,
+    evaluator: &mut Evaluator,
+    params: &SmeParams,
+) -> Vec<Kernel> {
     let mut kernels: Vec<Kernel> = hyps
         .kernel_roots()
         .into_iter()
@@ -149,7 +153,10 @@ impl MergeState {
                 return true;
             }
             let mh = &hyps.mhs[m as usize];
-            let (bt, tb) = (self.base_to[mh.base as usize], self.target_to[mh.target as usize]);
+            let (bt, tb) = (
+                self.base_to[mh.base as usize],
+                self.target_to[mh.target as usize],
+            );
             (bt == NONE || bt == mh.target) && (tb == NONE || tb == mh.base)
         })
     }

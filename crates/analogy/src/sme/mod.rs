@@ -52,6 +52,9 @@ pub struct Mapping {
     pub candidate_inferences: Vec<Term>,
     /// Target facts carried back to the base.
     pub reverse_inferences: Vec<Term>,
+    /// Every stated base fact outside the mapping that shares a part with it,
+    /// nested ones included, carried over to the target.
+    pub fact_inferences: Vec<Term>,
     pub(crate) correspondences: Vec<(ItemId, ItemId)>,
 }
 
@@ -74,7 +77,8 @@ impl Match {
                 .map(|(b, t)| [b.to_string(), t.to_string()])
                 .collect()
         };
-        let strings = |terms: &[Term]| -> Vec<String> { terms.iter().map(|t| t.to_string()).collect() };
+        let strings =
+            |terms: &[Term]| -> Vec<String> { terms.iter().map(|t| t.to_string()).collect() };
         serde_json::json!({
             "mh-count": self.hypothesis_count,
             "mapping-count": self.mappings.len(),
@@ -196,7 +200,10 @@ fn describe(
                 ) {
                     functor_pairs.insert((f, g));
                 }
-                if !hyps.parents[m as usize].iter().any(|&p| in_mapping[p as usize]) {
+                if !hyps.parents[m as usize]
+                    .iter()
+                    .any(|&p| in_mapping[p as usize])
+                {
                     roots.push((mh.base, mh.target));
                 }
             }
@@ -223,6 +230,12 @@ fn describe(
             &forward,
             params.entity_supported_inferences,
         ),
+        fact_inferences: inference::fact_inferences(
+            base,
+            target,
+            &forward,
+            params.entity_supported_inferences,
+        ),
         reverse_inferences: inference::candidate_inferences(
             target,
             base,
@@ -232,4 +245,3 @@ fn describe(
         correspondences,
     }
 }
-
