@@ -9,6 +9,9 @@ use rustc_hash::{FxHashMap, FxHashSet};
 use crate::error::{origin_only, AnalogyError};
 use crate::vocabulary::{PredicateInfo, PredicateKind, Vocabulary};
 
+/// Expressions nest at most this deep, so that matching and printing cannot exhaust the stack.
+pub const MAX_HEIGHT: u32 = 400;
+
 /// The index of an entity or expression within its case.
 pub type ItemId = u32;
 
@@ -315,13 +318,12 @@ impl Case {
             }
         };
         if !info.accepts(args.len()) {
-            let expression = format!(
-                "({functor} {})",
-                args.iter()
-                    .map(|&a| self.term(a).to_string())
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            );
+            let expression = Term::List(
+                std::iter::once(Term::Sym(functor))
+                    .chain(args.iter().map(|&a| self.term(a)))
+                    .collect(),
+            )
+            .to_string();
             return Err(AnalogyError::Arity {
                 location: location.clone(),
                 predicate: functor.to_string(),
@@ -339,6 +341,13 @@ impl Case {
             .map(|&a| self.items[a as usize].height)
             .max()
             .unwrap_or(0);
+        if height > MAX_HEIGHT {
+            return Err(AnalogyError::BadFact {
+                location: location.clone(),
+                term: format!("({functor} …)"),
+                why: format!("expressions nest more than {MAX_HEIGHT} deep"),
+            });
+        }
         let id = self.push(
             key,
             Item {

@@ -208,6 +208,9 @@ impl<'a> Builder<'a> {
                             cycle: cycle.join(" -> "),
                         });
                     }
+                    if self.resolving.len() >= crate::case::MAX_HEIGHT as usize {
+                        return Err(syntax(&datum.location, "expression names nest too deeply".into()));
+                    }
                     self.resolving.push((text.as_str(), target));
                     let id = self.expression(target);
                     self.resolving.pop();
@@ -273,6 +276,26 @@ mod tests {
             err.to_string().contains("a -> b -> a") || err.to_string().contains("b -> a -> b"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn long_chains_of_names_are_refused_not_overflowed() {
+        let v = Vocabulary::default();
+        let mut text = String::from("(defdescription d expressions (((p a) :name n0)\n");
+        for i in 1..5000 {
+            text.push_str(&format!("((p n{}) :name n{i})\n", i - 1));
+        }
+        text.push_str("))");
+        let err = parse_dgr(&text, "d.dgr", &v).unwrap_err();
+        assert!(err.to_string().contains("nest more than 400"), "{err}");
+        // Listed last-first, every name is a forward reference.
+        let mut reversed = String::from("(defdescription d expressions (");
+        for i in (1..5000).rev() {
+            reversed.push_str(&format!("((p n{}) :name n{i})\n", i - 1));
+        }
+        reversed.push_str("((p a) :name n0)))");
+        let err = parse_dgr(&reversed, "d.dgr", &v).unwrap_err();
+        assert!(err.to_string().contains("too deeply"), "{err}");
     }
 
     #[test]

@@ -1,6 +1,24 @@
 //! The Structure-Mapping Engine (Falkenhainer, Forbus and Gentner 1989;
 //! SME v4, Forbus et al. 2017): match hypotheses, structural consistency,
 //! kernels, trickle-down evaluation, greedy merge and candidate inferences.
+//!
+//! Details that SME v4's regression results pin down:
+//! - identical predicates are paired only when their argument counts agree;
+//! - every distinct functor pair of the expression hypotheses counts as one
+//!   more hypothesis (SME v4 keeps functor hypotheses; they carry no score);
+//! - two function terms may correspond even when an argument pair cannot,
+//!   so `(happiness man1)` with `(success (attack …))` is a kernel of its own;
+//! - a hypothesis scores its local score plus the trickle-down factor times
+//!   the scores of its parents *within the mapping* (out-of-mapping parents
+//!   are blocked), and a mapping scores the sum over its hypotheses;
+//! - self-scores count a parent once per argument position, so an entity that
+//!   is an argument twice, as in `(divide-between smith valley1 smith johnson)`,
+//!   inherits twice.
+//!
+//! Structural consistency keeps each hypothesis's descendants as a sorted id
+//! set and checks one-to-one-ness against per-item correspondence tables,
+//! which answer "does this conflict?" in constant time without materialising
+//! nogood sets (a 1046-fact pair has about 10^5 hypotheses).
 
 mod hypotheses;
 mod inference;
