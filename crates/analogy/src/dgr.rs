@@ -87,8 +87,14 @@ fn read_description(form: &Datum, vocabulary: &Vocabulary) -> Result<Case, Analo
         }
     };
     let options = &items[2..];
-    let mut expressions = None;
+    let mut expressions: Option<&[Datum]> = None;
     let mut entities: &[Datum] = &[];
+    // The oldest form lists the expressions themselves right after the name.
+    let (options, bare) = match options.first() {
+        Some(first) if first.list().is_some() => (&options[..0], Some(options)),
+        _ => (options, None),
+    };
+    expressions = expressions.or(bare);
     let mut at = 0;
     while at < options.len() {
         let key = options[at].atom().unwrap_or("");
@@ -96,13 +102,13 @@ fn read_description(form: &Datum, vocabulary: &Vocabulary) -> Result<Case, Analo
             return Err(syntax(&options[at].location, format!("{key} has no value")));
         };
         match key.trim_start_matches(':') {
-            "expressions" => expressions = Some(value),
+            "expressions" => expressions = value.list(),
             "entities" => entities = value.list().unwrap_or(&[]),
             _ => {}
         }
         at += 2;
     }
-    let Some(expressions) = expressions.and_then(Datum::list) else {
+    let Some(expressions) = expressions else {
         return Err(syntax(
             &form.location,
             format!("description {name} has no expressions list"),
@@ -209,7 +215,10 @@ impl<'a> Builder<'a> {
                         });
                     }
                     if self.resolving.len() >= crate::case::MAX_HEIGHT as usize {
-                        return Err(syntax(&datum.location, "expression names nest too deeply".into()));
+                        return Err(syntax(
+                            &datum.location,
+                            "expression names nest too deeply".into(),
+                        ));
                     }
                     self.resolving.push((text.as_str(), target));
                     let id = self.expression(target);
@@ -259,6 +268,18 @@ mod tests {
                 "(greater (pressure b) (pressure v))"
             ]
         );
+    }
+
+    #[test]
+    fn reads_the_bare_form_with_expressions_after_the_name() {
+        let v = Vocabulary::parse_vcb(VOCAB, "v").unwrap();
+        let case = parse_dgr(
+            "(sme::defdescription old\n (greater (pressure b) (pressure v))\n (pressure b))",
+            "d",
+            &v,
+        )
+        .unwrap();
+        assert_eq!(case.fact_count(), 2);
     }
 
     #[test]

@@ -238,8 +238,9 @@ impl Reader<'_> {
                     text.push(c);
                     self.bump();
                 }
+                // Lisp symbols are case-insensitive; SME prints them in lower case.
                 Ok(Datum {
-                    value: Value::Atom(text),
+                    value: Value::Atom(text.to_lowercase()),
                     location,
                 })
             }
@@ -259,6 +260,10 @@ mod tests {
         let data = read_all(text, "t").unwrap();
         assert_eq!(data.len(), 2);
         assert_eq!(data[0].to_string(), "(sme:defentity water :type inanimate)");
+        assert_eq!(
+            read_all("(sme:defEntity Chain)", "t").unwrap()[0].to_string(),
+            "(sme:defentity chain)"
+        );
         assert_eq!(data[0].location.line, 4);
         assert_eq!(data[0].list().unwrap()[0].head_name(), Some("defentity"));
     }

@@ -14,8 +14,16 @@ fn mappings_are_one_to_one_and_within_the_cutoff() {
         for mapping in &m.mappings {
             let bases: HashSet<_> = mapping.entity_pairs.iter().map(|p| &p.0).collect();
             let targets: HashSet<_> = mapping.entity_pairs.iter().map(|p| &p.1).collect();
-            assert_eq!(bases.len(), mapping.entity_pairs.len(), "seed {seed}: a base entity maps twice");
-            assert_eq!(targets.len(), mapping.entity_pairs.len(), "seed {seed}: a target entity maps twice");
+            assert_eq!(
+                bases.len(),
+                mapping.entity_pairs.len(),
+                "seed {seed}: a base entity maps twice"
+            );
+            assert_eq!(
+                targets.len(),
+                mapping.entity_pairs.len(),
+                "seed {seed}: a target entity maps twice"
+            );
             assert!(mapping.score >= params.greedy_cutoff * best - 1e-12);
             assert!(mapping.normalized > 0.0 && mapping.normalized <= 1.0);
         }
@@ -30,7 +38,11 @@ fn a_case_matched_with_itself_is_the_identity_with_similarity_one() {
         let pair = synthetic_pair(40, 0.0, seed).unwrap();
         let m = match_cases(&pair.base, &pair.base, &params);
         let best = m.best().unwrap();
-        assert!((best.normalized - 1.0).abs() < 1e-9, "seed {seed}: {}", best.normalized);
+        assert!(
+            (best.normalized - 1.0).abs() < 1e-9,
+            "seed {seed}: {}",
+            best.normalized
+        );
         assert!(best.entity_pairs.iter().all(|(b, t)| b == t));
         assert!(best.candidate_inferences.is_empty());
     }
@@ -44,7 +56,10 @@ fn a_renamed_copy_recovers_every_entity() {
         let m = match_cases(&pair.base, &pair.target, &params);
         let best = m.best().unwrap();
         for expected in &pair.renaming {
-            assert!(best.entity_pairs.contains(expected), "seed {seed}: {expected:?}");
+            assert!(
+                best.entity_pairs.contains(expected),
+                "seed {seed}: {expected:?}"
+            );
         }
     }
 }
