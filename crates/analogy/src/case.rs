@@ -121,6 +121,15 @@ impl Case {
         Ok(case)
     }
 
+    /// A case holding every fact of a knowledge-base context (its ancestors' included).
+    pub fn from_context(
+        name: &str,
+        context: &candor_kb::Context,
+        vocabulary: &Vocabulary,
+    ) -> Result<Case, AnalogyError> {
+        Case::from_facts(name, &context.facts(), vocabulary)
+    }
+
     /// Reads a case from a `.krf` file of facts; the case is named after the file.
     pub fn read_krf(path: &Path, vocabulary: &Vocabulary) -> Result<Case, AnalogyError> {
         let text = std::fs::read_to_string(path).map_err(|source| AnalogyError::Io {

@@ -10,6 +10,7 @@ use rustc_hash::FxHashMap;
 
 use crate::case::{Case, ItemId, ItemKind};
 use crate::error::{origin_only, AnalogyError};
+use crate::macfac::ContentVector;
 use crate::sme::{match_cases, Mapping, SmeParams};
 use crate::vocabulary::Vocabulary;
 
@@ -20,6 +21,8 @@ pub struct SageParams {
     pub assimilation_threshold: f64,
     /// Facts less probable than this drop out of a generalization's summary.
     pub probability_cutoff: f64,
+    /// At most this many members, the closest by content vectors, are compared with a new case by SME.
+    pub candidates: usize,
     /// The parameters SME matches with.
     pub sme: SmeParams,
 }
@@ -29,6 +32,7 @@ impl Default for SageParams {
         SageParams {
             assimilation_threshold: 0.6,
             probability_cutoff: 0.2,
+            candidates: 10,
             sme: SmeParams::default(),
         }
     }
@@ -229,15 +233,27 @@ impl Pool {
     /// the normalized similarity reaches the assimilation threshold, else it stays an example.
     pub fn add(&mut self, case: Case) -> Result<Assimilation, AnalogyError> {
         let sme = &self.params.sme;
-        let mut best: Option<(bool, usize, f64)> = None;
-        let members = self
+        let members: Vec<(bool, usize, &Case)> = self
             .generalizations
             .iter()
             .map(|g| &g.case)
             .enumerate()
             .map(|(i, c)| (true, i, c))
-            .chain(self.examples.iter().enumerate().map(|(i, c)| (false, i, c)));
-        for (is_generalization, index, member) in members {
+            .chain(self.examples.iter().enumerate().map(|(i, c)| (false, i, c)))
+            .collect();
+        // As in SAGE, a large pool is first narrowed by content vectors (MAC);
+        // SME then compares the case with the survivors.
+        let probe = ContentVector::of(&case, &[]);
+        let mut ranked: Vec<(f64, usize)> = members
+            .iter()
+            .enumerate()
+            .map(|(at, (_, _, c))| (ContentVector::of(c, &[]).dot(&probe), at))
+            .collect();
+        ranked.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        ranked.truncate(self.params.candidates);
+        let mut best: Option<(bool, usize, f64)> = None;
+        for &(_, at) in &ranked {
+            let (is_generalization, index, member) = members[at];
             let similarity = match_cases(member, &case, sme).similarity();
             if best.is_none_or(|(_, _, s)| similarity > s) {
                 best = Some((is_generalization, index, similarity));

@@ -71,6 +71,22 @@ fn inferences_come_back_as_terms_with_skolems_for_the_unmatched() {
 }
 
 #[test]
+fn cases_come_from_knowledge_base_contexts() {
+    let mut kb = candor_kb::Context::new();
+    kb.load_str(NOW, "<now>").unwrap();
+    let now = Case::from_context("now", &kb, &Vocabulary::default()).unwrap();
+    assert_eq!(now.fact_count(), 5);
+    let m = match_cases(&case("then", REMEMBERED), &now, &SmeParams::default());
+    let direct = match_cases(
+        &case("then", REMEMBERED),
+        &case("now", NOW),
+        &SmeParams::default(),
+    );
+    assert!(m.similarity() > 0.0);
+    assert!((m.similarity() - direct.similarity()).abs() < 1e-12);
+}
+
+#[test]
 fn retrieval_finds_the_analogous_case_among_unrelated_ones() {
     let mut library = Library::new(&[]);
     library.add(case(

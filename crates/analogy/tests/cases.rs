@@ -38,6 +38,19 @@ fn krf_cases_match_like_their_description_groups() {
     assert!(inferred.contains(
         &"(cause (gravity (mass nucleus) (mass electron)) (attracts nucleus electron))".to_owned()
     ));
+    // Inferences run the other way too: the atom's charges explain the attraction.
+    let back: Vec<String> = best
+        .reverse_inferences
+        .iter()
+        .map(|t| t.to_string())
+        .collect();
+    assert!(
+        back.contains(
+            &"(cause (opposite-sign (charge sun) (charge planet)) (attracts sun planet))"
+                .to_owned()
+        ),
+        "{back:?}"
+    );
     // The same structure scores the same as the .dgr version's best mapping.
     let dgr = match_cases(
         &read_dgr(&data("sme/dgroup/solar.dgr"), &v).unwrap(),
