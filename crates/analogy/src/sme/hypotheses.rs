@@ -206,7 +206,8 @@ impl Builder<'_> {
                         arity: (b_args.len(), t_args.len()),
                         candidates,
                     }
-                } else if b_args.len() == t_args.len() {
+                } else {
+                    // Paired expressions always agree in argument count.
                     ArgLinks::Positional(
                         b_args
                             .iter()
@@ -214,8 +215,6 @@ impl Builder<'_> {
                             .map(|(&x, &y)| self.link(x, y))
                             .collect(),
                     )
-                } else {
-                    ArgLinks::Positional(vec![None])
                 };
                 self.links[next] = links;
             }
@@ -235,7 +234,8 @@ impl Builder<'_> {
             (ItemKind::Expr { functor: f, .. }, ItemKind::Expr { functor: g, .. }) => {
                 if f == g {
                     self.index.get(&(x, y)).copied()
-                } else if bx.is_function() && ty.is_function() {
+                } else if bx.is_function() && ty.is_function() && bx.args().len() == ty.args().len()
+                {
                     Some(
                         self.index
                             .get(&(x, y))
