@@ -21,6 +21,8 @@
 //!            "(cause (attracts nucleus electron) (revolve electron nucleus))");
 //! ```
 
+#![warn(missing_docs)]
+
 mod case;
 mod dgr;
 mod error;
