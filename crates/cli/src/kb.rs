@@ -44,6 +44,9 @@ pub enum KbCommand {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        /// Print only how many facts were derived.
+        #[arg(long)]
+        summary: bool,
     },
 }
 
@@ -106,9 +109,20 @@ pub fn run(cmd: KbCommand) -> CmdResult {
                 }
             }
         }
-        KbCommand::Derive { files, json } => {
+        KbCommand::Derive {
+            files,
+            json,
+            summary,
+        } => {
             let mut kb = load(&files)?;
             let report = kb.derive()?;
+            if summary {
+                println!(
+                    "{} facts derived in {} rounds",
+                    report.derived, report.rounds
+                );
+                return Ok(());
+            }
             let derived = kb.derived_facts();
             if json {
                 let list: Vec<Value> = derived
