@@ -10,7 +10,7 @@ const SME_V4_SECONDS: [(usize, f64); 4] = [(129, 0.09), (262, 1.27), (525, 44.0)
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let params = SmeParams::default();
-    println!("facts  mhs      mappings  seconds/mapping  SME v4 s  speed-up  all entity pairs");
+    println!("facts  mhs      mappings  s per match      SME v4 s  speed-up  all entity pairs");
     for (facts, published) in SME_V4_SECONDS {
         let pair = synthetic_pair(facts, 0.1, 2017 + facts as u64)?;
         let runs = if facts <= 262 { 20 } else { 5 };
