@@ -44,7 +44,8 @@ const HIGHER_ORDER: [&str; 6] = ["h0", "h1", "h2", "h3", "h4", "h5"];
 pub fn synthetic_pair(facts: usize, noise: f64, seed: u64) -> Result<SyntheticPair, AnalogyError> {
     let mut random = Random(seed);
     let entity_count = (facts / 8).max(4);
-    let first_order = facts / 2;
+    // Higher-order relations need at least one expression to stand on.
+    let first_order = (facts / 2).max(1);
     // Each expression: (relation index, argument indexes); entities are arguments
     // of first-order relations, earlier expressions of higher-order ones.
     let mut expressions: Vec<(usize, [usize; 2])> = Vec::with_capacity(facts);
@@ -128,6 +129,14 @@ pub fn synthetic_pair(facts: usize, noise: f64, seed: u64) -> Result<SyntheticPa
 mod tests {
     use super::*;
     use crate::{match_cases, SmeParams};
+
+    #[test]
+    fn tiny_sizes_work() {
+        for facts in 0..12 {
+            let pair = synthetic_pair(facts, 0.5, 1).unwrap();
+            assert_eq!(pair.base.fact_count(), facts);
+        }
+    }
 
     #[test]
     fn makes_the_asked_number_of_facts_and_recovers_the_renaming() {
