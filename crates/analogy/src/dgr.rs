@@ -300,6 +300,92 @@ mod tests {
     }
 
     #[test]
+    fn garbage_is_an_error_never_a_panic() {
+        let tokens = [
+            "(",
+            ")",
+            "defdescription",
+            "sme:defentity",
+            "d",
+            "expressions",
+            ":expressions",
+            "entities",
+            ":name",
+            "n",
+            "m",
+            "greater",
+            "pressure",
+            "\"s\"",
+            "#|",
+            "|#",
+            ";",
+            "\n",
+            "'",
+            "42",
+            "-1.5",
+        ];
+        let mut state = 12345u64;
+        for _ in 0..3000 {
+            let mut text = String::new();
+            for _ in 0..(state % 40) {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                text.push_str(tokens[(state >> 33) as usize % tokens.len()]);
+                text.push(' ');
+            }
+            let v = Vocabulary::parse_vcb(VOCAB, "v").unwrap();
+            let _ = parse_dgr(&text, "g.dgr", &v);
+            let _ = Vocabulary::parse_vcb(&text, "g.vcb");
+        }
+    }
+
+    #[test]
+    fn random_descriptions_read_and_match_without_panics() {
+        let v = Vocabulary::parse_vcb(
+            "(defpredicate greater (a b) relation)\n(defpredicate pressure (a) function)\n\
+             (defpredicate temperature (a) function)\n(defpredicate and (a b) logical :n-ary? t :commutative? t)",
+            "v",
+        )
+        .unwrap();
+        let preds = ["greater", "pressure", "temperature", "and", "cause"];
+        let atoms = ["a", "b", "c", "n0", "n1", "n2", "n3", "n4", "n5"];
+        let mut state = 99u64;
+        let mut next = |n: usize| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as usize % n
+        };
+        let mut cases = Vec::new();
+        for _ in 0..400 {
+            let mut text = String::from("(defdescription d expressions (");
+            for i in 0..(1 + next(6)) {
+                let arity = 1 + next(3);
+                let args: Vec<&str> = (0..arity).map(|_| atoms[next(atoms.len())]).collect();
+                text.push_str(&format!(
+                    "(({} {}) :name n{i})",
+                    preds[next(preds.len())],
+                    args.join(" ")
+                ));
+            }
+            text.push_str("))");
+            if let Ok(case) = parse_dgr(&text, "r.dgr", &v) {
+                cases.push(case);
+            }
+        }
+        assert!(
+            cases.len() > 20,
+            "only {} random descriptions were well-formed",
+            cases.len()
+        );
+        for pair in cases.windows(2) {
+            let m = crate::match_cases(&pair[0], &pair[1], &crate::SmeParams::default());
+            assert!(m.mappings.iter().all(|x| x.score.is_finite()));
+        }
+    }
+
+    #[test]
     fn long_chains_of_names_are_refused_not_overflowed() {
         let v = Vocabulary::default();
         let mut text = String::from("(defdescription d expressions (((p a) :name n0)\n");
