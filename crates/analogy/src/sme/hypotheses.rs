@@ -206,7 +206,8 @@ impl Builder<'_> {
                         arity: (b_args.len(), t_args.len()),
                         candidates,
                     }
-                } else if b_args.len() == t_args.len() {
+                } else {
+                    // Paired expressions always agree in argument count.
                     ArgLinks::Positional(
                         b_args
                             .iter()
@@ -214,8 +215,6 @@ impl Builder<'_> {
                             .map(|(&x, &y)| self.link(x, y))
                             .collect(),
                     )
-                } else {
-                    ArgLinks::Positional(vec![None])
                 };
                 self.links[next] = links;
             }
@@ -235,7 +234,8 @@ impl Builder<'_> {
             (ItemKind::Expr { functor: f, .. }, ItemKind::Expr { functor: g, .. }) => {
                 if f == g {
                     self.index.get(&(x, y)).copied()
-                } else if bx.is_function() && ty.is_function() {
+                } else if bx.is_function() && ty.is_function() && bx.args().len() == ty.args().len()
+                {
                     Some(
                         self.index
                             .get(&(x, y))
@@ -301,8 +301,8 @@ impl Consistency {
 
     fn run(&mut self, hyps: &mut Hypotheses, links: &[ArgLinks]) {
         let support = positional_support(hyps.mhs.len(), links);
-        for m in 0..hyps.mhs.len() {
-            let children = match &links[m] {
+        for (m, link) in links.iter().enumerate() {
+            let children = match link {
                 ArgLinks::None => Some(Vec::new()),
                 ArgLinks::Positional(args) => {
                     // A function term denotes a thing, so two function terms may
