@@ -28,9 +28,6 @@ pub struct Context {
     hidden: FxHashSet<Term>,
     rules: Vec<Arc<Rule>>,
     rules_by_pred: FxHashMap<Pred, Vec<Arc<Rule>>>,
-    /// Each premise with a fact of this layer derived from it. Kept as a flat
-    /// list because it is read only when something is retracted.
-    dependents: Vec<(FactRef, FactIndex)>,
     /// For each term, the facts of this layer derived from its absence.
     pub(crate) absent_dependents: FxHashMap<Term, Vec<FactIndex>>,
     trail: Option<Vec<Undo>>,
@@ -191,9 +188,6 @@ impl Context {
         }
         let index = existing.unwrap_or(self.store.len() as FactIndex);
         if let Support::Derived(just) = &support {
-            for premise in just.premises.iter() {
-                self.dependents.push((*premise, index));
-            }
             for term in just.absent.iter() {
                 self.absent_dependents
                     .entry(term.clone())
@@ -203,7 +197,7 @@ impl Context {
         }
         if let Some(trail) = &mut self.trail {
             match existing.and_then(|i| self.store.entry(i)) {
-                Some(entry) => trail.push(Undo::Supports(index, entry.supports.clone())),
+                Some(entry) => trail.push(Undo::Supports(index, entry.supports.to_vec())),
                 None => trail.push(Undo::Inserted(index)),
             }
         }
@@ -238,7 +232,7 @@ impl Context {
             let Some(entry) = self.store.entry_mut(index) else {
                 return false;
             };
-            let old = entry.supports.clone();
+            let old = entry.supports.to_vec();
             entry.supports.retain(|s| matches!(s, Support::Derived(_)));
             if let Some(trail) = &mut self.trail {
                 trail.push(Undo::Supports(index, old));
@@ -266,16 +260,27 @@ impl Context {
         }
     }
 
-    /// For every fact in view, the facts derived from it.
+    /// For every fact in view, the facts derived from it. Built from the
+    /// justifications when something is retracted, which is rare, rather
+    /// than kept up to date on every derivation.
     fn dependents_map(&self) -> FxHashMap<FactRef, Vec<FactRef>> {
         let mut map: FxHashMap<FactRef, Vec<FactRef>> = FxHashMap::default();
         let mut ctx = Some(self);
         while let Some(layer) = ctx {
-            for (premise, index) in &layer.dependents {
-                map.entry(*premise).or_default().push(FactRef {
-                    layer: layer.depth,
-                    index: *index,
-                });
+            for index in 0..layer.store.len() as FactIndex {
+                let Some(entry) = layer.store.entry(index) else {
+                    continue;
+                };
+                for support in &entry.supports {
+                    if let Support::Derived(just) = support {
+                        for premise in just.premises.iter() {
+                            map.entry(*premise).or_default().push(FactRef {
+                                layer: layer.depth,
+                                index,
+                            });
+                        }
+                    }
+                }
             }
             ctx = layer.parent.as_deref();
         }
@@ -332,7 +337,7 @@ impl Context {
             };
             if fact.layer == self.depth {
                 if let Some(entry) = self.store.entry_mut(fact.index) {
-                    let old = std::mem::take(&mut entry.supports);
+                    let old = std::mem::take(&mut entry.supports).into_vec();
                     if let Some(trail) = &mut self.trail {
                         trail.push(Undo::Supports(fact.index, old));
                     }
@@ -362,7 +367,7 @@ impl Context {
                 changed = true;
                 if fact.layer == self.depth {
                     if let Some(entry) = self.store.entry_mut(fact.index) {
-                        entry.supports = valid;
+                        entry.supports = valid.into();
                     }
                 } else if let Some(term) = self
                     .layer(fact.layer)
@@ -599,7 +604,7 @@ impl Context {
                 Some(Undo::Inserted(index)) => self.store.pop(index),
                 Some(Undo::Supports(index, old)) => {
                     if let Some(entry) = self.store.entry_mut(index) {
-                        entry.supports = old;
+                        entry.supports = old.into();
                     }
                 }
                 Some(Undo::Hid(term)) => {

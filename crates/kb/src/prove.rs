@@ -601,7 +601,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                         .map(|a| self.env.resolve(a, 0))
                         .collect(),
                 );
-                let mut premises = Vec::with_capacity(rule.compiled.body.len());
+                let mut premises = SmallVec::new();
                 let mut absent = Vec::new();
                 for item in &self.items[*start..] {
                     match item {

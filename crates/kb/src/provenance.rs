@@ -64,7 +64,7 @@ pub struct Justification {
     /// The rule.
     pub rule: Arc<Rule>,
     /// The facts that matched the rule's positive premises, in body order.
-    pub premises: Box<[FactRef]>,
+    pub premises: smallvec::SmallVec<[FactRef; 2]>,
     /// The negated premises, as bound, that had no proof when the rule fired.
     pub absent: Box<[Term]>,
 }

@@ -9,13 +9,17 @@ use crate::provenance::Support;
 use crate::rule::Pred;
 use crate::term::Term;
 
+/// A fact's supports.
+pub(crate) type Supports = smallvec::SmallVec<[Support; 1]>;
+
 /// A fact's index within its store.
 pub type FactIndex = u32;
 
 #[derive(Clone, Debug)]
 pub(crate) struct Entry {
     pub(crate) term: Term,
-    pub(crate) supports: Vec<Support>,
+    /// Nearly every fact has one support, kept inline.
+    pub(crate) supports: Supports,
 }
 
 impl Entry {
@@ -84,7 +88,7 @@ impl FactStore {
                 }
                 self.entries.push(Entry {
                     term: fact,
-                    supports: vec![support],
+                    supports: smallvec::smallvec![support],
                 });
                 (index, true)
             }
