@@ -621,7 +621,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                         head,
                         Justification {
                             rule: Arc::clone(rule),
-                            premises: premises.into(),
+                            premises,
                             absent: absent.into(),
                         },
                     ));
