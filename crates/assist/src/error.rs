@@ -10,6 +10,9 @@ pub enum AssistError {
     /// A model's knowledge could not be loaded or queried.
     #[error(transparent)]
     Kb(#[from] KbError),
+    /// The planner failed, or found no plan within its limits.
+    #[error(transparent)]
+    Plan(#[from] candor_htn::HtnError),
     /// Knowledge text that does not read.
     #[error(transparent)]
     Parse(#[from] candor_kb::ParseError),

@@ -11,8 +11,11 @@
 //! - the safety guard (`safety.krf`): prescription constraints a hint must
 //!   never break.
 //!
-//! It does not plan (candor-htn gives the plan whose first action is the
-//! focus), word the hint (candor-dialogue) or keep the session (candor-agent).
+//! It binds the domain model: [`HintEngine::advise`] plans the rest of the
+//! task with candor-htn under the person's preferences and under the other
+//! values of the deciding preference, takes the first safe step as the focus
+//! and chooses the help for it. It does not word the hint (candor-dialogue),
+//! explain it (candor-explain) or keep the session (candor-agent).
 //!
 //! ```
 //! use candor_assist::{AssistState, Cues, HintEngine};
@@ -29,6 +32,7 @@
 //! assert_eq!(help.robot_action.as_str(), "say");
 //! ```
 
+mod advice;
 mod assistance;
 mod error;
 mod need;
@@ -36,6 +40,7 @@ mod safety;
 
 use std::path::Path;
 
+pub use advice::Advice;
 pub use assistance::{AssistState, Assistance, AssistanceModel};
 pub use error::AssistError;
 pub use need::{Cues, Gaze, Need, NeedModel};

@@ -84,7 +84,12 @@ pub fn run(args: PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
         (d.domains.remove(0), p.problems)
     };
     for problem in &problems {
-        let state = State::new(problem.facts.iter().map(|f| (f.clone(), Symbol::new("Given"))));
+        let state = State::new(
+            problem
+                .facts
+                .iter()
+                .map(|f| (f.clone(), Symbol::new("Given"))),
+        );
         let outcome = plan(&domain, problem, state, &options);
         if let Some(msg) = outcome.failure_message() {
             return Err(format!("{}: {msg}", problem.name).into());
@@ -101,7 +106,10 @@ pub fn run(args: PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
 
 fn print_plan(args: &PlanArgs, name: &str, p: &Plan) {
     if args.json {
-        println!("{}", serde_json::json!({"problem": name, "plan": p.to_json()}));
+        println!(
+            "{}",
+            serde_json::json!({"problem": name, "plan": p.to_json()})
+        );
     } else if args.ipc {
         print!("{}", p.to_ipc());
     } else {
@@ -133,7 +141,11 @@ fn run_pills(args: &PlanArgs, options: &Options) -> Result<(), Box<dyn std::erro
         println!("{}", serde_json::Value::Array(all));
         return Ok(());
     }
-    for (line, p) in plans.lines().iter().zip(std::iter::once(&plans.main).chain(&plans.alternatives)) {
+    for (line, p) in plans
+        .lines()
+        .iter()
+        .zip(std::iter::once(&plans.main).chain(&plans.alternatives))
+    {
         if args.ipc {
             print!("{}", p.plan.to_ipc());
         } else {

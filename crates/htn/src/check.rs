@@ -30,12 +30,22 @@ fn flat_terms(tree: &TaskTree, env: &Env, base: u32, out: &mut Vec<Term>) -> Opt
 
 /// Checks `plan` against `problem`, starting from the problem's own facts.
 pub fn check_plan(domain: &Domain, problem: &Problem, plan: &Plan) -> Result<()> {
-    let state = State::new(problem.facts.iter().map(|f| (f.clone(), Symbol::new("Given"))));
+    let state = State::new(
+        problem
+            .facts
+            .iter()
+            .map(|f| (f.clone(), Symbol::new("Given"))),
+    );
     check_plan_from(domain, problem, plan, state)
 }
 
 /// Checks `plan` against `problem` from the given initial state.
-pub fn check_plan_from(domain: &Domain, problem: &Problem, plan: &Plan, mut state: State) -> Result<()> {
+pub fn check_plan_from(
+    domain: &Domain,
+    problem: &Problem,
+    plan: &Plan,
+    mut state: State,
+) -> Result<()> {
     // The roots are the problem's tasks.
     let mut want = Vec::new();
     flat_terms(&problem.tasks, &Env::default(), 0, &mut want)
@@ -67,7 +77,10 @@ pub fn check_plan_from(domain: &Domain, problem: &Problem, plan: &Plan, mut stat
         }
     }
     if let Some(i) = used.iter().position(|u| !u) {
-        return Err(bad(format!("step {i} ({}) is in no task's decomposition", plan.steps[i].action)));
+        return Err(bad(format!(
+            "step {i} ({}) is in no task's decomposition",
+            plan.steps[i].action
+        )));
     }
     // Replay: reductions are checked in the state they were made in.
     let compounds: Vec<&TreeNode> = plan
@@ -75,8 +88,16 @@ pub fn check_plan_from(domain: &Domain, problem: &Problem, plan: &Plan, mut stat
         .iter()
         .map(|&id| node(id))
         .collect::<Result<_>>()?;
-    if compounds.len() != plan.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Compound { .. })).count() {
-        return Err(bad("the reduction order does not list every compound task".into()));
+    if compounds.len()
+        != plan
+            .nodes
+            .iter()
+            .filter(|n| matches!(n.kind, NodeKind::Compound { .. }))
+            .count()
+    {
+        return Err(bad(
+            "the reduction order does not list every compound task".into()
+        ));
     }
     let mut next = 0;
     for i in 0..=plan.steps.len() {
@@ -108,13 +129,14 @@ pub fn check_plan_from(domain: &Domain, problem: &Problem, plan: &Plan, mut stat
             Some((action, _, _)) => {
                 return Err(bad(format!("step {i}: {action} is not {}", step.action)))
             }
-            None => {
-                return Err(bad(format!("step {i}: {} does not apply", step.action)))
-            }
+            None => return Err(bad(format!("step {i}: {} does not apply", step.action))),
         }
     }
     if next < compounds.len() {
-        return Err(bad(format!("task {} is reduced after the plan ends", compounds[next].task)));
+        return Err(bad(format!(
+            "task {} is reduced after the plan ends",
+            compounds[next].task
+        )));
     }
     if let Some((goal, vars)) = &problem.goal {
         let mut p = Prover::new(domain, &state);
@@ -127,7 +149,13 @@ pub fn check_plan_from(domain: &Domain, problem: &Problem, plan: &Plan, mut stat
 }
 
 fn check_reduction(domain: &Domain, state: &State, plan: &Plan, n: &TreeNode) -> Result<()> {
-    let NodeKind::Compound { method, branch, children, .. } = &n.kind else {
+    let NodeKind::Compound {
+        method,
+        branch,
+        children,
+        ..
+    } = &n.kind
+    else {
         return Ok(());
     };
     let task = n.task.functor().unwrap_or(Symbol::new("?"));
@@ -140,7 +168,12 @@ fn check_reduction(domain: &Domain, state: &State, plan: &Plan, n: &TreeNode) ->
         .branches
         .iter()
         .position(|b| b.name == *branch)
-        .ok_or_else(|| bad(format!("{}: method {method} has no branch {branch}", n.task)))?;
+        .ok_or_else(|| {
+            bad(format!(
+                "{}: method {method} has no branch {branch}",
+                n.task
+            ))
+        })?;
     let kids: Vec<Term> = children
         .iter()
         .map(|&c| plan.node(c).map(|k| k.task.clone()))
@@ -200,7 +233,13 @@ fn check_order(domain: &Domain, plan: &Plan, tree: &TaskTree, ids: &[u32]) -> Re
     }
     for &id in ids {
         let Some(n) = plan.node(id) else { continue };
-        if let NodeKind::Compound { method, branch, children, .. } = &n.kind {
+        if let NodeKind::Compound {
+            method,
+            branch,
+            children,
+            ..
+        } = &n.kind
+        {
             let b = n
                 .task
                 .functor()

@@ -72,10 +72,7 @@ impl<'a> Compiler<'a> {
     /// A SHOP precondition: a list of literals, or one logical expression.
     pub fn shop_cond(&mut self, sx: &Sx) -> Result<Cond> {
         let Some(items) = sx.list() else {
-            return Err(sx.invalid(format!(
-                "a precondition is a list, not `{}`",
-                sx.to_term()
-            )));
+            return Err(sx.invalid(format!("a precondition is a list, not `{}`", sx.to_term())));
         };
         let Some(first) = items.first() else {
             return Ok(Cond::True);
@@ -93,8 +90,16 @@ impl<'a> Compiler<'a> {
         };
         let rest = &items[1..];
         Ok(match head.to_ascii_lowercase().as_str() {
-            "and" => Cond::And(rest.iter().map(|i| self.shop_cond(i)).collect::<Result<_>>()?),
-            "or" => Cond::Or(rest.iter().map(|i| self.shop_cond(i)).collect::<Result<_>>()?),
+            "and" => Cond::And(
+                rest.iter()
+                    .map(|i| self.shop_cond(i))
+                    .collect::<Result<_>>()?,
+            ),
+            "or" => Cond::Or(
+                rest.iter()
+                    .map(|i| self.shop_cond(i))
+                    .collect::<Result<_>>()?,
+            ),
             "not" => match rest {
                 [inner] => Cond::Not(Box::new(self.shop_cond(inner)?)),
                 _ => return Err(sx.invalid("not takes one condition")),
@@ -119,7 +124,9 @@ impl<'a> Compiler<'a> {
                 _ => return Err(sx.invalid("forall takes (vars) guard consequent")),
             },
             ":first" => Cond::First(Box::new(Cond::And(
-                rest.iter().map(|i| self.shop_cond(i)).collect::<Result<_>>()?,
+                rest.iter()
+                    .map(|i| self.shop_cond(i))
+                    .collect::<Result<_>>()?,
             ))),
             ":sort-by" => {
                 let (key, descending, inner) = match rest {
@@ -188,7 +195,11 @@ impl<'a> Compiler<'a> {
     pub fn shop_effects(&mut self, sx: &Sx, adding: bool) -> Result<Vec<Effect>> {
         if sx.sym().is_some_and(|s| s.starts_with('?')) {
             let p = self.pat(sx);
-            return Ok(vec![if adding { Effect::AddAll(p) } else { Effect::DelAll(p) }]);
+            return Ok(vec![if adding {
+                Effect::AddAll(p)
+            } else {
+                Effect::DelAll(p)
+            }]);
         }
         let Some(items) = sx.list() else {
             return Err(sx.invalid("an add or delete list is a list of atoms"));
@@ -222,7 +233,11 @@ impl<'a> Compiler<'a> {
                 },
                 _ => {
                     let p = self.pat(item);
-                    out.push(if adding { Effect::Add(p) } else { Effect::Del(p) });
+                    out.push(if adding {
+                        Effect::Add(p)
+                    } else {
+                        Effect::Del(p)
+                    });
                 }
             }
         }
@@ -237,16 +252,25 @@ impl<'a> Compiler<'a> {
         match items.first() {
             None => Ok(TaskTree::Ordered(Vec::new())),
             Some(h) if h.is(":ordered") => Ok(TaskTree::Ordered(
-                items[1..].iter().map(|i| self.shop_tasks(i)).collect::<Result<_>>()?,
+                items[1..]
+                    .iter()
+                    .map(|i| self.shop_tasks(i))
+                    .collect::<Result<_>>()?,
             )),
             Some(h) if h.is(":unordered") => Ok(TaskTree::Unordered(
-                items[1..].iter().map(|i| self.shop_tasks(i)).collect::<Result<_>>()?,
+                items[1..]
+                    .iter()
+                    .map(|i| self.shop_tasks(i))
+                    .collect::<Result<_>>()?,
             )),
             Some(h) if h.is(":task") => self.task(sx, &items[1..]),
             Some(h) if h.is(":immediate") => self.task(sx, items),
             Some(h) if h.sym().is_some() => self.task(sx, items),
             Some(_) => Ok(TaskTree::Ordered(
-                items.iter().map(|i| self.shop_tasks(i)).collect::<Result<_>>()?,
+                items
+                    .iter()
+                    .map(|i| self.shop_tasks(i))
+                    .collect::<Result<_>>()?,
             )),
         }
     }
@@ -272,11 +296,11 @@ impl<'a> Compiler<'a> {
 pub fn cond_vars(cond: &Cond, out: &mut FxHashSet<u32>) {
     match cond {
         Cond::True => {}
-        Cond::Atom { args, .. } | Cond::Builtin(_, args) => {
-            args.iter().for_each(|p| p.visit_vars(&mut |v| {
+        Cond::Atom { args, .. } | Cond::Builtin(_, args) => args.iter().for_each(|p| {
+            p.visit_vars(&mut |v| {
                 out.insert(v);
-            }))
-        }
+            })
+        }),
         Cond::And(cs) | Cond::Or(cs) => cs.iter().for_each(|c| cond_vars(c, out)),
         Cond::Not(c) | Cond::First(c) => cond_vars(c, out),
         Cond::Forall(a, b) => {

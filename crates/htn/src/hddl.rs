@@ -101,7 +101,9 @@ impl Formulas<'_> {
     }
 
     fn quantified(&mut self, vars: &Sx) -> Result<Vec<Cond>> {
-        let items = vars.list().ok_or_else(|| bad(vars, "quantified variables are a list"))?;
+        let items = vars
+            .list()
+            .ok_or_else(|| bad(vars, "quantified variables are a list"))?;
         let mut guards = Vec::new();
         for (name, ty) in typed_list(items)? {
             let p = self.vars.pat(&name.to_term());
@@ -115,7 +117,10 @@ impl Formulas<'_> {
             return Err(bad(sx, "an atom starts with a predicate name"));
         };
         let name = Symbol::new(name);
-        let args: Vec<Pat> = items[1..].iter().map(|a| self.vars.pat(&a.to_term())).collect();
+        let args: Vec<Pat> = items[1..]
+            .iter()
+            .map(|a| self.vars.pat(&a.to_term()))
+            .collect();
         if let Some(&n) = self.predicates.get(&name) {
             if n != args.len() {
                 return Err(HtnError::Arity {
@@ -253,11 +258,19 @@ fn atom_pat(pred: Pred, args: &[Pat]) -> Pat {
 
 /// The subtasks of `:ordered-subtasks`, or of `:subtasks` ordered by
 /// `:ordering`, in their one total order.
-fn subtasks(vars: &mut VarTable, owner: &Sx, tasks: Option<&&Sx>, ordering: Option<&&Sx>, ordered: bool) -> Result<TaskTree> {
+fn subtasks(
+    vars: &mut VarTable,
+    owner: &Sx,
+    tasks: Option<&&Sx>,
+    ordering: Option<&&Sx>,
+    ordered: bool,
+) -> Result<TaskTree> {
     let Some(tasks) = tasks else {
         return Ok(TaskTree::Ordered(Vec::new()));
     };
-    let items = tasks.list().ok_or_else(|| bad(tasks, "subtasks are a list"))?;
+    let items = tasks
+        .list()
+        .ok_or_else(|| bad(tasks, "subtasks are a list"))?;
     let entries: Vec<&Sx> = match items.first() {
         None => Vec::new(),
         Some(h) if h.is("and") => items[1..].iter().collect(),
@@ -267,21 +280,28 @@ fn subtasks(vars: &mut VarTable, owner: &Sx, tasks: Option<&&Sx>, ordering: Opti
     for e in entries {
         let parts = e.list().ok_or_else(|| bad(e, "a subtask is a list"))?;
         let (label, task) = match parts {
-            [id, inner] if id.sym().is_some() && inner.list().is_some() => (Some(Symbol::new(id.sym().unwrap_or(""))), inner),
+            [id, inner] if id.sym().is_some() && inner.list().is_some() => {
+                (Some(Symbol::new(id.sym().unwrap_or(""))), inner)
+            }
             _ => (None, e),
         };
         let term = task.to_term();
         if term.functor().is_none() {
             return Err(bad(task, "a subtask starts with its name"));
         }
-        labelled.push((label, TaskTree::Task {
-            pat: vars.pat(&term),
-            immediate: false,
-            span: task.span.clone(),
-        }));
+        labelled.push((
+            label,
+            TaskTree::Task {
+                pat: vars.pat(&term),
+                immediate: false,
+                span: task.span.clone(),
+            },
+        ));
     }
     if ordered || labelled.len() <= 1 {
-        return Ok(TaskTree::Ordered(labelled.into_iter().map(|(_, t)| t).collect()));
+        return Ok(TaskTree::Ordered(
+            labelled.into_iter().map(|(_, t)| t).collect(),
+        ));
     }
     // A total order: each step exactly one task has nothing left before it.
     let mut before: Vec<(Symbol, Symbol)> = Vec::new();
@@ -308,11 +328,15 @@ fn subtasks(vars: &mut VarTable, owner: &Sx, tasks: Option<&&Sx>, ordering: Opti
         let free: Vec<usize> = (0..left.len())
             .filter(|&i| {
                 let me = left[i].0;
-                !before.iter().any(|(a, b)| Some(*b) == me && left.iter().any(|(l, _)| *l == Some(*a)))
+                !before
+                    .iter()
+                    .any(|(a, b)| Some(*b) == me && left.iter().any(|(l, _)| *l == Some(*a)))
             })
             .collect();
         if free.len() != 1 {
-            return Err(owner.unsupported("partially ordered subtasks (only the total-order fragment is planned)"));
+            return Err(owner.unsupported(
+                "partially ordered subtasks (only the total-order fragment is planned)",
+            ));
         }
         out.push(left.remove(free[0]).1);
     }
@@ -324,9 +348,16 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     let forms = read_all(text, file, Case::Fold)?;
     let define = forms
         .iter()
-        .find(|f| f.list().is_some_and(|i| i.first().is_some_and(|h| h.is("define"))))
+        .find(|f| {
+            f.list()
+                .is_some_and(|i| i.first().is_some_and(|h| h.is("define")))
+        })
         .ok_or_else(|| HtnError::Invalid {
-            at: Span { file: file.into(), line: 1, column: 1 },
+            at: Span {
+                file: file.into(),
+                line: 1,
+                column: 1,
+            },
             message: "no (define (domain …)) in the file".into(),
         })?;
     let items = define.list().unwrap_or_default();
@@ -340,15 +371,23 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     let mut predicates: FxHashMap<Symbol, usize> = FxHashMap::default();
     let mut parents: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
     let mut constants = Vec::new();
-    let mut dom = Domain { name, ..Domain::default() };
+    let mut dom = Domain {
+        name,
+        ..Domain::default()
+    };
     let sections: Vec<&Sx> = items.iter().skip(2).collect();
     for s in &sections {
         let parts = s.list().unwrap_or_default();
-        let Some(kind) = parts.first().and_then(Sx::sym) else { continue };
+        let Some(kind) = parts.first().and_then(Sx::sym) else {
+            continue;
+        };
         match kind {
             ":types" => {
                 for (t, sup) in typed_list(&parts[1..])? {
-                    parents.entry(Symbol::new(t.sym().unwrap_or(""))).or_default().push(sup);
+                    parents
+                        .entry(Symbol::new(t.sym().unwrap_or("")))
+                        .or_default()
+                        .push(sup);
                 }
             }
             ":constants" => {
@@ -365,7 +404,10 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 }
             }
             ":task" => {
-                let n = parts.get(1).and_then(Sx::sym).ok_or_else(|| bad(s, "a task needs a name"))?;
+                let n = parts
+                    .get(1)
+                    .and_then(Sx::sym)
+                    .ok_or_else(|| bad(s, "a task needs a name"))?;
                 let kw = keyword_args(&parts[2..]);
                 let count = match kw.get(":parameters") {
                     Some(p) => typed_list(p.list().unwrap_or_default())?.len(),
@@ -381,11 +423,20 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     }
     for s in &sections {
         let parts = s.list().unwrap_or_default();
-        let Some(kind) = parts.first().and_then(Sx::sym) else { continue };
-        let mut f = Formulas { vars: VarTable::default(), types: FxHashMap::default(), predicates: &predicates };
+        let Some(kind) = parts.first().and_then(Sx::sym) else {
+            continue;
+        };
+        let mut f = Formulas {
+            vars: VarTable::default(),
+            types: FxHashMap::default(),
+            predicates: &predicates,
+        };
         match kind {
             ":action" => {
-                let n = parts.get(1).and_then(Sx::sym).ok_or_else(|| bad(s, "an action needs a name"))?;
+                let n = parts
+                    .get(1)
+                    .and_then(Sx::sym)
+                    .ok_or_else(|| bad(s, "an action needs a name"))?;
                 let kw = keyword_args(&parts[2..]);
                 let params = f.params(kw.get(":parameters"))?;
                 let pre = match kw.get(":precondition") {
@@ -399,57 +450,93 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 // Deletions first, so that an atom both deleted and added holds.
                 effects.sort_by_key(|e| !matches!(e, Effect::Del(_)));
                 let mut bound = FxHashSet::default();
-                params.iter().for_each(|p| p.visit_vars(&mut |v| { bound.insert(v); }));
+                params.iter().for_each(|p| {
+                    p.visit_vars(&mut |v| {
+                        bound.insert(v);
+                    })
+                });
                 cond_vars(&pre, &mut bound);
                 if let Some(v) = unbound_in_effects(&effects, &bound) {
-                    return Err(HtnError::UnboundEffect { at: s.span.clone(), operator: n.into(), var: f.vars.name(v).to_string() });
+                    return Err(HtnError::UnboundEffect {
+                        at: s.span.clone(),
+                        operator: n.into(),
+                        var: f.vars.name(v).to_string(),
+                    });
                 }
                 let name = Symbol::new(n);
-                dom.operators.insert(name, Operator {
+                dom.operators.insert(
                     name,
-                    params,
-                    vars: f.vars,
-                    pre,
-                    effects,
-                    cost: Expr::Pat(Pat::Const(Term::Int(1))),
-                    internal: false,
-                    span: s.span.clone(),
-                });
+                    Operator {
+                        name,
+                        params,
+                        vars: f.vars,
+                        pre,
+                        effects,
+                        cost: Expr::Pat(Pat::Const(Term::Int(1))),
+                        internal: false,
+                        span: s.span.clone(),
+                    },
+                );
             }
             ":method" => {
-                let n = parts.get(1).and_then(Sx::sym).ok_or_else(|| bad(s, "a method needs a name"))?;
+                let n = parts
+                    .get(1)
+                    .and_then(Sx::sym)
+                    .ok_or_else(|| bad(s, "a method needs a name"))?;
                 let kw = keyword_args(&parts[2..]);
                 if kw.contains_key(":constraints") {
                     return Err(s.unsupported("method :constraints"));
                 }
                 let params = f.params(kw.get(":parameters"))?;
-                let task = kw.get(":task").ok_or_else(|| bad(s, "a method needs a :task"))?;
+                let task = kw
+                    .get(":task")
+                    .ok_or_else(|| bad(s, "a method needs a :task"))?;
                 let tparts = task.list().unwrap_or_default();
-                let tname = tparts.first().and_then(Sx::sym).ok_or_else(|| bad(task, "a task starts with its name"))?;
-                let head: Vec<Pat> = tparts[1..].iter().map(|a| f.vars.pat(&a.to_term())).collect();
+                let tname = tparts
+                    .first()
+                    .and_then(Sx::sym)
+                    .ok_or_else(|| bad(task, "a task starts with its name"))?;
+                let head: Vec<Pat> = tparts[1..]
+                    .iter()
+                    .map(|a| f.vars.pat(&a.to_term()))
+                    .collect();
                 let pre = match kw.get(":precondition") {
                     Some(p) => f.cond(p)?,
                     None => Cond::True,
                 };
-                let (tasks, ordering, ordered) = if let Some(t) = kw.get(":ordered-subtasks").or(kw.get(":ordered-tasks")) {
-                    (Some(t), None, true)
-                } else {
-                    (kw.get(":subtasks").or(kw.get(":tasks")), kw.get(":ordering"), false)
-                };
+                let (tasks, ordering, ordered) =
+                    if let Some(t) = kw.get(":ordered-subtasks").or(kw.get(":ordered-tasks")) {
+                        (Some(t), None, true)
+                    } else {
+                        (
+                            kw.get(":subtasks").or(kw.get(":tasks")),
+                            kw.get(":ordering"),
+                            false,
+                        )
+                    };
                 let tree = subtasks(&mut f.vars, s, tasks, ordering, ordered)?;
                 // Parameters that neither the task nor a positive atom binds range over their type.
                 let mut bound = FxHashSet::default();
-                head.iter().for_each(|p| p.visit_vars(&mut |v| { bound.insert(v); }));
+                head.iter().for_each(|p| {
+                    p.visit_vars(&mut |v| {
+                        bound.insert(v);
+                    })
+                });
                 positive_vars(&pre, &mut bound);
                 let mut guards = Vec::new();
                 for p in &params {
                     if let Pat::Var(v) = p {
                         if !bound.contains(v) {
-                            guards.push(type_atom(f.types.get(v).copied().unwrap_or(Symbol::new("object")), p.clone()));
+                            guards.push(type_atom(
+                                f.types.get(v).copied().unwrap_or(Symbol::new("object")),
+                                p.clone(),
+                            ));
                         }
                     }
                 }
-                let pre = if guards.is_empty() { pre } else {
+                let pre = if guards.is_empty() {
+                    pre
+                } else {
                     let mut all = guards;
                     all.push(pre);
                     Cond::And(all)
@@ -457,9 +544,19 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 let tsym = Symbol::new(tname);
                 match dom.task_arity.get(&tsym) {
                     Some(&a) if a != head.len() => {
-                        return Err(HtnError::Arity { at: task.span.clone(), name: tname.into(), expected: a, got: head.len() })
+                        return Err(HtnError::Arity {
+                            at: task.span.clone(),
+                            name: tname.into(),
+                            expected: a,
+                            got: head.len(),
+                        })
                     }
-                    None => return Err(HtnError::UndefinedTask { at: task.span.clone(), task: tname.into() }),
+                    None => {
+                        return Err(HtnError::UndefinedTask {
+                            at: task.span.clone(),
+                            task: tname.into(),
+                        })
+                    }
                     _ => {}
                 }
                 let name = Symbol::new(n);
@@ -468,7 +565,11 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     name,
                     params: head,
                     vars: f.vars,
-                    branches: vec![Branch { name, pre, tasks: tree }],
+                    branches: vec![Branch {
+                        name,
+                        pre,
+                        tasks: tree,
+                    }],
                     span: s.span.clone(),
                 });
             }
@@ -481,7 +582,11 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
         }
     }
     let mut supertypes = FxHashMap::default();
-    let all_types: Vec<Symbol> = parents.keys().copied().chain([Symbol::new("object")]).collect();
+    let all_types: Vec<Symbol> = parents
+        .keys()
+        .copied()
+        .chain([Symbol::new("object")])
+        .collect();
     for t in all_types {
         let mut seen = vec![t];
         let mut i = 0;
@@ -495,12 +600,20 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
         }
         supertypes.insert(t, seen);
     }
-    Ok(HddlDomain { domain: dom, supertypes, constants })
+    Ok(HddlDomain {
+        domain: dom,
+        supertypes,
+        constants,
+    })
 }
 
 fn positive_vars(c: &Cond, out: &mut FxHashSet<u32>) {
     match c {
-        Cond::Atom { args, .. } => args.iter().for_each(|p| p.visit_vars(&mut |v| { out.insert(v); })),
+        Cond::Atom { args, .. } => args.iter().for_each(|p| {
+            p.visit_vars(&mut |v| {
+                out.insert(v);
+            })
+        }),
         Cond::And(cs) => cs.iter().for_each(|c| positive_vars(c, out)),
         _ => {}
     }
@@ -508,7 +621,11 @@ fn positive_vars(c: &Cond, out: &mut FxHashSet<u32>) {
 
 impl HddlDomain {
     fn type_facts(&self, object: Symbol, ty: Symbol, out: &mut Vec<Term>) {
-        let sups = self.supertypes.get(&ty).cloned().unwrap_or_else(|| vec![ty, Symbol::new("object")]);
+        let sups = self
+            .supertypes
+            .get(&ty)
+            .cloned()
+            .unwrap_or_else(|| vec![ty, Symbol::new("object")]);
         for t in sups {
             let f = Term::list([Term::sym(TYPE_PRED), Term::Sym(t), Term::Sym(object)]);
             if !out.contains(&f) {
@@ -522,13 +639,26 @@ impl HddlDomain {
         let forms = read_all(text, file, Case::Fold)?;
         let define = forms
             .iter()
-            .find(|f| f.list().is_some_and(|i| i.first().is_some_and(|h| h.is("define"))))
+            .find(|f| {
+                f.list()
+                    .is_some_and(|i| i.first().is_some_and(|h| h.is("define")))
+            })
             .ok_or_else(|| HtnError::Invalid {
-                at: Span { file: file.into(), line: 1, column: 1 },
+                at: Span {
+                    file: file.into(),
+                    line: 1,
+                    column: 1,
+                },
                 message: "no (define (problem …)) in the file".into(),
             })?;
         let items = define.list().unwrap_or_default();
-        let name = items.get(1).and_then(|d| d.list()).and_then(|d| d.get(1)).and_then(Sx::sym).unwrap_or("problem").to_string();
+        let name = items
+            .get(1)
+            .and_then(|d| d.list())
+            .and_then(|d| d.get(1))
+            .and_then(Sx::sym)
+            .unwrap_or("problem")
+            .to_string();
         let mut facts = Vec::new();
         let mut objects: Vec<(Symbol, Symbol)> = self.constants.clone();
         let mut tasks = TaskTree::Ordered(Vec::new());
@@ -536,7 +666,9 @@ impl HddlDomain {
         let no_preds = FxHashMap::default();
         for s in items.iter().skip(2) {
             let parts = s.list().unwrap_or_default();
-            let Some(kind) = parts.first().and_then(Sx::sym) else { continue };
+            let Some(kind) = parts.first().and_then(Sx::sym) else {
+                continue;
+            };
             match kind {
                 ":domain" | ":requirements" => {}
                 ":objects" => {
@@ -558,23 +690,40 @@ impl HddlDomain {
                 }
                 ":htn" => {
                     let kw = keyword_args(&parts[1..]);
-                    if kw.get(":parameters").and_then(|p| p.list()).is_some_and(|p| !p.is_empty()) {
+                    if kw
+                        .get(":parameters")
+                        .and_then(|p| p.list())
+                        .is_some_and(|p| !p.is_empty())
+                    {
                         return Err(s.unsupported("parameters of the initial task network"));
                     }
                     let mut vars = VarTable::default();
-                    let (t, o, ordered) = if let Some(t) = kw.get(":ordered-subtasks").or(kw.get(":ordered-tasks")) {
-                        (Some(t), None, true)
-                    } else {
-                        (kw.get(":subtasks").or(kw.get(":tasks")), kw.get(":ordering"), false)
-                    };
+                    let (t, o, ordered) =
+                        if let Some(t) = kw.get(":ordered-subtasks").or(kw.get(":ordered-tasks")) {
+                            (Some(t), None, true)
+                        } else {
+                            (
+                                kw.get(":subtasks").or(kw.get(":tasks")),
+                                kw.get(":ordering"),
+                                false,
+                            )
+                        };
                     tasks = subtasks(&mut vars, s, t, o, ordered)?;
                     if !vars.is_empty() {
                         return Err(bad(s, "the initial tasks must be ground"));
                     }
                 }
                 ":goal" => {
-                    let mut f = Formulas { vars: VarTable::default(), types: FxHashMap::default(), predicates: &no_preds };
-                    let c = f.cond(parts.get(1).ok_or_else(|| bad(s, ":goal needs a condition"))?)?;
+                    let mut f = Formulas {
+                        vars: VarTable::default(),
+                        types: FxHashMap::default(),
+                        predicates: &no_preds,
+                    };
+                    let c = f.cond(
+                        parts
+                            .get(1)
+                            .ok_or_else(|| bad(s, ":goal needs a condition"))?,
+                    )?;
                     goal = Some((c, f.vars));
                 }
                 ":constraints" => return Err(s.unsupported("problem :constraints")),
@@ -588,7 +737,13 @@ impl HddlDomain {
             self.type_facts(o, t, &mut typed);
         }
         typed.extend(facts);
-        Ok(Problem { name, domain: self.domain.name.clone(), facts: typed, tasks, goal })
+        Ok(Problem {
+            name,
+            domain: self.domain.name.clone(),
+            facts: typed,
+            tasks,
+            goal,
+        })
     }
 }
 
@@ -597,4 +752,3 @@ pub fn looks_like_hddl(text: &str) -> bool {
     let lower = text.to_ascii_lowercase();
     lower.contains("(define") && !lower.contains("defdomain") && !lower.contains("defproblem")
 }
-

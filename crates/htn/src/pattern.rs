@@ -64,9 +64,7 @@ impl VarTable {
         }
         match term {
             Term::Var(v) => Pat::Var(self.index(*v)),
-            Term::List(items)
-                if items.len() >= 3 && items[items.len() - 2] == Term::sym(".") =>
-            {
+            Term::List(items) if items.len() >= 3 && items[items.len() - 2] == Term::sym(".") => {
                 let n = items.len() - 2;
                 Pat::Cons(
                     items[..n].iter().map(|t| self.pat(t)).collect(),
@@ -269,7 +267,11 @@ impl Env {
                         .iter()
                         .zip(ts.iter())
                         .all(|(p, t)| self.unify_term(p, base, t))
-                        && self.unify_term(rest, base, &Term::list(ts[items.len()..].iter().cloned()))
+                        && self.unify_term(
+                            rest,
+                            base,
+                            &Term::list(ts[items.len()..].iter().cloned()),
+                        )
                 }
                 _ => false,
             },

@@ -61,7 +61,12 @@ impl PillPlan {
             ])]),
             None => Term::list([]),
         };
-        Term::list([Term::sym(head), Term::sym(&self.case), prefs, Term::list(self.steps())])
+        Term::list([
+            Term::sym(head),
+            Term::sym(&self.case),
+            prefs,
+            Term::list(self.steps()),
+        ])
     }
 }
 
@@ -78,7 +83,11 @@ impl PillPlans {
     /// The lines `(planFor …)` and `(alternativePlanFor …)`.
     pub fn lines(&self) -> Vec<String> {
         std::iter::once(self.main.to_term("planFor").to_string())
-            .chain(self.alternatives.iter().map(|a| a.to_term("alternativePlanFor").to_string()))
+            .chain(
+                self.alternatives
+                    .iter()
+                    .map(|a| a.to_term("alternativePlanFor").to_string()),
+            )
             .collect()
     }
 }
@@ -207,14 +216,19 @@ pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<P
     let outcome = plan(&full, &problem, state_of(ctx), options);
     match outcome.plans.into_iter().next() {
         Some(p) => Ok(p),
-        None => Err(HtnError::BadPlan(
-            outcome_message(&outcome.deepest_failure, outcome.limit_hit),
-        )),
+        None => Err(HtnError::BadPlan(outcome_message(
+            &outcome.deepest_failure,
+            outcome.limit_hit,
+        ))),
     }
 }
 
 fn outcome_message(failure: &Option<String>, limit: bool) -> String {
-    let head = if limit { "no plan within the limits" } else { "no plan" };
+    let head = if limit {
+        "no plan within the limits"
+    } else {
+        "no plan"
+    };
     match failure {
         Some(f) => format!("{head}; deepest failure: {f}"),
         None => head.into(),
@@ -267,7 +281,11 @@ fn values_of(ctx: &Context, kind: Symbol) -> Vec<Term> {
 
 /// The plan for the case in `ctx`, and for each other value of the deciding
 /// preference the plan in a child context where that preference is replaced.
-pub fn plan_with_alternatives(domain: &Domain, ctx: &Arc<Context>, options: &Options) -> Result<PillPlans> {
+pub fn plan_with_alternatives(
+    domain: &Domain,
+    ctx: &Arc<Context>,
+    options: &Options,
+) -> Result<PillPlans> {
     let case = case_name(ctx);
     let prefs = deciding_preferences(ctx);
     let value_of = |fact: &Term| fact.args()[1].args().last().cloned();
@@ -292,7 +310,11 @@ pub fn plan_with_alternatives(domain: &Domain, ctx: &Arc<Context>, options: &Opt
             if let Some(last) = items.last_mut() {
                 *last = value.clone();
             }
-            let replaced = Term::list([Term::sym("prefers"), fact.args()[0].clone(), Term::list(items)]);
+            let replaced = Term::list([
+                Term::sym("prefers"),
+                fact.args()[0].clone(),
+                Term::list(items),
+            ]);
             child.assert(replaced, Source::labelled("Given preference"))?;
             alternatives.push(PillPlan {
                 case: case.clone(),

@@ -74,12 +74,16 @@ pub struct Plan {
 /// A precondition as a term, with the bindings it has in `env`.
 pub fn show_cond(c: &Cond, env: &Env, base: u32, vars: &VarTable) -> Term {
     let list = |name: &str, cs: &[Cond]| {
-        Term::list(std::iter::once(Term::sym(name)).chain(cs.iter().map(|c| show_cond(c, env, base, vars))))
+        Term::list(
+            std::iter::once(Term::sym(name))
+                .chain(cs.iter().map(|c| show_cond(c, env, base, vars))),
+        )
     };
     match c {
         Cond::True => Term::list([]),
         Cond::Atom { pred, args } => Term::list(
-            std::iter::once(Term::Sym(pred.name)).chain(args.iter().map(|a| env.show(a, base, vars))),
+            std::iter::once(Term::Sym(pred.name))
+                .chain(args.iter().map(|a| env.show(a, base, vars))),
         ),
         Cond::Builtin(_, args) => Term::list(args.iter().map(|a| env.show(a, base, vars))),
         Cond::And(cs) => list("and", cs),
@@ -94,19 +98,30 @@ pub fn show_cond(c: &Cond, env: &Env, base: u32, vars: &VarTable) -> Term {
         Cond::SortBy { inner, .. } => list(":sort-by", std::slice::from_ref(inner)),
         Cond::Assign(v, _) => Term::list([Term::sym("assign"), Term::Var(vars.name(*v))]),
         Cond::Test(_) => Term::sym("(eval ...)"),
-        Cond::Count(n, goal, _) => Term::list([Term::sym("count"), env.show(n, base, vars), env.show(goal, base, vars)]),
+        Cond::Count(n, goal, _) => Term::list([
+            Term::sym("count"),
+            env.show(n, base, vars),
+            env.show(goal, base, vars),
+        ]),
     }
 }
 
 impl Plan {
     /// The steps a person would read: without SHOP's `!!` bookkeeping.
     pub fn actions(&self) -> Vec<&Term> {
-        self.steps.iter().filter(|s| !s.internal).map(|s| &s.action).collect()
+        self.steps
+            .iter()
+            .filter(|s| !s.internal)
+            .map(|s| &s.action)
+            .collect()
     }
 
     /// The node with this id.
     pub fn node(&self, id: u32) -> Option<&TreeNode> {
-        self.nodes.binary_search_by_key(&id, |n| n.id).ok().map(|i| &self.nodes[i])
+        self.nodes
+            .binary_search_by_key(&id, |n| n.id)
+            .ok()
+            .map(|i| &self.nodes[i])
     }
 
     /// The tasks above action `action` (counted as in `actions`), from the
@@ -149,7 +164,9 @@ impl Plan {
         // Primitive steps get the ids 0..n in plan order; compound tasks follow.
         let mut ids: Vec<(u32, usize)> = Vec::new();
         let mut next = 0usize;
-        let visible: Vec<usize> = (0..self.steps.len()).filter(|&i| !self.steps[i].internal).collect();
+        let visible: Vec<usize> = (0..self.steps.len())
+            .filter(|&i| !self.steps[i].internal)
+            .collect();
         for &i in &visible {
             if let Some(n) = self
                 .nodes
@@ -178,7 +195,10 @@ impl Plan {
         };
         let _ = writeln!(out, "root {}", list(&self.roots));
         for n in &self.nodes {
-            if let NodeKind::Compound { branch, children, .. } = &n.kind {
+            if let NodeKind::Compound {
+                branch, children, ..
+            } = &n.kind
+            {
                 let _ = writeln!(
                     out,
                     "{} {} -> {} {}",
@@ -237,7 +257,9 @@ impl Plan {
     pub fn to_json(&self) -> serde_json::Value {
         let support = |s: &[Support]| {
             s.iter()
-                .map(|x| serde_json::json!({"fact": x.fact.to_string(), "source": x.label.as_str()}))
+                .map(
+                    |x| serde_json::json!({"fact": x.fact.to_string(), "source": x.label.as_str()}),
+                )
                 .collect::<Vec<_>>()
         };
         let steps: Vec<_> = self
@@ -250,8 +272,16 @@ impl Plan {
             .nodes
             .iter()
             .map(|n| match &n.kind {
-                NodeKind::Primitive { step } => serde_json::json!({"id": n.id, "task": n.task.to_string(), "step": step}),
-                NodeKind::Compound { method, branch, children, support: s, .. } => serde_json::json!({
+                NodeKind::Primitive { step } => {
+                    serde_json::json!({"id": n.id, "task": n.task.to_string(), "step": step})
+                }
+                NodeKind::Compound {
+                    method,
+                    branch,
+                    children,
+                    support: s,
+                    ..
+                } => serde_json::json!({
                     "id": n.id, "task": n.task.to_string(), "method": method.as_str(),
                     "branch": branch.as_str(), "children": children, "support": support(s)}),
             })

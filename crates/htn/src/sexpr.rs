@@ -201,9 +201,7 @@ impl Reader<'_> {
                             (Some(_), _) => {
                                 self.bump();
                             }
-                            (None, _) => {
-                                return Err(self.error(start, "unterminated #| comment"))
-                            }
+                            (None, _) => return Err(self.error(start, "unterminated #| comment")),
                         }
                     }
                 }
@@ -235,17 +233,28 @@ impl Reader<'_> {
                             let dot = self.span();
                             self.bump();
                             if items.is_empty() {
-                                return Err(self.error(dot, "a dotted list needs items before the dot"));
+                                return Err(
+                                    self.error(dot, "a dotted list needs items before the dot")
+                                );
                             }
                             let tail = self.form()?;
                             self.skip_blank()?;
                             if self.peek() != Some(')') {
-                                return Err(self.error(self.span(), "expected `)` after the tail of a dotted list"));
+                                return Err(self.error(
+                                    self.span(),
+                                    "expected `)` after the tail of a dotted list",
+                                ));
                             }
                             self.bump();
-                            items.push(Sx { kind: SxKind::Sym(".".into()), span: dot });
+                            items.push(Sx {
+                                kind: SxKind::Sym(".".into()),
+                                span: dot,
+                            });
                             items.push(tail);
-                            return Ok(Sx { kind: SxKind::List(items), span });
+                            return Ok(Sx {
+                                kind: SxKind::List(items),
+                                span,
+                            });
                         }
                         _ => items.push(self.form()?),
                     }
@@ -291,9 +300,7 @@ impl Reader<'_> {
                         self.bump();
                         loop {
                             match self.bump() {
-                                None => {
-                                    return Err(self.error(span, "unterminated |symbol|"))
-                                }
+                                None => return Err(self.error(span, "unterminated |symbol|")),
                                 Some('|') => break,
                                 Some(c) => token.push(c),
                             }

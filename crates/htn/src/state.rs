@@ -57,7 +57,9 @@ impl<'a> Iterator for Candidates<'a> {
 
     fn next(&mut self) -> Option<&'a Term> {
         match &mut self.index {
-            Some(ix) => ix.next().and_then(|&i| self.slots.get(i as usize)?.as_ref()),
+            Some(ix) => ix
+                .next()
+                .and_then(|&i| self.slots.get(i as usize)?.as_ref()),
             None => loop {
                 if self.next == 0 {
                     return None;
@@ -91,7 +93,11 @@ impl State {
     /// The atoms of `pred`, narrowed to those whose first argument is
     /// `first` when it is given.
     pub fn candidates(&self, pred: Pred, first: Option<&Term>) -> Candidates<'_> {
-        let slots = self.tables.get(&pred).map(|t| t.slots.as_slice()).unwrap_or(&[]);
+        let slots = self
+            .tables
+            .get(&pred)
+            .map(|t| t.slots.as_slice())
+            .unwrap_or(&[]);
         let index = match first {
             Some(f) if pred.arity > 0 => Some(
                 self.by_first
@@ -218,7 +224,9 @@ impl State {
             };
             match change {
                 Change::Added(fact, slot) => {
-                    let Some(pred) = Pred::of(&fact) else { continue };
+                    let Some(pred) = Pred::of(&fact) else {
+                        continue;
+                    };
                     self.position.remove(&fact);
                     self.hash ^= hash_of(&fact);
                     if let Some(table) = self.tables.get_mut(&pred) {
@@ -227,7 +235,9 @@ impl State {
                     self.index_remove(pred, &fact, slot);
                 }
                 Change::Removed(fact, slot) => {
-                    let Some(pred) = Pred::of(&fact) else { continue };
+                    let Some(pred) = Pred::of(&fact) else {
+                        continue;
+                    };
                     if let Some(table) = self.tables.get_mut(&pred) {
                         table.slots[slot as usize] = Some(fact.clone());
                     }
@@ -265,12 +275,18 @@ mod tests {
     fn undo_restores_facts_order_and_hash() {
         let g = Symbol::new("Given");
         let mut s = State::new([(t("(on a b)"), g), (t("(on b c)"), g)]);
-        let on = Pred { name: Symbol::new("on"), arity: 2 };
+        let on = Pred {
+            name: Symbol::new("on"),
+            arity: 2,
+        };
         let h = s.hash();
         let m = s.mark();
         s.remove(&t("(on a b)"));
         s.add(t("(on a c)"));
-        assert_eq!(s.candidates(on, None).cloned().collect::<Vec<_>>(), [t("(on a c)"), t("(on b c)")]);
+        assert_eq!(
+            s.candidates(on, None).cloned().collect::<Vec<_>>(),
+            [t("(on a c)"), t("(on b c)")]
+        );
         s.add(t("(on a b)"));
         assert_ne!(s.hash(), h);
         s.undo(m);

@@ -14,7 +14,8 @@ fn root() -> PathBuf {
 fn case(extra: &str) -> (candor_htn::pill::PillDomain, Context) {
     let pill = load_pill_domain(&root().join("knowledge/pill-sorting")).unwrap();
     let mut ctx = Context::child(&Arc::new(pill.knowledge.clone()));
-    ctx.load_file(root().join("scenarios/paper/state8.krf")).unwrap();
+    ctx.load_file(root().join("scenarios/paper/state8.krf"))
+        .unwrap();
     ctx.load_str(extra, "<test>").unwrap();
     (pill, ctx)
 }
@@ -63,9 +64,20 @@ fn every_step_is_explained_by_its_tasks_and_facts() {
         ]
     );
     let tree = plan.to_tree();
-    assert!(tree.contains("because (atTime appt \"1pm\") [calendar]"), "{tree}");
-    assert!(tree.contains("because (prefers user (medicationBeforeActivityBy Levodopa 1)) [Given preference]"), "{tree}");
-    assert!(tree.contains("because (misplacedAt Levodopa Wednesday noon) [Rule fired]"), "{tree}");
+    assert!(
+        tree.contains("because (atTime appt \"1pm\") [calendar]"),
+        "{tree}"
+    );
+    assert!(
+        tree.contains(
+            "because (prefers user (medicationBeforeActivityBy Levodopa 1)) [Given preference]"
+        ),
+        "{tree}"
+    );
+    assert!(
+        tree.contains("because (misplacedAt Levodopa Wednesday noon) [Rule fired]"),
+        "{tree}"
+    );
 }
 
 #[test]

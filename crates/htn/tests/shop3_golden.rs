@@ -10,7 +10,9 @@ use candor_htn::{plan, Domain, Options, Problem, State};
 use candor_kb::Symbol;
 
 fn data(rel: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/shop3").join(rel);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/shop3")
+        .join(rel);
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -28,19 +30,27 @@ fn expected(rel: &str) -> Vec<(Option<String>, Vec<String>)> {
         .iter()
         .map(|p| {
             let items = p.list().unwrap();
-            (items.first().and_then(|s| s.sym()).map(str::to_string), items
-                .iter()
-                .filter(|s| s.list().is_some())
-                .map(|s| s.to_term())
-                .filter(|t| !t.functor().is_some_and(|f| f.as_str().starts_with("!!")))
-                .map(|t| t.to_string().to_uppercase())
-                .collect())
+            (
+                items.first().and_then(|s| s.sym()).map(str::to_string),
+                items
+                    .iter()
+                    .filter(|s| s.list().is_some())
+                    .map(|s| s.to_term())
+                    .filter(|t| !t.functor().is_some_and(|f| f.as_str().starts_with("!!")))
+                    .map(|t| t.to_string().to_uppercase())
+                    .collect(),
+            )
         })
         .collect()
 }
 
 fn solve(domain: &Domain, problem: &Problem) -> Vec<String> {
-    let state = State::new(problem.facts.iter().map(|f| (f.clone(), Symbol::new("Given"))));
+    let state = State::new(
+        problem
+            .facts
+            .iter()
+            .map(|f| (f.clone(), Symbol::new("Given"))),
+    );
     let outcome = plan(domain, problem, state, &Options::default());
     let found = outcome
         .plans
@@ -64,7 +74,10 @@ fn run(domain_file: &str, problem_files: &[String], plans_file: &str) -> (usize,
     assert_eq!(problems.len(), want.len(), "one expected plan per problem");
     let mut same = 0;
     for (i, p) in problems.iter().enumerate() {
-        let w = match want.iter().find(|(n, _)| n.as_deref() == Some(p.name.as_str())) {
+        let w = match want
+            .iter()
+            .find(|(n, _)| n.as_deref() == Some(p.name.as_str()))
+        {
             Some((_, w)) => w,
             None => &want[i].1,
         };
@@ -99,7 +112,9 @@ fn logistics_plans_are_valid_and_match_shop3() {
 
 #[test]
 fn depots_plans_are_valid_and_match_shop3() {
-    let files: Vec<String> = (1..=22).map(|n| format!("depots/pfile{n:02}.shop")).collect();
+    let files: Vec<String> = (1..=22)
+        .map(|n| format!("depots/pfile{n:02}.shop"))
+        .collect();
     let (same, total) = run("depots/depots.shop", &files, "depots/plans.sexp");
     eprintln!("depots: {same}/{total} equal to SHOP3");
     assert_eq!(total, 22);
