@@ -32,6 +32,8 @@
 //! assert_eq!(help.robot_action.as_str(), "say");
 //! ```
 
+#![warn(missing_docs)]
+
 mod advice;
 mod assistance;
 mod error;

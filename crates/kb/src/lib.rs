@@ -23,6 +23,8 @@
 //! assert_eq!(classes, ["Medication", "Drug"]);
 //! ```
 
+#![warn(missing_docs)]
+
 mod builtin;
 mod compiled;
 mod context;
