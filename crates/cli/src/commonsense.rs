@@ -66,28 +66,33 @@ pub enum CommonsenseCommand {
 
 /// Runs one `candor commonsense` subcommand.
 pub fn run(cmd: CommonsenseCommand) -> Result<(), Box<dyn Error>> {
+    run_to(cmd, &mut std::io::stdout().lock())
+}
+
+/// Runs one subcommand, writing its answer to `out`.
+fn run_to(cmd: CommonsenseCommand, out: &mut dyn Write) -> Result<(), Box<dyn Error>> {
     match cmd {
         CommonsenseCommand::Import {
             conceptnet,
             wordnet,
             bundled,
             lang,
-            out,
-        } => import(&conceptnet, wordnet, bundled, &lang, &out),
+            out: out_path,
+        } => import(&conceptnet, wordnet, bundled, &lang, &out_path, out),
         CommonsenseCommand::Lookup {
             index,
             concept,
             rel,
             incoming,
             json,
-        } => lookup(&index, &concept, rel.as_deref(), incoming, json),
+        } => lookup(&index, &concept, rel.as_deref(), incoming, json, out),
         CommonsenseCommand::Path {
             index,
             a,
             b,
             max_len,
             rel,
-        } => path(&index, &a, &b, max_len, &rel),
+        } => path(&index, &a, &b, max_len, &rel, out),
     }
 }
 
@@ -96,7 +101,8 @@ fn import(
     wordnet: Option<PathBuf>,
     bundled: bool,
     lang: &str,
-    out: &std::path::Path,
+    index_path: &std::path::Path,
+    out: &mut dyn Write,
 ) -> Result<(), Box<dyn Error>> {
     if conceptnet.is_empty() && wordnet.is_none() && !bundled {
         return Err("nothing to import: give --conceptnet FILE, --wordnet DIR or --bundled".into());
@@ -122,11 +128,12 @@ fn import(
     if bundled {
         report(&import_bundled(&mut builder)?);
     }
-    let stats = builder.write(out)?;
+    let stats = builder.write(index_path)?;
     let seconds = started.elapsed().as_secs_f64();
-    println!(
+    writeln!(
+        out,
         "wrote {}: {} concepts, {} edges, {} relations, {} bytes ({:.1} bytes/edge) in {:.2} s ({:.0} edges/s)",
-        out.display(),
+        index_path.display(),
         stats.concepts,
         stats.edges,
         stats.relations,
@@ -134,7 +141,7 @@ fn import(
         stats.bytes as f64 / stats.edges.max(1) as f64,
         seconds,
         stats.edges as f64 / seconds.max(1e-9),
-    );
+    )?;
     Ok(())
 }
 
@@ -153,6 +160,7 @@ fn lookup(
     rel: Option<&str>,
     incoming: bool,
     json: bool,
+    out: &mut dyn Write,
 ) -> Result<(), Box<dyn Error>> {
     let index = Index::open(path)?;
     let id = open_concept(&index, concept)?;
@@ -165,7 +173,6 @@ fn lookup(
             Some(r) => index.out_edges_by(id, r)?,
         },
     };
-    let mut out = std::io::stdout().lock();
     if json {
         let rows = edges
             .iter()
@@ -229,6 +236,7 @@ fn path(
     b: &str,
     max_len: usize,
     rel: &[String],
+    out: &mut dyn Write,
 ) -> Result<(), Box<dyn Error>> {
     let index = Index::open(path)?;
     let from = open_concept(&index, a)?;
@@ -237,7 +245,6 @@ fn path(
     let Some(found) = index.path(from, to, max_len, &relations)? else {
         return Err(format!("no path from {a:?} to {b:?} within {max_len} edges").into());
     };
-    let mut out = std::io::stdout().lock();
     for edge in &found.edges {
         writeln!(out, "{}", edge_line(&index, edge)?)?;
     }
@@ -248,4 +255,111 @@ fn path(
         found.weight
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Runs a subcommand and returns what it printed.
+    fn output(cmd: CommonsenseCommand) -> Result<String, Box<dyn Error>> {
+        let mut out = Vec::new();
+        run_to(cmd, &mut out)?;
+        Ok(String::from_utf8(out)?)
+    }
+
+    fn bundled_index(name: &str) -> PathBuf {
+        let path =
+            std::env::temp_dir().join(format!("candor-cs-cli-{}-{name}.idx", std::process::id()));
+        let printed = output(CommonsenseCommand::Import {
+            conceptnet: Vec::new(),
+            wordnet: None,
+            bundled: true,
+            lang: "en".into(),
+            out: path.clone(),
+        })
+        .unwrap();
+        assert!(printed.starts_with("wrote "), "{printed}");
+        path
+    }
+
+    #[test]
+    fn lookup_prints_a_concepts_edges_by_relation() {
+        let index = bundled_index("lookup");
+        let printed = output(CommonsenseCommand::Lookup {
+            index: index.clone(),
+            concept: "Wednesday".into(),
+            rel: Some("IsA".into()),
+            incoming: false,
+            json: false,
+        })
+        .unwrap();
+        assert!(
+            printed.contains("wednesday IsA weekday\t3.46\tConceptNet"),
+            "{printed}"
+        );
+        assert!(!printed.contains("PartOf"));
+        let json = output(CommonsenseCommand::Lookup {
+            index: index.clone(),
+            concept: "weekday".into(),
+            rel: Some("IsA".into()),
+            incoming: true,
+            json: true,
+        })
+        .unwrap();
+        let rows: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(rows.as_array().unwrap().len(), 5);
+        assert_eq!(rows[0]["end"], "en/weekday");
+        assert_eq!(rows[0]["label"], "ConceptNet");
+        std::fs::remove_file(index).unwrap();
+    }
+
+    #[test]
+    fn path_prints_each_hop_and_says_when_there_is_none() {
+        let index = bundled_index("path");
+        let printed = output(CommonsenseCommand::Path {
+            index: index.clone(),
+            a: "levodopa".into(),
+            b: "medicine".into(),
+            max_len: 4,
+            rel: vec!["IsA".into()],
+        })
+        .unwrap();
+        assert!(printed.contains("levodopa IsA medication"), "{printed}");
+        assert!(printed.contains("2 edges"));
+        let err = output(CommonsenseCommand::Path {
+            index: index.clone(),
+            a: "medicine".into(),
+            b: "levodopa".into(),
+            max_len: 4,
+            rel: vec!["IsA".into()],
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("no path"));
+        std::fs::remove_file(index).unwrap();
+    }
+
+    #[test]
+    fn mistakes_are_one_clear_error() {
+        let err = output(CommonsenseCommand::Import {
+            conceptnet: Vec::new(),
+            wordnet: None,
+            bundled: false,
+            lang: "en".into(),
+            out: PathBuf::from("unused.idx"),
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("nothing to import"));
+        let index = bundled_index("mistakes");
+        let err = output(CommonsenseCommand::Lookup {
+            index: index.clone(),
+            concept: "zeppelin".into(),
+            rel: None,
+            incoming: false,
+            json: false,
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("\"zeppelin\" is not in"));
+        std::fs::remove_file(index).unwrap();
+    }
 }

@@ -56,7 +56,12 @@ pub fn run(cmd: KbCommand) -> CmdResult {
             let answers = kb.query(&goal)?;
             if json {
                 let list: Vec<Value> = answers.iter().map(answer_json).collect();
-                println!("{}", serde_json::to_string_pretty(&json!({ "query": goal.to_string(), "answers": list }))?);
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(
+                        &json!({ "query": goal.to_string(), "answers": list })
+                    )?
+                );
             } else {
                 print_answers(&goal, &answers);
             }
@@ -67,7 +72,12 @@ pub fn run(cmd: KbCommand) -> CmdResult {
             let fact = read_term(&fact, "--fact")?;
             match kb.why(&fact)? {
                 Some(justified) if json => {
-                    println!("{}", serde_json::to_string_pretty(&json!({ "fact": fact.to_string(), "holds": true, "why": justified_json(&justified) }))?)
+                    println!(
+                        "{}",
+                        serde_json::to_string_pretty(
+                            &json!({ "fact": fact.to_string(), "holds": true, "why": justified_json(&justified) })
+                        )?
+                    )
                 }
                 Some(justified) => {
                     let mut text = String::new();
@@ -81,7 +91,12 @@ pub fn run(cmd: KbCommand) -> CmdResult {
                             json!({ "failed": w.failed.to_string(), "reason": w.reason,
                                     "chain": w.chain.iter().map(Term::to_string).collect::<Vec<_>>() })
                         });
-                        println!("{}", serde_json::to_string_pretty(&json!({ "fact": fact.to_string(), "holds": false, "why_not": detail }))?);
+                        println!(
+                            "{}",
+                            serde_json::to_string_pretty(
+                                &json!({ "fact": fact.to_string(), "holds": false, "why_not": detail })
+                            )?
+                        );
                     } else if let Some(w) = why_not {
                         println!("{fact} does not hold: {}", w.reason);
                         for (depth, goal) in w.chain.iter().enumerate() {
@@ -109,7 +124,12 @@ pub fn run(cmd: KbCommand) -> CmdResult {
                         })
                     })
                     .collect();
-                println!("{}", serde_json::to_string_pretty(&json!({ "derived": report.derived, "rounds": report.rounds, "facts": list }))?);
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(
+                        &json!({ "derived": report.derived, "rounds": report.rounds, "facts": list })
+                    )?
+                );
             } else {
                 for (fact, justifications) in &derived {
                     println!("{fact}");
@@ -120,11 +140,18 @@ pub fn run(cmd: KbCommand) -> CmdResult {
                             .filter_map(|p| kb.fact(*p).map(|(t, _)| t.to_string()))
                             .chain(j.absent.iter().map(|t| format!("(not {t})")))
                             .collect();
-                        let rule = j.rule.origin.clone().unwrap_or_else(|| j.rule.head.to_string());
+                        let rule = j
+                            .rule
+                            .origin
+                            .clone()
+                            .unwrap_or_else(|| j.rule.head.to_string());
                         println!("  <- {} [rule at {rule}]", premises.join(" "));
                     }
                 }
-                println!("{} facts derived in {} rounds", report.derived, report.rounds);
+                println!(
+                    "{} facts derived in {} rounds",
+                    report.derived, report.rounds
+                );
             }
         }
     }
@@ -138,8 +165,20 @@ pub fn print_answers(goal: &Term, answers: &[Answer]) {
         return;
     }
     for (i, answer) in answers.iter().enumerate() {
-        let bindings: Vec<String> = answer.bindings.iter().map(|(v, t)| format!("?{v} = {t}")).collect();
-        println!("answer {}: {}", i + 1, if bindings.is_empty() { "yes".to_string() } else { bindings.join(", ") });
+        let bindings: Vec<String> = answer
+            .bindings
+            .iter()
+            .map(|(v, t)| format!("?{v} = {t}"))
+            .collect();
+        println!(
+            "answer {}: {}",
+            i + 1,
+            if bindings.is_empty() {
+                "yes".to_string()
+            } else {
+                bindings.join(", ")
+            }
+        );
         for proof in &answer.proofs {
             let mut tree = String::new();
             let _ = proof.write_tree(&mut tree, 1);

@@ -14,7 +14,11 @@ use clap::{Parser, Subcommand};
 type CmdResult = Result<(), Box<dyn std::error::Error>>;
 
 #[derive(Parser)]
-#[command(name = "candor", version, about = "The reasoning mind of a socially assistive robot for pill sorting")]
+#[command(
+    name = "candor",
+    version,
+    about = "The reasoning mind of a socially assistive robot for pill sorting"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -24,10 +24,24 @@ fn candor(args: &[&str]) -> (bool, String, String) {
 fn demo_answers_the_papers_query_with_proofs() {
     let (ok, out, err) = candor(&["demo"]);
     assert!(ok, "{err}");
-    assert!(out.contains("?day = Wednesday, ?slot = morning, ?activity = appt"), "{out}");
-    assert!(out.contains("?day = Friday, ?slot = evening, ?activity = class"), "{out}");
-    assert!(out.contains("[(onDay appt Wednesday), 'calendar']"), "{out}");
-    assert!(out.contains("[(prefers user (medicationBeforeActivityBy Levodopa 1)), 'Given preference']"), "{out}");
+    assert!(
+        out.contains("?day = Wednesday, ?slot = morning, ?activity = appt"),
+        "{out}"
+    );
+    assert!(
+        out.contains("?day = Friday, ?slot = evening, ?activity = class"),
+        "{out}"
+    );
+    assert!(
+        out.contains("[(onDay appt Wednesday), 'calendar']"),
+        "{out}"
+    );
+    assert!(
+        out.contains(
+            "[(prefers user (medicationBeforeActivityBy Levodopa 1)), 'Given preference']"
+        ),
+        "{out}"
+    );
 }
 
 #[test]
@@ -45,7 +59,9 @@ fn query_prints_json() {
     let value: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(value["answers"][0]["bindings"]["slot"], "morning");
     let trace = value["answers"][0]["trace"].as_array().unwrap();
-    assert!(trace.iter().any(|line| line[0] == "(atTime appt \"1pm\")" && line[1] == "calendar"));
+    assert!(trace
+        .iter()
+        .any(|line| line[0] == "(atTime appt \"1pm\")" && line[1] == "calendar"));
 }
 
 #[test]
@@ -78,10 +94,19 @@ fn a_malformed_file_is_one_clear_error() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("bad.krf");
     std::fs::write(&file, "(isa a b)\n(isa c\n").unwrap();
-    let (ok, out, err) = candor(&["kb", "query", file.to_str().unwrap(), "--query", "(isa ?x ?y)"]);
+    let (ok, out, err) = candor(&[
+        "kb",
+        "query",
+        file.to_str().unwrap(),
+        "--query",
+        "(isa ?x ?y)",
+    ]);
     assert!(!ok);
     assert!(out.is_empty());
-    assert!(err.contains("bad.krf:2:1: this list is never closed"), "{err}");
+    assert!(
+        err.contains("bad.krf:2:1: this list is never closed"),
+        "{err}"
+    );
     assert!(err.contains("| (isa c"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
