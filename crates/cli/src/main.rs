@@ -1,14 +1,22 @@
 //! The `candor` command: the one entry point to Candor's knowledge base,
-//! planner, explanations and robot mind, for people and for scripts.
+//! planner, commonsense, analogy, language and robot mind, for people and
+//! for scripts.
 
+mod analogy;
 mod commonsense;
 mod demo;
+mod dialogue;
 mod kb;
 mod knowledge;
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+// Forward chaining allocates many small terms and justifications; mimalloc
+// handles that load faster than the system allocator.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 /// What a subcommand returns: an error is printed as one message.
 type CmdResult = Result<(), Box<dyn std::error::Error>>;
@@ -34,6 +42,13 @@ enum Command {
     /// Commonsense knowledge: build an index from ConceptNet and WordNet, look concepts up.
     #[command(subcommand)]
     Commonsense(commonsense::CommonsenseCommand),
+    /// Match, retrieve and generalize cases by analogy (SME, MAC/FAC, SAGE).
+    #[command(subcommand)]
+    Analogy(analogy::AnalogyCommand),
+    /// Say a robot action term as a hint at an assistance level.
+    Say(dialogue::SayArgs),
+    /// Understand what the person said as a dialogue act with a term.
+    Understand(dialogue::UnderstandArgs),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +64,9 @@ fn main() -> ExitCode {
         Command::Demo(args) => demo::run(args),
         Command::Kb(cmd) => kb::run(cmd),
         Command::Commonsense(cmd) => commonsense::run(cmd),
+        Command::Analogy(cmd) => analogy::run(cmd),
+        Command::Say(args) => dialogue::run_say(args),
+        Command::Understand(args) => dialogue::run_understand(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
