@@ -50,55 +50,115 @@ pub struct IndexStats {
     pub bytes: u64,
 }
 
-/// Strings that edges refer to by id, each stored once. The dedup table keeps
-/// only a hash per string and compares against the pool on a hit, so it costs
-/// a few bytes per string rather than a second copy; on the rare hash
-/// collision between different strings the newcomer is simply stored again.
-#[derive(Default)]
-struct StringPool {
-    bytes: Vec<u8>,
-    offsets: Vec<u64>,
-    interned: FxHashMap<u64, u32>,
+/// The hash interning uses: the same in every thread, so importers can
+/// hash strings off the thread that builds the index.
+pub(crate) fn text_hash(text: &str) -> u64 {
+    let mut hasher = rustc_hash::FxHasher::default();
+    std::hash::Hasher::write(&mut hasher, text.as_bytes());
+    std::hash::Hasher::finish(&hasher)
 }
 
-impl StringPool {
+/// Strings numbered by id and stored once each in one arena. The dedup
+/// table keeps only a hash per string and compares against the arena on a
+/// hit, so it costs a few bytes per string rather than a second copy.
+#[derive(Default)]
+struct StringArena {
+    bytes: Vec<u8>,
+    starts: Vec<u64>,
+    by_hash: FxHashMap<u64, u32>,
+}
+
+impl StringArena {
+    fn len(&self) -> usize {
+        self.starts.len()
+    }
+
     /// Stores `text` without looking for an earlier copy.
-    fn push(&mut self, text: &str) -> Result<u32, CommonsenseError> {
-        let id = u32::try_from(self.offsets.len())
+    fn push(&mut self, text: &str, limit: u32, what: &str) -> Result<u32, CommonsenseError> {
+        let id = u32::try_from(self.starts.len())
             .ok()
-            .filter(|&id| id != NONE)
-            .ok_or_else(|| CommonsenseError::TooLarge("more than 2^32-1 pooled strings".into()))?;
-        self.offsets.push(self.bytes.len() as u64);
+            .filter(|&id| id < limit)
+            .ok_or_else(|| CommonsenseError::TooLarge(format!("more than {limit} {what}")))?;
+        self.starts.push(self.bytes.len() as u64);
         self.bytes.extend_from_slice(text.as_bytes());
         Ok(id)
     }
 
-    /// Stores `text` once, returning the earlier copy's id when there is one.
-    fn intern(&mut self, text: &str) -> Result<u32, CommonsenseError> {
-        let hash = {
-            let mut hasher = rustc_hash::FxHasher::default();
-            std::hash::Hasher::write(&mut hasher, text.as_bytes());
-            std::hash::Hasher::finish(&hasher)
-        };
-        if let Some(&id) = self.interned.get(&hash) {
+    /// The id of the string already stored with this hash and text, if any;
+    /// `Err(())` when the hash is taken by a different text.
+    fn find(&self, text: &str, hash: u64) -> Option<Result<u32, ()>> {
+        self.by_hash.get(&hash).map(|&id| {
             if self.get(id) == text.as_bytes() {
-                return Ok(id);
+                Ok(id)
+            } else {
+                Err(())
             }
-            return self.push(text);
-        }
-        let id = self.push(text)?;
-        self.interned.insert(hash, id);
-        Ok(id)
+        })
     }
 
-    /// The bytes of a stored string (ids come from `push`, so they are in range).
+    /// The bytes of a stored string.
     fn get(&self, id: u32) -> &[u8] {
-        let start = self.offsets[id as usize] as usize;
+        let start = self.starts.get(id as usize).map_or(0, |&s| s as usize);
         let end = self
-            .offsets
+            .starts
             .get(id as usize + 1)
             .map_or(self.bytes.len(), |&e| e as usize);
-        &self.bytes[start..end]
+        self.bytes.get(start..end).unwrap_or(&[])
+    }
+}
+
+/// The pool of edge strings (datasets, licences, sources, surface text). On
+/// the rare hash collision between different strings, the newcomer is simply
+/// stored again.
+#[derive(Default)]
+struct StringPool {
+    arena: StringArena,
+}
+
+impl StringPool {
+    fn intern(&mut self, text: &str, hash: u64) -> Result<u32, CommonsenseError> {
+        match self.arena.find(text, hash) {
+            Some(Ok(id)) => Ok(id),
+            Some(Err(())) => self.arena.push(text, NONE, "pooled strings"),
+            None => {
+                let id = self.arena.push(text, NONE, "pooled strings")?;
+                self.arena.by_hash.insert(hash, id);
+                Ok(id)
+            }
+        }
+    }
+}
+
+/// Concept keys numbered in order of first use; unlike pooled strings a key
+/// must never get two ids, so hash collisions go to a small exact table.
+#[derive(Default)]
+struct ConceptTable {
+    arena: StringArena,
+    collided: FxHashMap<Box<str>, u32>,
+}
+
+impl ConceptTable {
+    fn id(&mut self, key: &str, hash: u64) -> Result<u32, CommonsenseError> {
+        match self.arena.find(key, hash) {
+            Some(Ok(id)) => Ok(id),
+            Some(Err(())) => {
+                if let Some(&id) = self.collided.get(key) {
+                    return Ok(id);
+                }
+                let id = self.arena.push(key, u32::MAX - 1, "concepts")?;
+                self.collided.insert(key.into(), id);
+                Ok(id)
+            }
+            None => {
+                let id = self.arena.push(key, u32::MAX - 1, "concepts")?;
+                self.arena.by_hash.insert(hash, id);
+                Ok(id)
+            }
+        }
+    }
+
+    fn key(&self, id: u32) -> &[u8] {
+        self.arena.get(id)
     }
 }
 
@@ -129,12 +189,28 @@ impl NameTable {
 /// writes the index: sources merge simply by adding them to one builder.
 #[derive(Default)]
 pub struct IndexBuilder {
-    concepts: FxHashMap<Box<str>, u32>,
+    concepts: ConceptTable,
     relations: NameTable,
     labels: NameTable,
     pool: StringPool,
     edges: Vec<EdgeRecord>,
-    key: String,
+    start_key: String,
+    end_key: String,
+}
+
+/// An edge whose keys are made and whose strings are hashed: what importers
+/// prepare, possibly on other threads, for `IndexBuilder::add_prepared`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PreparedEdge<'a> {
+    pub(crate) relation: &'a str,
+    pub(crate) start: (&'a str, u64),
+    pub(crate) end: (&'a str, u64),
+    pub(crate) start_pos: Option<PartOfSpeech>,
+    pub(crate) end_pos: Option<PartOfSpeech>,
+    pub(crate) weight: f32,
+    pub(crate) label: &'a str,
+    /// Dataset, licence, sources, surface text, surface start, surface end, with their hashes.
+    pub(crate) strings: [Option<(&'a str, u64)>; 6],
 }
 
 impl IndexBuilder {
@@ -148,45 +224,60 @@ impl IndexBuilder {
         self.edges.len()
     }
 
-    fn concept(&mut self, uri: &ConceptUri<'_>) -> Result<u32, CommonsenseError> {
-        uri.write_key(&mut self.key);
-        if let Some(&id) = self.concepts.get(self.key.as_str()) {
-            return Ok(id);
-        }
-        let id = u32::try_from(self.concepts.len())
-            .ok()
-            .filter(|&id| id < u32::MAX - 1)
-            .ok_or_else(|| CommonsenseError::TooLarge("more than 2^32-2 concepts".into()))?;
-        self.concepts.insert(self.key.as_str().into(), id);
-        Ok(id)
-    }
-
     /// Adds one edge.
     pub fn add(&mut self, edge: &NewEdge<'_>) -> Result<(), CommonsenseError> {
+        let mut start_key = std::mem::take(&mut self.start_key);
+        let mut end_key = std::mem::take(&mut self.end_key);
+        edge.start.write_key(&mut start_key);
+        edge.end.write_key(&mut end_key);
+        let result = self.add_prepared(&PreparedEdge {
+            relation: edge.relation,
+            start: (&start_key, text_hash(&start_key)),
+            end: (&end_key, text_hash(&end_key)),
+            start_pos: edge.start.pos,
+            end_pos: edge.end.pos,
+            weight: edge.weight,
+            label: edge.label,
+            strings: [
+                edge.dataset,
+                edge.license,
+                edge.sources,
+                edge.surface_text,
+                edge.surface_start,
+                edge.surface_end,
+            ]
+            .map(|text| text.map(|t| (t, text_hash(t)))),
+        });
+        self.start_key = start_key;
+        self.end_key = end_key;
+        result
+    }
+
+    /// Adds one prepared edge.
+    pub(crate) fn add_prepared(&mut self, edge: &PreparedEdge<'_>) -> Result<(), CommonsenseError> {
         if self.edges.len() >= (u32::MAX - 1) as usize {
             return Err(CommonsenseError::TooLarge("more than 2^32-2 edges".into()));
         }
-        let start = self.concept(&edge.start)?;
-        let end = self.concept(&edge.end)?;
+        let start = self.concepts.id(edge.start.0, edge.start.1)?;
+        let end = self.concepts.id(edge.end.0, edge.end.1)?;
         let relation = self
             .relations
             .id(edge.relation, u16::MAX as usize, "relations")? as u16;
         let label = self
             .labels
             .id(edge.label, u8::MAX as usize, "source labels")? as u8;
-        let pool = &mut self.pool;
-        let mut interned = |text: Option<&str>| text.map_or(Ok(NONE), |t| pool.intern(t));
-        let dataset = interned(edge.dataset)?;
-        let license = interned(edge.license)?;
-        let sources = interned(edge.sources)?;
-        let surface_start = interned(edge.surface_start)?;
-        let surface_end = interned(edge.surface_end)?;
-        let surface_text = interned(edge.surface_text)?;
+        let mut ids = [NONE; 6];
+        for (id, text) in ids.iter_mut().zip(edge.strings) {
+            if let Some((text, hash)) = text {
+                *id = self.pool.intern(text, hash)?;
+            }
+        }
+        let [dataset, license, sources, surface_text, surface_start, surface_end] = ids;
         self.edges.push(EdgeRecord {
             start,
             end,
             relation,
-            pos: PartOfSpeech::to_bits(edge.start.pos) | (PartOfSpeech::to_bits(edge.end.pos) << 4),
+            pos: PartOfSpeech::to_bits(edge.start_pos) | (PartOfSpeech::to_bits(edge.end_pos) << 4),
             label,
             weight: edge.weight,
             dataset,
@@ -220,11 +311,12 @@ impl IndexBuilder {
             ..
         } = self;
         // Concept ids are ranks in byte order, so the fst's values are the ids.
-        let mut keys: Vec<(Box<str>, u32)> = concepts.into_iter().collect();
-        keys.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        let mut rank = vec![0u32; keys.len()];
-        for (new, (_, old)) in keys.iter().enumerate() {
-            rank[*old as usize] = new as u32;
+        let concept_count = concepts.arena.len();
+        let mut order: Vec<u32> = (0..concept_count as u32).collect();
+        order.sort_unstable_by(|&a, &b| concepts.key(a).cmp(concepts.key(b)));
+        let mut rank = vec![0u32; concept_count];
+        for (new, &old) in order.iter().enumerate() {
+            rank[old as usize] = new as u32;
         }
         for edge in &mut edges {
             edge.start = rank[edge.start as usize];
@@ -233,10 +325,9 @@ impl IndexBuilder {
         drop(rank);
         edges.sort_unstable_by_key(|e| (e.start, e.relation, e.end));
 
-        let concept_count = keys.len();
         let mut fst = fst::MapBuilder::memory();
-        for (id, (key, _)) in keys.iter().enumerate() {
-            fst.insert(key.as_bytes(), id as u64)
+        for (id, &old) in order.iter().enumerate() {
+            fst.insert(concepts.key(old), id as u64)
                 .map_err(|e| CommonsenseError::TooLarge(format!("concept map: {e}")))?;
         }
         let fst = fst
@@ -264,15 +355,15 @@ impl IndexBuilder {
         let mut out = SectionWriter::new(BufWriter::with_capacity(1 << 20, file), path)?;
         out.section(Section::ConceptFst, |w| w.bytes(&fst))?;
         drop(fst);
-        let (key_offsets, key_bytes) = string_table(keys.iter().map(|(k, _)| k.as_ref()));
-        drop(keys);
+        let (key_offsets, key_bytes) = string_table(order.iter().map(|&old| concepts.key(old)));
+        drop((order, concepts));
         out.section(Section::ConceptOffsets, |w| w.u64s(&key_offsets))?;
         out.section(Section::ConceptBytes, |w| w.bytes(&key_bytes))?;
         drop((key_offsets, key_bytes));
-        let (rel_offsets, rel_bytes) = string_table(relations.names.iter().map(String::as_str));
+        let (rel_offsets, rel_bytes) = string_table(relations.names.iter().map(String::as_bytes));
         out.section(Section::RelationOffsets, |w| w.u64s(&rel_offsets))?;
         out.section(Section::RelationBytes, |w| w.bytes(&rel_bytes))?;
-        let (label_offsets, label_bytes) = string_table(labels.names.iter().map(String::as_str));
+        let (label_offsets, label_bytes) = string_table(labels.names.iter().map(String::as_bytes));
         out.section(Section::LabelOffsets, |w| w.u64s(&label_offsets))?;
         out.section(Section::LabelBytes, |w| w.bytes(&label_bytes))?;
         out.section(Section::OutOffsets, |w| w.u32s(&out_offsets))?;
@@ -281,10 +372,10 @@ impl IndexBuilder {
         })?;
         out.section(Section::InOffsets, |w| w.u32s(&in_offsets))?;
         out.section(Section::InEdges, |w| w.u32s(&in_edges))?;
-        let mut pool_offsets = pool.offsets;
-        pool_offsets.push(pool.bytes.len() as u64);
+        let mut pool_offsets = pool.arena.starts;
+        pool_offsets.push(pool.arena.bytes.len() as u64);
         out.section(Section::PoolOffsets, |w| w.u64s(&pool_offsets))?;
-        out.section(Section::PoolBytes, |w| w.bytes(&pool.bytes))?;
+        out.section(Section::PoolBytes, |w| w.bytes(&pool.arena.bytes))?;
 
         let mut header = Header {
             version: VERSION,
@@ -318,11 +409,11 @@ fn bucket_offsets(count: usize, buckets: impl Iterator<Item = u32>) -> Vec<u32> 
 }
 
 /// A string table: count + 1 offsets into the concatenated bytes.
-fn string_table<'a>(names: impl Iterator<Item = &'a str>) -> (Vec<u64>, Vec<u8>) {
+fn string_table<'a>(names: impl Iterator<Item = &'a [u8]>) -> (Vec<u64>, Vec<u8>) {
     let mut offsets = vec![0u64];
     let mut bytes = Vec::new();
     for name in names {
-        bytes.extend_from_slice(name.as_bytes());
+        bytes.extend_from_slice(name);
         offsets.push(bytes.len() as u64);
     }
     (offsets, bytes)

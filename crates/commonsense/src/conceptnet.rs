@@ -11,7 +11,7 @@ use std::path::Path;
 use serde::Deserialize;
 use serde_json::value::RawValue;
 
-use crate::builder::{IndexBuilder, NewEdge};
+use crate::builder::{text_hash, IndexBuilder, PreparedEdge};
 use crate::concept::ConceptUri;
 use crate::error::CommonsenseError;
 use crate::progress::{CountingReader, Progress};
@@ -88,15 +88,6 @@ pub struct ImportSummary {
     pub problems: Vec<LineProblem>,
     /// Why reading stopped before the end of the input (a truncated `.gz`, a read error).
     pub stopped_early: Option<String>,
-}
-
-impl ImportSummary {
-    fn problem(&mut self, line: u64, message: String) {
-        self.malformed += 1;
-        if self.problems.len() < REPORTED_PROBLEMS {
-            self.problems.push(LineProblem { line, message });
-        }
-    }
 }
 
 impl fmt::Display for ImportSummary {
@@ -247,7 +238,7 @@ pub fn import_bundled(builder: &mut IndexBuilder) -> Result<ImportSummary, Commo
 
 /// Imports assertions from any reader; `name` labels the summary.
 pub fn import_conceptnet_reader(
-    reader: impl BufRead,
+    reader: impl BufRead + Send,
     name: &str,
     builder: &mut IndexBuilder,
     options: &ImportOptions,
@@ -256,73 +247,272 @@ pub fn import_conceptnet_reader(
     import_lines(reader, name, builder, options, &progress)
 }
 
-fn import_lines(
-    mut reader: impl BufRead,
-    name: &str,
-    builder: &mut IndexBuilder,
-    options: &ImportOptions,
-    progress: &Progress,
-) -> Result<ImportSummary, CommonsenseError> {
-    let mut summary = ImportSummary {
-        source: name.to_string(),
-        ..ImportSummary::default()
+/// How many bytes of input one parsing job gets.
+const BLOCK_BYTES: usize = 1 << 21;
+
+/// A run of whole lines for a parser thread, numbered in input order.
+struct Block {
+    seq: u64,
+    bytes: Vec<u8>,
+}
+
+/// A string a parser thread copied into its block's arena, with its hash.
+type Span = (u32, u32, u64);
+
+/// One assertion as a parser thread prepared it.
+struct ParsedEdge {
+    relation: Span,
+    start: Span,
+    end: Span,
+    start_pos: Option<crate::concept::PartOfSpeech>,
+    end_pos: Option<crate::concept::PartOfSpeech>,
+    weight: f32,
+    strings: [Option<Span>; 6],
+}
+
+/// What a parser thread made of one block.
+#[derive(Default)]
+struct ParsedBlock {
+    seq: u64,
+    lines: u64,
+    other_languages: u64,
+    malformed: u64,
+    /// Problems with line numbers counted from the block's first line (1-based).
+    problems: Vec<LineProblem>,
+    arena: String,
+    edges: Vec<ParsedEdge>,
+}
+
+impl ParsedBlock {
+    fn span(&mut self, text: &str) -> Span {
+        let start = self.arena.len() as u32;
+        self.arena.push_str(text);
+        (start, self.arena.len() as u32, text_hash(text))
+    }
+
+    fn text(&self, span: Span) -> &str {
+        self.arena
+            .get(span.0 as usize..span.1 as usize)
+            .unwrap_or("")
+    }
+
+    fn problem(&mut self, line: u64, message: String) {
+        self.malformed += 1;
+        if self.problems.len() < REPORTED_PROBLEMS {
+            self.problems.push(LineProblem { line, message });
+        }
+    }
+}
+
+fn parse_block(block: Block, languages: &Languages) -> ParsedBlock {
+    let mut parsed = ParsedBlock {
+        seq: block.seq,
+        ..ParsedBlock::default()
     };
-    let mut buf = Vec::with_capacity(1024);
-    loop {
-        buf.clear();
-        match reader.read_until(b'\n', &mut buf) {
-            Ok(0) => break,
-            Ok(_) => {}
-            Err(e) => {
-                summary.stopped_early = Some(e.to_string());
-                break;
-            }
+    let mut key = String::new();
+    let mut pieces = block.bytes.split(|&b| b == b'\n').peekable();
+    while let Some(piece) = pieces.next() {
+        if pieces.peek().is_none() && piece.is_empty() {
+            break;
         }
-        summary.lines += 1;
-        if summary.lines.is_multiple_of(65_536) {
-            progress.tick();
-        }
-        let line_no = summary.lines;
-        let bytes = buf.strip_suffix(b"\n").unwrap_or(&buf);
-        let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
+        parsed.lines += 1;
+        let line_no = parsed.lines;
+        let bytes = piece.strip_suffix(b"\r").unwrap_or(piece);
         if bytes.is_empty() {
             continue;
         }
         let line = match std::str::from_utf8(bytes) {
             Ok(line) => line,
             Err(e) => {
-                summary.problem(line_no, format!("not UTF-8 (byte {})", e.valid_up_to()));
+                parsed.problem(line_no, format!("not UTF-8 (byte {})", e.valid_up_to()));
                 continue;
             }
         };
-        let assertion = match parse_assertion(line) {
+        let a = match parse_assertion(line) {
             Ok(assertion) => assertion,
             Err(message) => {
-                summary.problem(line_no, message);
+                parsed.problem(line_no, message);
                 continue;
             }
         };
-        if !options.languages.keeps(&assertion.start) || !options.languages.keeps(&assertion.end) {
-            summary.other_languages += 1;
+        if !languages.keeps(&a.start) || !languages.keeps(&a.end) {
+            parsed.other_languages += 1;
             continue;
         }
-        let info = &assertion.info;
-        builder.add(&NewEdge {
-            relation: assertion.relation,
-            start: assertion.start,
-            end: assertion.end,
-            weight: assertion.weight,
+        let relation = parsed.span(a.relation);
+        a.start.write_key(&mut key);
+        let start = parsed.span(&key);
+        a.end.write_key(&mut key);
+        let end = parsed.span(&key);
+        let info = &a.info;
+        let texts = [
+            info.dataset.as_deref(),
+            info.license.as_deref(),
+            info.sources.map(RawValue::get),
+            info.surface_text.as_deref(),
+            info.surface_start.as_deref(),
+            info.surface_end.as_deref(),
+        ];
+        let strings = texts.map(|text| text.map(|t| parsed.span(t)));
+        parsed.edges.push(ParsedEdge {
+            relation,
+            start,
+            end,
+            start_pos: a.start.pos,
+            end_pos: a.end.pos,
+            weight: a.weight,
+            strings,
+        });
+    }
+    parsed
+}
+
+/// Reads whole-line blocks and hands them to `send`; returns why reading
+/// stopped early, if it did (the cut-off last line is then dropped).
+fn read_blocks(mut reader: impl BufRead, send: impl Fn(Block) -> bool) -> Option<String> {
+    let mut seq = 0;
+    let mut carry = Vec::new();
+    loop {
+        let mut bytes = std::mem::take(&mut carry);
+        bytes.reserve(BLOCK_BYTES);
+        let mut stopped = None;
+        let at_end = loop {
+            match reader.fill_buf() {
+                Ok([]) => break true,
+                Ok(buf) => {
+                    let n = buf.len();
+                    bytes.extend_from_slice(buf);
+                    reader.consume(n);
+                    if bytes.len() >= BLOCK_BYTES {
+                        break false;
+                    }
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => {
+                    stopped = Some(e.to_string());
+                    let whole = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+                    bytes.truncate(whole);
+                    break true;
+                }
+            }
+        };
+        if !at_end {
+            match bytes.iter().rposition(|&b| b == b'\n') {
+                Some(i) => carry = bytes.split_off(i + 1),
+                None => {
+                    // A line longer than a block: keep reading it.
+                    carry = bytes;
+                    continue;
+                }
+            }
+        }
+        if !send(Block { seq, bytes }) {
+            return stopped;
+        }
+        seq += 1;
+        if at_end {
+            return stopped;
+        }
+    }
+}
+
+/// Streams the input through parser threads (one reads, the others parse,
+/// this one adds to the index in input order), so memory holds a few blocks
+/// of text plus the kept edges, whatever the file's size.
+fn import_lines(
+    reader: impl BufRead + Send,
+    name: &str,
+    builder: &mut IndexBuilder,
+    options: &ImportOptions,
+    progress: &Progress,
+) -> Result<ImportSummary, CommonsenseError> {
+    let parsers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 4);
+    let mut summary = ImportSummary {
+        source: name.to_string(),
+        ..ImportSummary::default()
+    };
+    let languages = &options.languages;
+    let (block_tx, block_rx) = std::sync::mpsc::sync_channel::<Block>(parsers * 2);
+    let block_rx = std::sync::Mutex::new(block_rx);
+    let block_rx = &block_rx;
+    std::thread::scope(|scope| {
+        let (parsed_tx, parsed_rx) = std::sync::mpsc::sync_channel::<ParsedBlock>(parsers * 2);
+        let reading =
+            scope.spawn(move || read_blocks(reader, |block| block_tx.send(block).is_ok()));
+        for _ in 0..parsers {
+            let parsed_tx = parsed_tx.clone();
+            scope.spawn(move || loop {
+                let block = match block_rx.lock() {
+                    Ok(rx) => rx.recv(),
+                    Err(_) => return,
+                };
+                let Ok(block) = block else { return };
+                if parsed_tx.send(parse_block(block, languages)).is_err() {
+                    return;
+                }
+            });
+        }
+        drop(parsed_tx);
+        // Blocks come back in any order; add them in input order so line
+        // numbers and the index are the same on every run.
+        let mut waiting = std::collections::BTreeMap::new();
+        let mut next = 0u64;
+        let mut failure = None;
+        for parsed in parsed_rx {
+            waiting.insert(parsed.seq, parsed);
+            while let Some(parsed) = waiting.remove(&next) {
+                next += 1;
+                progress.tick();
+                if failure.is_none() {
+                    if let Err(e) = add_block(&parsed, builder, &mut summary) {
+                        failure = Some(e);
+                    }
+                }
+            }
+            // After a failure keep draining, so the other threads can finish.
+        }
+        match reading.join() {
+            Ok(stopped) => summary.stopped_early = stopped,
+            Err(_) => summary.stopped_early = Some("the reading thread failed".into()),
+        }
+        failure.map_or(Ok(()), Err)
+    })?;
+    Ok(summary)
+}
+
+fn add_block(
+    parsed: &ParsedBlock,
+    builder: &mut IndexBuilder,
+    summary: &mut ImportSummary,
+) -> Result<(), CommonsenseError> {
+    for problem in &parsed.problems {
+        if summary.problems.len() < REPORTED_PROBLEMS {
+            summary.problems.push(LineProblem {
+                line: summary.lines + problem.line,
+                message: problem.message.clone(),
+            });
+        }
+    }
+    summary.lines += parsed.lines;
+    summary.malformed += parsed.malformed;
+    summary.other_languages += parsed.other_languages;
+    for edge in &parsed.edges {
+        let text = |span: Span| (parsed.text(span), span.2);
+        builder.add_prepared(&PreparedEdge {
+            relation: parsed.text(edge.relation),
+            start: text(edge.start),
+            end: text(edge.end),
+            start_pos: edge.start_pos,
+            end_pos: edge.end_pos,
+            weight: edge.weight,
             label: CONCEPTNET_LABEL,
-            dataset: info.dataset.as_deref(),
-            license: info.license.as_deref(),
-            sources: info.sources.map(RawValue::get),
-            surface_text: info.surface_text.as_deref(),
-            surface_start: info.surface_start.as_deref(),
-            surface_end: info.surface_end.as_deref(),
+            strings: edge.strings.map(|s| s.map(text)),
         })?;
         summary.edges += 1;
     }
-    Ok(summary)
+    Ok(())
 }
 
 #[cfg(test)]

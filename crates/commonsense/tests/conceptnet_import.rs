@@ -225,3 +225,34 @@ fn a_missing_file_is_an_error_naming_it() {
     let err = import_conceptnet(&missing, &mut builder, &all_languages()).unwrap_err();
     assert!(err.to_string().contains("/nonexistent/assertions.csv"));
 }
+
+#[test]
+fn a_large_file_keeps_line_numbers_and_every_edge_across_read_blocks() {
+    let dir = tempfile::tempdir().unwrap();
+    let sample = std::fs::read_to_string(SAMPLE).unwrap();
+    let copies = 40; // well over one read block
+    let mut text = String::new();
+    let mut bad_lines = Vec::new();
+    let mut line = 0u64;
+    for copy in 0..copies {
+        for sample_line in sample.lines() {
+            text.push_str(sample_line);
+            text.push('\n');
+            line += 1;
+        }
+        if copy % 10 == 9 {
+            text.push_str("not an assertion\n");
+            line += 1;
+            bad_lines.push(line);
+        }
+    }
+    let path = dir.path().join("big.csv");
+    std::fs::write(&path, &text).unwrap();
+    assert!(text.len() > 4 << 20);
+    let (summary, index) = build(&path, &all_languages(), &dir.path().join("big.idx"));
+    assert_eq!(summary.lines, line);
+    assert_eq!(summary.edges, 764 * copies);
+    assert_eq!(index.edge_count() as u64, 764 * copies);
+    let reported: Vec<u64> = summary.problems.iter().map(|p| p.line).collect();
+    assert_eq!(reported, bad_lines);
+}
