@@ -198,6 +198,9 @@ pub struct IndexBuilder {
     end_key: String,
 }
 
+/// Where the surface text sits in `PreparedEdge::strings`.
+const SURFACE_TEXT_SLOT: usize = 3;
+
 /// An edge whose keys are made and whose strings are hashed: what importers
 /// prepare, possibly on other threads, for `IndexBuilder::add_prepared`.
 #[derive(Clone, Copy, Debug)]
@@ -211,6 +214,10 @@ pub(crate) struct PreparedEdge<'a> {
     pub(crate) label: &'a str,
     /// Dataset, licence, sources, surface text, surface start, surface end, with their hashes.
     pub(crate) strings: [Option<(&'a str, u64)>; 6],
+    /// Whether surface texts are worth looking up before storing: WordNet's
+    /// glosses repeat on every edge of a synset, ConceptNet's sentences are
+    /// nearly all distinct, and skipping the look-up saves a cache miss per edge.
+    pub(crate) surface_repeats: bool,
 }
 
 impl IndexBuilder {
@@ -247,6 +254,7 @@ impl IndexBuilder {
                 edge.surface_end,
             ]
             .map(|text| text.map(|t| (t, text_hash(t)))),
+            surface_repeats: true,
         });
         self.start_key = start_key;
         self.end_key = end_key;
@@ -267,9 +275,13 @@ impl IndexBuilder {
             .labels
             .id(edge.label, u8::MAX as usize, "source labels")? as u8;
         let mut ids = [NONE; 6];
-        for (id, text) in ids.iter_mut().zip(edge.strings) {
+        for (slot, (id, text)) in ids.iter_mut().zip(edge.strings).enumerate() {
             if let Some((text, hash)) = text {
-                *id = self.pool.intern(text, hash)?;
+                *id = if slot == SURFACE_TEXT_SLOT && !edge.surface_repeats {
+                    self.pool.arena.push(text, NONE, "pooled strings")?
+                } else {
+                    self.pool.intern(text, hash)?
+                };
             }
         }
         let [dataset, license, sources, surface_text, surface_start, surface_end] = ids;

@@ -509,6 +509,7 @@ fn add_block(
             weight: edge.weight,
             label: CONCEPTNET_LABEL,
             strings: edge.strings.map(|s| s.map(text)),
+            surface_repeats: false,
         })?;
         summary.edges += 1;
     }
