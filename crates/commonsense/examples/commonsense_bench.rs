@@ -24,6 +24,23 @@ impl XorShift {
     }
 }
 
+/// The CPU time this process (all its threads) has used so far, from
+/// /proc/self/stat (Linux; clock ticks of 1/100 s), so figures taken on a
+/// busy machine can be read as work done rather than time waited.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after_name = stat.rsplit_once(')').map_or("", |(_, rest)| rest);
+    let fields: Vec<&str> = after_name.split_whitespace().collect();
+    let ticks = |i: usize| {
+        fields
+            .get(i)
+            .and_then(|f| f.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    // utime and stime are the 14th and 15th fields; 11 and 12 after the name.
+    (ticks(11) + ticks(12)) / 100.0
+}
+
 /// Latency percentiles of one peer, in nanoseconds.
 struct Latency {
     p50: f64,
@@ -102,6 +119,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     // Import into the index.
     let index_path = work.join("bench.idx");
     let started = Instant::now();
+    let cpu_before = cpu_seconds();
     let mut builder = IndexBuilder::new();
     let options = ImportOptions {
         progress: false,
@@ -111,6 +129,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let parsed = started.elapsed();
     let stats = builder.write(&index_path)?;
     let import_time = started.elapsed();
+    let import_cpu = cpu_seconds() - cpu_before;
     let index = Index::open(&index_path)?;
     let edges = stats.edges as f64;
     println!(
@@ -120,11 +139,13 @@ fn main() -> Result<(), Box<dyn Error>> {
         stats.concepts
     );
     println!(
-        "index import: {:.2} s ({:.2} s parsing, {:.2} s writing) = {:.0} edges/s; {} malformed",
+        "index import: {:.2} s ({:.2} s parsing, {:.2} s writing) = {:.0} edges/s; {:.2} CPU s = {:.0} edges/CPU s; {} malformed",
         import_time.as_secs_f64(),
         parsed.as_secs_f64(),
         (import_time - parsed).as_secs_f64(),
         edges / import_time.as_secs_f64(),
+        import_cpu,
+        edges / import_cpu.max(0.01),
         summary.malformed
     );
     // Edge records + both CSR tables, without the concept names and pooled strings.
@@ -160,11 +181,15 @@ fn main() -> Result<(), Box<dyn Error>> {
     let ours = percentiles(samples);
 
     let db = work.join("bench.sqlite");
+    let cpu_before = cpu_seconds();
     let (rows, sqlite_time) = build_sqlite(input, &db)?;
+    let sqlite_cpu = cpu_seconds() - cpu_before;
     println!(
-        "sqlite import: {:.2} s = {:.0} edges/s ({rows} rows, indexes on start and end)",
+        "sqlite import: {:.2} s = {:.0} edges/s; {:.2} CPU s = {:.0} edges/CPU s ({rows} rows, indexes on start and end)",
         sqlite_time.as_secs_f64(),
-        rows as f64 / sqlite_time.as_secs_f64()
+        rows as f64 / sqlite_time.as_secs_f64(),
+        sqlite_cpu,
+        rows as f64 / sqlite_cpu.max(0.01)
     );
     let conn = rusqlite::Connection::open(&db)?;
     let mut query = conn.prepare("SELECT rel, end, weight FROM edge WHERE start = ?1")?;
@@ -206,8 +231,9 @@ fn main() -> Result<(), Box<dyn Error>> {
         theirs.mean / ours.mean
     );
     println!(
-        "  import ratio (index / sqlite edges/s): {:.1}x",
-        sqlite_time.as_secs_f64() / import_time.as_secs_f64()
+        "  import ratio (index / sqlite edges/s): {:.1}x wall, {:.1}x CPU",
+        sqlite_time.as_secs_f64() / import_time.as_secs_f64(),
+        sqlite_cpu / import_cpu.max(0.01)
     );
     Ok(())
 }

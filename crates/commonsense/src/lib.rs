@@ -4,8 +4,9 @@
 //! It owns the ConceptNet 5 assertion importer (`conceptnet`), the WordNet 3.0
 //! importer (`wordnet`), the single-file memory-mapped index (`IndexBuilder`
 //! writes it, `Index` reads it), look-ups of a concept's edges, its `IsA`
-//! closure and paths between concepts (`search`), and the mapping of edges to
-//! kb facts with source `ConceptNet`/`WordNet` and their weight (`facts`).
+//! closure and paths between concepts (`search`), merging indexes
+//! (`IndexBuilder::add_index`), and the mapping of edges to kb facts with
+//! source `ConceptNet`/`WordNet` and their weight (`facts`).
 //!
 //! It does not own reasoning over those facts (candor-kb, candor-explain) nor
 //! the bundled subset's content (`knowledge/commonsense/conceptnet-core.csv`).
@@ -30,6 +31,7 @@ mod error;
 mod facts;
 mod format;
 mod index;
+mod merge;
 mod progress;
 mod search;
 mod wordnet;
@@ -45,41 +47,3 @@ pub use facts::{assert_facts, symbol_text, CommonsenseFact, ConceptNames};
 pub use index::{ConceptId, EdgeDetails, EdgeRef, Index, RelationId};
 pub use search::{ConceptPath, ISA_RELATIONS};
 pub use wordnet::{import_wordnet, WORDNET_LABEL};
-
-impl IndexBuilder {
-    /// Adds every edge of an existing index, so indexes merge into one.
-    pub fn add_index(&mut self, index: &Index) -> Result<u64, CommonsenseError> {
-        let mut added = 0;
-        for edge in index.edges() {
-            let edge = edge?;
-            let details = index.details(&edge)?;
-            let start = node_uri(index.concept_key(edge.start)?, edge.start_pos);
-            let end = node_uri(index.concept_key(edge.end)?, edge.end_pos);
-            self.add(&NewEdge {
-                relation: index.relation_name(edge.relation)?,
-                start,
-                end,
-                weight: edge.weight,
-                label: details.label,
-                dataset: details.dataset,
-                license: details.license,
-                sources: details.sources,
-                surface_text: details.surface_text,
-                surface_start: details.surface_start,
-                surface_end: details.surface_end,
-            })?;
-            added += 1;
-        }
-        Ok(added)
-    }
-}
-
-/// The node an index key names, as an importer would have given it.
-fn node_uri(key: &str, pos: Option<PartOfSpeech>) -> ConceptUri<'_> {
-    let (language, text) = split_key(key);
-    ConceptUri {
-        language,
-        text,
-        pos,
-    }
-}
