@@ -133,13 +133,11 @@ fn parse_synset(line: &str) -> Result<(u64, Synset), String> {
             code => code.chars().next().unwrap_or('?'),
         };
         let words = next("pointer source/target")?;
-        if words.len() != 4 {
-            return Err(format!(
-                "pointer source/target {words:?} is not 4 hex digits"
-            ));
+        let not_hex = || format!("pointer source/target {words:?} is not 4 hex digits");
+        if words.len() != 4 || !words.is_ascii() {
+            return Err(not_hex());
         }
-        let hex =
-            |s: &str| usize::from_str_radix(s, 16).map_err(|_| format!("{words:?} is not hex"));
+        let hex = |s: &str| usize::from_str_radix(s, 16).map_err(|_| not_hex());
         let words = (hex(&words[..2])?, hex(&words[2..])?);
         if let Some((relation, reversed)) = relation_of(symbol) {
             pointers.push(Pointer {
@@ -272,10 +270,25 @@ mod tests {
         );
     }
 
+    proptest::proptest! {
+        #[test]
+        fn any_line_reads_or_is_refused_without_panicking(line in "\\PC{0,80}") {
+            let _ = parse_synset(&line);
+        }
+
+        #[test]
+        fn damaged_real_lines_never_panic(cut in 0usize..140, junk in "[ -~é@%!|0-9a-f]{0,6}") {
+            let line = "15164233 28 n 03 Wednesday 0 Midweek 1 Wed 0 001 @ 15163157 n 0000 | the fourth day";
+            let at = line.char_indices().map(|(i, _)| i).nth(cut).unwrap_or(line.len());
+            let _ = parse_synset(&format!("{}{junk}{}", &line[..at], &line[at..]));
+        }
+    }
+
     #[test]
     fn broken_lines_are_refused() {
         assert!(parse_synset("15164233 28 n 03 Wednesday 0").is_err());
         assert!(parse_synset("x 28 n 01 a 0 000 | g").is_err());
         assert!(parse_synset("1 28 q 01 a 0 000 | g").is_err());
+        assert!(parse_synset("1 28 n 01 a 0 001 @ 2 n aé0 | g").is_err());
     }
 }

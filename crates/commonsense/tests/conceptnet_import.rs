@@ -256,3 +256,37 @@ fn a_large_file_keeps_line_numbers_and_every_edge_across_read_blocks() {
     let reported: Vec<u64> = summary.problems.iter().map(|p| p.line).collect();
     assert_eq!(reported, bad_lines);
 }
+
+proptest::proptest! {
+    /// Whatever bytes a dump holds, the import counts them and goes on.
+    #[test]
+    fn arbitrary_bytes_never_panic_the_importer(lines in proptest::collection::vec(proptest::collection::vec(proptest::prelude::any::<u8>(), 0..120), 0..20)) {
+        let mut bytes = Vec::new();
+        for line in &lines {
+            bytes.extend_from_slice(line);
+            bytes.push(b'\n');
+        }
+        let mut builder = IndexBuilder::new();
+        let summary = candor_commonsense::import_conceptnet_reader(&bytes[..], "<fuzz>", &mut builder, &all_languages()).unwrap();
+        proptest::prop_assert_eq!(summary.edges + summary.malformed + summary.other_languages <= summary.lines, true);
+    }
+
+    /// Lines that are almost right (one column damaged) are refused or kept, never a panic.
+    #[test]
+    fn damaged_sample_lines_never_panic(line in 0usize..764, column in 0usize..5, junk in "\\PC{0,12}") {
+        let sample = std::fs::read_to_string(SAMPLE).unwrap();
+        let original = sample.lines().nth(line).unwrap();
+        let mut columns: Vec<String> = original.split('\t').map(str::to_string).collect();
+        let damaged = &mut columns[column];
+        let middle = damaged
+            .char_indices()
+            .map(|(i, _)| i)
+            .nth(damaged.chars().count() / 2)
+            .unwrap_or(damaged.len());
+        damaged.insert_str(middle, &junk);
+        let text = columns.join("\t");
+        let mut builder = IndexBuilder::new();
+        let summary = candor_commonsense::import_conceptnet_reader(text.as_bytes(), "<fuzz>", &mut builder, &all_languages()).unwrap();
+        proptest::prop_assert_eq!(summary.lines, 1);
+    }
+}
