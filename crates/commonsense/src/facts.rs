@@ -144,6 +144,24 @@ impl Index {
     }
 }
 
+impl Index {
+    /// `facts_about` for a kb term (`Wednesday`, `"1pm"`), found through
+    /// `names.text_of`; no facts when the index does not know the concept.
+    pub fn facts_for(
+        &self,
+        term: &Term,
+        relations: &[&str],
+        min_weight: f32,
+        limit: usize,
+        names: &ConceptNames,
+    ) -> Result<Vec<CommonsenseFact>, CommonsenseError> {
+        match names.text_of(term).and_then(|text| self.concept(&text)) {
+            Some(concept) => self.facts_about(concept, relations, min_weight, limit, names),
+            None => Ok(Vec::new()),
+        }
+    }
+}
+
 /// Asserts facts into a kb context; returns how many were asserted.
 pub fn assert_facts(context: &mut Context, facts: &[CommonsenseFact]) -> Result<usize, KbError> {
     for fact in facts {

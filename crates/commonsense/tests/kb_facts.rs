@@ -62,3 +62,20 @@ fn clock_times_and_locations_become_facts() {
         .iter()
         .any(|f| f.term.to_string() == "(AtLocation pill cabinet)"));
 }
+
+#[test]
+fn kb_terms_find_their_facts_and_unknown_ones_find_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let index = bundled(dir.path());
+    let names = ConceptNames::for_symbols(["Levodopa", "Wednesday"].map(Symbol::new));
+    let facts = index
+        .facts_for(&Term::sym("Levodopa"), &["IsA"], 0.0, 10, &names)
+        .unwrap();
+    let printed: Vec<String> = facts.iter().map(|f| f.term.to_string()).collect();
+    assert_eq!(printed[0], "(IsA Levodopa medication)");
+    assert!(printed.contains(&"(IsA Levodopa pill)".to_string()));
+    let none = index
+        .facts_for(&Term::sym("Zeppelin"), &[], 0.0, 10, &names)
+        .unwrap();
+    assert!(none.is_empty());
+}
