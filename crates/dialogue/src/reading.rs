@@ -144,13 +144,21 @@ fn tokenize(lexicon: &Lexicon, text: &str, reading: &mut Reading) -> Vec<Token> 
             raw
         };
         let next = chars.peek().copied();
+        // "p.m.": a dot between single letters joins them.
+        let single_letter_before = || {
+            let mut letters = word.chars().rev().take_while(|c| c.is_alphabetic());
+            letters.next().is_some() && letters.next().is_none()
+        };
         let joins = c.is_alphanumeric()
+            || (c == '.' && next.is_some_and(char::is_alphabetic) && single_letter_before())
             || (c == '\'' && !word.is_empty() && next.is_some_and(char::is_alphanumeric))
             || (c == ':'
                 && previous.is_some_and(|p| p.is_ascii_digit())
                 && next.is_some_and(|n| n.is_ascii_digit()));
         if joins {
-            word.extend(c.to_lowercase());
+            if c != '.' {
+                word.extend(c.to_lowercase());
+            }
         } else {
             if !word.is_empty() {
                 count += 1;

@@ -110,7 +110,7 @@ impl Understanding {
     }
 }
 
-/// The meanings an utterance mentions, with the clause each is in.
+/// The meanings an utterance mentions, with the index of the unit each is in.
 #[derive(Default)]
 struct Mentions {
     meds: Vec<(Symbol, usize)>,
@@ -132,16 +132,16 @@ impl Mentions {
         let mut m = Mentions::default();
         for (i, unit) in units.iter().enumerate() {
             if let Some(t) = unit.time {
-                m.times.push((t, unit.clause));
-                m.slots.push((lexicon.slot_of_hour(t.hour), unit.clause));
+                m.times.push((t, i));
+                m.slots.push((lexicon.slot_of_hour(t.hour), i));
             }
             for meaning in &unit.meanings {
                 match *meaning {
-                    Meaning::Med(s) => m.meds.push((s, unit.clause)),
+                    Meaning::Med(s) => m.meds.push((s, i)),
                     Meaning::Colour(s) => m.colours.push(s),
                     Meaning::Shape(s) => m.shapes.push(s),
-                    Meaning::Day(s) => m.days.push((s, unit.clause)),
-                    Meaning::Slot(s) => m.slots.push((s, unit.clause)),
+                    Meaning::Day(s) => m.days.push((s, i)),
+                    Meaning::Slot(s) => m.slots.push((s, i)),
                     Meaning::Activity(s) => m.activities.push(s),
                     Meaning::Distance(d) => m.distances.push(d),
                     Meaning::Order(s) => m.orders.push(s),
@@ -173,8 +173,16 @@ impl Mentions {
     fn named_meds(&self, lexicon: &Lexicon) -> Vec<Symbol> {
         let mut meds: Vec<Symbol> = self.meds.iter().map(|(m, _)| *m).collect();
         if meds.is_empty() && (!self.colours.is_empty() || !self.shapes.is_empty()) {
-            meds =
-                lexicon.meds_looking(self.colours.first().copied(), self.shapes.first().copied());
+            let colour = self.colours.first().copied();
+            let shape = self.shapes.first().copied();
+            // When colour and shape together fit nothing, the colour is the surer cue.
+            meds = lexicon.meds_looking(colour, shape);
+            if meds.is_empty() && colour.is_some() {
+                meds = lexicon.meds_looking(colour, None);
+            }
+            if meds.is_empty() {
+                meds = lexicon.meds_looking(None, shape);
+            }
         }
         meds.dedup();
         meds
@@ -361,16 +369,17 @@ fn calendar(m: &Mentions, activity: Symbol) -> Term {
 /// the one wanted. Days and slots in a clause with a negation are refused,
 /// the others wanted; what neither names comes from the context.
 fn correction(lexicon: &Lexicon, reading: &Reading, m: &Mentions, focus: &Focus) -> Term {
-    let negated_clauses: Vec<usize> = m
+    let parts = clause_parts(&reading.units);
+    let negated_parts: Vec<usize> = m
         .cues
         .iter()
         .filter(|(c, _)| c.as_str() == "negation")
-        .map(|(_, i)| reading.units[*i].clause)
+        .map(|(_, i)| parts[*i])
         .collect();
-    let refused = |clause: &usize| negated_clauses.contains(clause);
+    let refused = |unit: &usize| negated_parts.contains(&parts[*unit]);
     let pick = |list: &[(Symbol, usize)], want_refused: bool| {
         list.iter()
-            .find(|(_, c)| refused(c) == want_refused)
+            .find(|(_, u)| refused(u) == want_refused)
             .map(|(s, _)| *s)
     };
     let med = resolved_med(lexicon, m, focus);
@@ -404,6 +413,34 @@ fn correction(lexicon: &Lexicon, reading: &Reading, m: &Mentions, focus: &Focus)
             placement(wish_day, wish_slot),
         ],
     )
+}
+
+/// For each unit, the part of the utterance it is in: clauses, split again
+/// where a wish begins ("… in the morning i want it at noon"), unless the
+/// wish is itself negated ("i don't want it").
+fn clause_parts(units: &[Unit]) -> Vec<usize> {
+    let mut parts = Vec::with_capacity(units.len());
+    let mut part = 0;
+    let mut clause = units.first().map_or(0, |u| u.clause);
+    let mut previous_negation = false;
+    for unit in units {
+        let cue = |name: &str| {
+            unit.meanings
+                .iter()
+                .any(|m| matches!(m, Meaning::Cue(c) if c.as_str() == name))
+        };
+        if unit.clause != clause {
+            part += 1;
+            clause = unit.clause;
+        } else if (cue("want") || cue("prefer")) && !previous_negation {
+            part += 1;
+        }
+        parts.push(part);
+        if !unit.meanings.iter().all(|m| matches!(m, Meaning::Function)) || unit.time.is_some() {
+            previous_negation = cue("negation");
+        }
+    }
+    parts
 }
 
 fn or_var(value: Option<Symbol>, var: &str) -> Term {
