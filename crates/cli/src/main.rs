@@ -1,33 +1,82 @@
-//! The `candor` command.
+//! The `candor` command: the one entry point to Candor's knowledge base,
+//! planner, commonsense, analogy, language and robot mind, for people and
+//! for scripts.
 
+mod analogy;
+mod commonsense;
+mod demo;
 mod dialogue;
+mod kb;
+mod knowledge;
+mod plan;
+
+use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-/// Candor: the mind of a socially assistive robot for pill sorting.
-#[derive(Parser, Debug)]
-#[command(name = "candor", version)]
+// Forward chaining allocates many small terms and justifications; mimalloc
+// handles that load faster than the system allocator.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+/// What a subcommand returns: an error is printed as one message.
+type CmdResult = Result<(), Box<dyn std::error::Error>>;
+
+#[derive(Parser)]
+#[command(
+    name = "candor",
+    version,
+    about = "The reasoning mind of a socially assistive robot for pill sorting"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
 
-#[derive(Subcommand, Debug)]
+#[derive(Subcommand)]
 enum Command {
+    /// Replay the paper's worked example, with every answer's proof.
+    Demo(demo::DemoArgs),
+    /// Query, explain and forward-chain knowledge files.
+    #[command(subcommand)]
+    Kb(kb::KbCommand),
+    /// Commonsense knowledge: build an index from ConceptNet and WordNet, look concepts up.
+    #[command(subcommand)]
+    Commonsense(commonsense::CommonsenseCommand),
+    /// Match, retrieve and generalize cases by analogy (SME, MAC/FAC, SAGE).
+    #[command(subcommand)]
+    Analogy(analogy::AnalogyCommand),
     /// Say a robot action term as a hint at an assistance level.
     Say(dialogue::SayArgs),
     /// Understand what the person said as a dialogue act with a term.
     Understand(dialogue::UnderstandArgs),
+    /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
+    Plan(plan::PlanArgs),
 }
 
-fn main() {
+fn main() -> ExitCode {
+    // Output piped into `head` should end the program quietly, as other
+    // command-line tools do, not panic on a broken pipe.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Demo(args) => demo::run(args),
+        Command::Kb(cmd) => kb::run(cmd),
+        Command::Commonsense(cmd) => commonsense::run(cmd),
+        Command::Analogy(cmd) => analogy::run(cmd),
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
+        Command::Plan(args) => plan::run(args),
     };
-    if let Err(error) = result {
-        eprintln!("candor: {error}");
-        std::process::exit(1);
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("candor: {error}");
+            ExitCode::FAILURE
+        }
     }
 }

@@ -4,11 +4,12 @@
 
 use std::ops::ControlFlow;
 use std::path::Path;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::error::KbError;
+use crate::graph::RuleGraph;
 use crate::provenance::{FactRef, Source, Support};
 use crate::reader::{read_knowledge, Statement};
 use crate::rule::{Pred, Rule};
@@ -27,11 +28,11 @@ pub struct Context {
     hidden: FxHashSet<Term>,
     rules: Vec<Arc<Rule>>,
     rules_by_pred: FxHashMap<Pred, Vec<Arc<Rule>>>,
-    /// For each fact, the facts of this layer derived from it.
-    pub(crate) dependents: FxHashMap<FactRef, Vec<FactIndex>>,
     /// For each term, the facts of this layer derived from its absence.
     pub(crate) absent_dependents: FxHashMap<Term, Vec<FactIndex>>,
     trail: Option<Vec<Undo>>,
+    /// The analysis of the rules in view, made when first needed.
+    graph: OnceLock<Arc<RuleGraph>>,
 }
 
 /// A point to roll a context back to.
@@ -158,6 +159,18 @@ impl Context {
         fact: Term,
         support: Support,
     ) -> Result<FactRef, KbError> {
+        let existing = self.store.find(&fact);
+        self.assert_known(fact, support, existing)
+    }
+
+    /// As `assert_support`, when the caller has already looked the fact up
+    /// in this layer's store.
+    pub(crate) fn assert_known(
+        &mut self,
+        fact: Term,
+        support: Support,
+        existing: Option<FactIndex>,
+    ) -> Result<FactRef, KbError> {
         if Pred::of(&fact).is_none() {
             return Err(KbError::BadFact {
                 fact: fact.to_string(),
@@ -170,15 +183,11 @@ impl Context {
                 why: "facts must be ground".into(),
             });
         }
-        if fact.functor().map(|f| f.as_str()) == Some("genls") {
+        if fact.functor() == Some(crate::symbol::genls()) {
             self.check_genls(&fact)?;
         }
-        let existing = self.store.find(&fact);
         let index = existing.unwrap_or(self.store.len() as FactIndex);
         if let Support::Derived(just) = &support {
-            for premise in just.premises.iter() {
-                self.dependents.entry(*premise).or_default().push(index);
-            }
             for term in just.absent.iter() {
                 self.absent_dependents
                     .entry(term.clone())
@@ -188,21 +197,19 @@ impl Context {
         }
         if let Some(trail) = &mut self.trail {
             match existing.and_then(|i| self.store.entry(i)) {
-                Some(entry) => trail.push(Undo::Supports(index, entry.supports.clone())),
+                Some(entry) => trail.push(Undo::Supports(index, entry.supports.to_vec())),
                 None => trail.push(Undo::Inserted(index)),
             }
         }
         let (index, became_live) = self.store.insert(fact.clone(), support);
-        if self.hidden.contains(&fact) {
-            self.hidden.remove(&fact);
+        if !self.hidden.is_empty() && self.hidden.remove(&fact) {
             if let Some(trail) = &mut self.trail {
                 trail.push(Undo::Unhid(fact.clone()));
             }
         }
-        if became_live {
+        if became_live && self.has_absent_dependents() {
             // Whatever was derived from this fact's absence no longer holds.
-            let suspects: Vec<FactRef> =
-                self.absent_dependents_in_view(&fact).into_iter().collect();
+            let suspects: Vec<FactRef> = self.absent_dependents_in_view(&fact);
             if !suspects.is_empty() {
                 self.reconsider(suspects);
             }
@@ -225,7 +232,7 @@ impl Context {
             let Some(entry) = self.store.entry_mut(index) else {
                 return false;
             };
-            let old = entry.supports.clone();
+            let old = entry.supports.to_vec();
             entry.supports.retain(|s| matches!(s, Support::Derived(_)));
             if let Some(trail) = &mut self.trail {
                 trail.push(Undo::Supports(index, old));
@@ -233,9 +240,7 @@ impl Context {
         } else {
             self.hide(fact.clone());
         }
-        let mut suspects = vec![found];
-        suspects.extend(self.dependents_in_view(found));
-        self.reconsider(suspects);
+        self.reconsider(vec![found]);
         true
     }
 
@@ -255,23 +260,39 @@ impl Context {
         }
     }
 
-    /// The facts of this context's view derived from `fact`.
-    fn dependents_in_view(&self, fact: FactRef) -> Vec<FactRef> {
-        let mut out = Vec::new();
+    /// For every fact in view, the facts derived from it. Built from the
+    /// justifications when something is retracted, which is rare, rather
+    /// than kept up to date on every derivation.
+    fn dependents_map(&self) -> FxHashMap<FactRef, Vec<FactRef>> {
+        let mut map: FxHashMap<FactRef, Vec<FactRef>> = FxHashMap::default();
         let mut ctx = Some(self);
         while let Some(layer) = ctx {
-            if layer.depth < fact.layer {
-                break;
-            }
-            if let Some(list) = layer.dependents.get(&fact) {
-                out.extend(list.iter().map(|&index| FactRef {
-                    layer: layer.depth,
-                    index,
-                }));
+            for index in 0..layer.store.len() as FactIndex {
+                let Some(entry) = layer.store.entry(index) else {
+                    continue;
+                };
+                for support in &entry.supports {
+                    if let Support::Derived(just) = support {
+                        for premise in just.premises.iter() {
+                            map.entry(*premise).or_default().push(FactRef {
+                                layer: layer.depth,
+                                index,
+                            });
+                        }
+                    }
+                }
             }
             ctx = layer.parent.as_deref();
         }
-        out
+        map
+    }
+
+    fn has_absent_dependents(&self) -> bool {
+        !self.absent_dependents.is_empty()
+            || self
+                .parent
+                .as_ref()
+                .is_some_and(|p| p.has_absent_dependents())
     }
 
     fn absent_dependents_in_view(&self, fact: &Term) -> Vec<FactRef> {
@@ -295,13 +316,17 @@ impl Context {
     fn reconsider(&mut self, suspects: Vec<FactRef>) {
         let mut suspended: Vec<FactRef> = Vec::new();
         let mut seen: FxHashSet<FactRef> = FxHashSet::default();
+        let dependents = self.dependents_map();
         let mut work = suspects;
         while let Some(fact) = work.pop() {
-            if !seen.insert(fact) || self.fact(fact).is_none() {
+            if !seen.insert(fact) {
                 continue;
             }
-            suspended.push(fact);
-            work.extend(self.dependents_in_view(fact));
+            // A retracted fact is already out of view, but what rests on it is not.
+            if self.fact(fact).is_some() {
+                suspended.push(fact);
+            }
+            work.extend(dependents.get(&fact).into_iter().flatten().copied());
         }
         // Suspend: take each suspect out of the view, keeping its supports aside.
         let mut kept: FxHashMap<FactRef, Vec<Support>> = FxHashMap::default();
@@ -312,7 +337,7 @@ impl Context {
             };
             if fact.layer == self.depth {
                 if let Some(entry) = self.store.entry_mut(fact.index) {
-                    let old = std::mem::take(&mut entry.supports);
+                    let old = std::mem::take(&mut entry.supports).into_vec();
                     if let Some(trail) = &mut self.trail {
                         trail.push(Undo::Supports(fact.index, old));
                     }
@@ -342,7 +367,7 @@ impl Context {
                 changed = true;
                 if fact.layer == self.depth {
                     if let Some(entry) = self.store.entry_mut(fact.index) {
-                        entry.supports = valid;
+                        entry.supports = valid.into();
                     }
                 } else if let Some(term) = self
                     .layer(fact.layer)
@@ -372,6 +397,7 @@ impl Context {
         let rule = Arc::new(rule);
         self.rules.push(Arc::clone(&rule));
         self.rules_by_pred.entry(pred).or_default().push(rule);
+        self.graph = OnceLock::new();
         if let Some(trail) = &mut self.trail {
             trail.push(Undo::Rule(pred));
         }
@@ -382,6 +408,16 @@ impl Context {
         let mut out = self.parent.as_ref().map(|p| p.rules()).unwrap_or_default();
         out.extend(self.rules.iter().cloned());
         out
+    }
+
+    /// The analysis of every rule in view: recursion and strata. Fails when
+    /// negation runs through recursion.
+    pub(crate) fn rule_graph(&self) -> Result<Arc<RuleGraph>, KbError> {
+        if let Some(graph) = self.graph.get() {
+            return Ok(Arc::clone(graph));
+        }
+        let graph = Arc::new(RuleGraph::build(&self.rules())?);
+        Ok(Arc::clone(self.graph.get_or_init(|| graph)))
     }
 
     /// Calls `visit` with each rule in view that concludes `pred`, ancestors' first.
@@ -453,6 +489,28 @@ impl Context {
                 ControlFlow::Continue(())
             }
         })
+    }
+
+    /// Calls `visit` with this layer's own facts of `pred` whose index is in
+    /// `range`: the newest facts, for semi-naive evaluation.
+    pub(crate) fn for_each_own_fact_in(
+        &self,
+        pred: Pred,
+        bound: &[(usize, &Term)],
+        range: std::ops::Range<FactIndex>,
+        visit: &mut dyn FnMut(FactRef, &Term) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let depth = self.depth;
+        self.store
+            .for_each_in(pred, bound, range, &mut |index, term| {
+                visit(
+                    FactRef {
+                        layer: depth,
+                        index,
+                    },
+                    term,
+                )
+            })
     }
 
     /// Where `fact` is visible in this context, if it is.
@@ -546,7 +604,7 @@ impl Context {
                 Some(Undo::Inserted(index)) => self.store.pop(index),
                 Some(Undo::Supports(index, old)) => {
                     if let Some(entry) = self.store.entry_mut(index) {
-                        entry.supports = old;
+                        entry.supports = old.into();
                     }
                 }
                 Some(Undo::Hid(term)) => {
@@ -556,6 +614,7 @@ impl Context {
                     self.hidden.insert(term);
                 }
                 Some(Undo::Rule(pred)) => {
+                    self.graph = OnceLock::new();
                     self.rules.pop();
                     if let Some(list) = self.rules_by_pred.get_mut(&pred) {
                         list.pop();
@@ -573,7 +632,7 @@ impl Context {
             return Ok(());
         };
         let genls = Pred {
-            name: Symbol::new("genls"),
+            name: crate::symbol::genls(),
             arity: 2,
         };
         // Search upward from `sup`; reaching `sub` means the new fact closes a cycle.

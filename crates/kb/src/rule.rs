@@ -3,6 +3,7 @@
 use std::fmt;
 
 use crate::builtin::Builtin;
+use crate::compiled::CompiledRule;
 use crate::error::KbError;
 use crate::symbol::Symbol;
 use crate::term::Term;
@@ -73,6 +74,11 @@ impl Goal {
                 }),
             },
             _ => match Builtin::lookup(name, args.len(), term)? {
+                Some(Builtin::Count) => {
+                    // Check the counted goal now, so a bad one is a load-time error.
+                    Goal::from_term(&args[1])?;
+                    Ok(Goal::Builtin(Builtin::Count, term.clone()))
+                }
                 Some(builtin) => Ok(Goal::Builtin(builtin, term.clone())),
                 None => Ok(Goal::Atom(term.clone())),
             },
@@ -83,6 +89,13 @@ impl Goal {
     /// whether it stands under a negation.
     pub fn visit_atoms(&self, negated: bool, visit: &mut impl FnMut(&Term, bool)) {
         match self {
+            // Counting a goal, like negating it, needs it complete first.
+            Goal::Builtin(Builtin::Count, t) => {
+                visit(t, negated);
+                if let Ok(inner) = Goal::from_term(&t.args()[1]) {
+                    inner.visit_atoms(true, visit);
+                }
+            }
             Goal::Atom(t) | Goal::Builtin(_, t) => visit(t, negated),
             Goal::And(goals) | Goal::Or(goals) => {
                 goals.iter().for_each(|g| g.visit_atoms(negated, visit))
@@ -119,6 +132,8 @@ pub struct Rule {
     pub body: Vec<Goal>,
     /// Where the rule was written, `file:line`, when it came from a file.
     pub origin: Option<String>,
+    pred: Pred,
+    pub(crate) compiled: CompiledRule,
 }
 
 impl Rule {
@@ -130,8 +145,11 @@ impl Rule {
                 why: "the head must be a list that starts with a predicate name".into(),
             });
         };
+        // `isa` is the one built-in that rules may extend: it climbs `genls`
+        // from whatever isa facts and rules give.
+        let builtin = Builtin::lookup(pred.name, pred.arity, &head)?;
         if matches!(pred.name.as_str(), "and" | "or" | "not")
-            || Builtin::lookup(pred.name, pred.arity, &head)?.is_some()
+            || builtin.is_some_and(|b| b != Builtin::Isa)
         {
             return Err(KbError::BadRule {
                 rule: head.to_string(),
@@ -143,15 +161,17 @@ impl Rule {
             .map(Goal::from_term)
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Rule {
+            compiled: CompiledRule::new(&head, &body),
             head,
             body,
             origin: None,
+            pred,
         })
     }
 
     /// The predicate the rule concludes.
     pub fn pred(&self) -> Pred {
-        Pred::of(&self.head).expect("checked in Rule::new")
+        self.pred
     }
 }
 

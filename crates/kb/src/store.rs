@@ -9,13 +9,17 @@ use crate::provenance::Support;
 use crate::rule::Pred;
 use crate::term::Term;
 
+/// A fact's supports.
+pub(crate) type Supports = smallvec::SmallVec<[Support; 1]>;
+
 /// A fact's index within its store.
 pub type FactIndex = u32;
 
 #[derive(Clone, Debug)]
 pub(crate) struct Entry {
     pub(crate) term: Term,
-    pub(crate) supports: Vec<Support>,
+    /// Nearly every fact has one support, kept inline.
+    pub(crate) supports: Supports,
 }
 
 impl Entry {
@@ -62,28 +66,33 @@ impl FactStore {
     /// Adds a support for `fact`, creating its entry if needed. Returns the
     /// index and whether the fact was not live before.
     pub(crate) fn insert(&mut self, fact: Term, support: Support) -> (FactIndex, bool) {
-        if let Some(&index) = self.by_term.get(&fact) {
-            let entry = &mut self.entries[index as usize];
-            let was_dead = !entry.alive();
-            entry.supports.push(support);
-            return (index, was_dead);
-        }
         let index = self.entries.len() as FactIndex;
-        if let Some(pred) = Pred::of(&fact) {
-            self.by_pred.entry(pred).or_default().push(index);
-            for (pos, arg) in fact.args().iter().enumerate() {
-                self.by_arg
-                    .entry((pred, pos as u32, arg.clone()))
-                    .or_default()
-                    .push(index);
+        match self.by_term.entry(fact) {
+            std::collections::hash_map::Entry::Occupied(known) => {
+                let entry = &mut self.entries[*known.get() as usize];
+                let was_dead = !entry.alive();
+                entry.supports.push(support);
+                (*known.get(), was_dead)
+            }
+            std::collections::hash_map::Entry::Vacant(slot) => {
+                let fact = slot.key().clone();
+                slot.insert(index);
+                if let Some(pred) = Pred::of(&fact) {
+                    self.by_pred.entry(pred).or_default().push(index);
+                    for (pos, arg) in fact.args().iter().enumerate() {
+                        self.by_arg
+                            .entry((pred, pos as u32, arg.clone()))
+                            .or_default()
+                            .push(index);
+                    }
+                }
+                self.entries.push(Entry {
+                    term: fact,
+                    supports: smallvec::smallvec![support],
+                });
+                (index, true)
             }
         }
-        self.by_term.insert(fact.clone(), index);
-        self.entries.push(Entry {
-            term: fact,
-            supports: vec![support],
-        });
-        (index, true)
     }
 
     /// Removes the newest entry, which must be `index`; used to undo an insert.
@@ -119,6 +128,18 @@ impl FactStore {
         bound: &[(usize, &Term)],
         visit: &mut dyn FnMut(FactIndex, &Term) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
+        self.for_each_in(pred, bound, 0..FactIndex::MAX, visit)
+    }
+
+    /// As `for_each`, for entries whose index lies in `range`. Index lists
+    /// are in insertion order, so the range is found by binary search.
+    pub fn for_each_in(
+        &self,
+        pred: Pred,
+        bound: &[(usize, &Term)],
+        range: std::ops::Range<FactIndex>,
+        visit: &mut dyn FnMut(FactIndex, &Term) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let mut best: Option<&[FactIndex]> = None;
         for (pos, value) in bound {
             let list = self
@@ -136,7 +157,9 @@ impl FactStore {
             Some(list) => list,
             None => self.by_pred.get(&pred).map_or(&[][..], Vec::as_slice),
         };
-        for &index in candidates {
+        let from = candidates.partition_point(|&i| i < range.start);
+        let to = candidates.partition_point(|&i| i < range.end);
+        for &index in &candidates[from..to.max(from)] {
             let entry = &self.entries[index as usize];
             if !entry.alive() {
                 continue;
