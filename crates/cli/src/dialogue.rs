@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use candor_dialogue::{say, understand, DialogueContext, Level, Lexicon};
 use candor_kb::read_term;
 
-/// Where the lexicon is looked for when `--lexicon` is not given.
-const DEFAULT_LEXICON: &str = "knowledge/pill-sorting/lexicon.krf";
+/// Where the lexicon and vocabulary are looked for when `--knowledge` is not given.
+const DEFAULT_KNOWLEDGE: &str = "knowledge/pill-sorting";
 
 /// Options for `candor say`.
 #[derive(clap::Args, Debug)]
@@ -16,9 +16,9 @@ pub struct SayArgs {
     /// The assistance level: supportive, non-directive, directive or gesture.
     #[arg(long, default_value = "directive")]
     pub level: String,
-    /// The lexicon file.
+    /// The knowledge folder holding vocabulary.krf and lexicon.krf.
     #[arg(long)]
-    pub lexicon: Option<PathBuf>,
+    pub knowledge: Option<PathBuf>,
     /// Print a JSON object with the text, level, focus and point.
     #[arg(long)]
     pub json: bool,
@@ -32,9 +32,9 @@ pub struct UnderstandArgs {
     /// A .krf file with (robotSaid "…"), (robotTerm …) and (pillAt MED DAY SLOT) facts.
     #[arg(long)]
     pub context: Option<PathBuf>,
-    /// The lexicon file.
+    /// The knowledge folder holding vocabulary.krf and lexicon.krf.
     #[arg(long)]
-    pub lexicon: Option<PathBuf>,
+    pub knowledge: Option<PathBuf>,
     /// Print a JSON object instead of the act and term.
     #[arg(long)]
     pub json: bool,
@@ -59,7 +59,7 @@ fn load_lexicon(path: Option<&Path>) -> Result<Lexicon, Box<dyn std::error::Erro
 
 /// Runs `candor say`.
 pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let lexicon = load_lexicon(args.lexicon.as_deref())?;
+    let lexicon = load_lexicon(args.knowledge.as_deref())?;
     let level = Level::from_name(&args.level).ok_or_else(|| {
         format!(
             "unknown level {:?}: use supportive, non-directive, directive or gesture",
@@ -87,7 +87,7 @@ pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
 
 /// Runs `candor understand`.
 pub fn run_understand(args: UnderstandArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let lexicon = load_lexicon(args.lexicon.as_deref())?;
+    let lexicon = load_lexicon(args.knowledge.as_deref())?;
     let context = match &args.context {
         Some(path) => {
             let text = std::fs::read_to_string(path)

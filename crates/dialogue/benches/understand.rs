@@ -26,8 +26,8 @@ fn corpus() -> Vec<(DialogueContext, String)> {
 }
 
 fn bench(c: &mut Criterion) {
-    let lexicon = Lexicon::load_file(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting/lexicon.krf"),
+    let lexicon = Lexicon::load_knowledge_dir(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting"),
     )
     .expect("lexicon");
     let corpus = corpus();

@@ -12,6 +12,9 @@ use crate::error::DialogueError;
 use crate::spelling::SpellingIndex;
 use crate::template::Template;
 
+/// The files of the pill-sorting knowledge folder the lexicon is read from.
+pub const KNOWLEDGE_FILES: [&str; 2] = ["vocabulary.krf", "lexicon.krf"];
+
 /// What a word or phrase of the lexicon means.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Meaning {
@@ -85,19 +88,34 @@ pub struct Lexicon {
 }
 
 impl Lexicon {
-    /// Loads the lexicon from a `.krf` file.
-    pub fn load_file(path: impl AsRef<Path>) -> Result<Lexicon, DialogueError> {
-        let path = path.as_ref();
-        let mut kb = Context::new();
-        kb.load_file(path)?;
-        Lexicon::from_context(&kb, &path.display().to_string())
+    /// Loads the lexicon from the pill-sorting knowledge folder: its
+    /// [`KNOWLEDGE_FILES`], the vocabulary (days, slots, clock hours) and
+    /// the lexicon proper.
+    pub fn load_knowledge_dir(dir: impl AsRef<Path>) -> Result<Lexicon, DialogueError> {
+        let dir = dir.as_ref();
+        Lexicon::load_files(&KNOWLEDGE_FILES.map(|f| dir.join(f)))
     }
 
-    /// Loads the lexicon from `.krf` text; `origin` names it in errors.
-    pub fn from_krf(text: &str, origin: &str) -> Result<Lexicon, DialogueError> {
+    /// Loads the lexicon from `.krf` files that together hold its facts.
+    pub fn load_files(paths: &[impl AsRef<Path>]) -> Result<Lexicon, DialogueError> {
         let mut kb = Context::new();
-        kb.load_str(text, origin)?;
-        Lexicon::from_context(&kb, origin)
+        let mut names = Vec::new();
+        for path in paths {
+            let path = path.as_ref();
+            kb.load_file(path)?;
+            names.push(path.display().to_string());
+        }
+        Lexicon::from_context(&kb, &names.join(" + "))
+    }
+
+    /// Loads the lexicon from `.krf` texts, each with the name it has in errors.
+    pub fn from_krf(texts: &[(&str, &str)]) -> Result<Lexicon, DialogueError> {
+        let mut kb = Context::new();
+        for (text, origin) in texts {
+            kb.load_str(text, origin)?;
+        }
+        let names: Vec<&str> = texts.iter().map(|(_, o)| *o).collect();
+        Lexicon::from_context(&kb, &names.join(" + "))
     }
 
     /// Builds the lexicon from the lexicon facts visible in `kb`.

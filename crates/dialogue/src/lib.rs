@@ -7,8 +7,9 @@
 //! terms, the dialogue context that resolves "it", "that pill" and a bare
 //! "Why?", and the realizers for hints and explanations. It does not own
 //! the words: every word, phrase and template is a fact of
-//! `knowledge/pill-sorting/lexicon.krf`, loaded through candor-kb and
-//! indexed once by [`Lexicon`]. It does not decide what to say (the Hint
+//! `knowledge/pill-sorting/lexicon.krf` (with the days, slots and clock
+//! hours of `vocabulary.krf`), loaded through candor-kb and indexed once by
+//! [`Lexicon`]. It does not decide what to say (the Hint
 //! Engine does), what a preference implies (the Preference Reasoner) or
 //! why something holds (the Explanation Synthesizer).
 //!
@@ -50,8 +51,8 @@
 //! ```
 //! use candor_dialogue::{say, understand, DialogueContext, Level, Lexicon, Act};
 //! use candor_kb::read_term;
-//! let lexicon = Lexicon::load_file(concat!(env!("CARGO_MANIFEST_DIR"),
-//!     "/../../knowledge/pill-sorting/lexicon.krf")).unwrap();
+//! let lexicon = Lexicon::load_knowledge_dir(concat!(env!("CARGO_MANIFEST_DIR"),
+//!     "/../../knowledge/pill-sorting")).unwrap();
 //! let hint = read_term("(removePill Levodopa 3 1)", "<doc>").unwrap();
 //! let said = say(&lexicon, &hint, Level::Directive).unwrap();
 //! assert_eq!(said.text, "Try removing a Levodopa from Wednesday.");
@@ -74,7 +75,7 @@ mod understand;
 pub use context::{DialogueContext, Focus, Placement};
 pub use error::DialogueError;
 pub use explain::{explain, Explanation};
-pub use lexicon::{Lexicon, Meaning};
+pub use lexicon::{Lexicon, Meaning, KNOWLEDGE_FILES};
 pub use reading::{ClockTime, MAX_TOKENS};
 pub use realize::{say, Level, Utterance, ALL_LEVELS};
 pub use template::Template;

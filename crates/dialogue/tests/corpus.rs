@@ -13,8 +13,8 @@ fn data(path: &str) -> std::path::PathBuf {
 }
 
 fn lexicon() -> Lexicon {
-    Lexicon::load_file(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting/lexicon.krf"),
+    Lexicon::load_knowledge_dir(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting"),
     )
     .expect("the lexicon loads")
 }

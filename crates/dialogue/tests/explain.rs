@@ -6,8 +6,8 @@ use candor_dialogue::{explain, Lexicon};
 use candor_kb::{read_term, Term};
 
 fn lexicon() -> Lexicon {
-    Lexicon::load_file(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting/lexicon.krf"),
+    Lexicon::load_knowledge_dir(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting"),
     )
     .expect("the lexicon loads")
 }

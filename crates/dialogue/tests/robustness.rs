@@ -7,12 +7,12 @@ use candor_dialogue::{understand, Act, DialogueContext, DialogueError, Lexicon, 
 use proptest::prelude::*;
 
 fn lexicon_path() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting/lexicon.krf")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting")
 }
 
 fn lexicon() -> &'static Lexicon {
     static LEXICON: std::sync::OnceLock<Lexicon> = std::sync::OnceLock::new();
-    LEXICON.get_or_init(|| Lexicon::load_file(lexicon_path()).expect("the lexicon loads"))
+    LEXICON.get_or_init(|| Lexicon::load_knowledge_dir(lexicon_path()).expect("the lexicon loads"))
 }
 
 fn context() -> DialogueContext {
@@ -83,12 +83,12 @@ fn unknown_names_the_words_not_understood() {
 
 #[test]
 fn broken_lexicon_facts_are_named_with_their_file() {
-    let err = Lexicon::from_krf("(word \"why\" (cue))", "bad.krf").unwrap_err();
+    let err = Lexicon::from_krf(&[("(word \"why\" (cue))", "bad.krf")]).unwrap_err();
     assert!(matches!(err, DialogueError::BadLexicon { .. }), "{err}");
     assert!(err.to_string().contains("bad.krf"), "{err}");
-    let err = Lexicon::from_krf("(word \"why\" (cue why)", "bad.krf").unwrap_err();
+    let err = Lexicon::from_krf(&[("(word \"why\" (cue why)", "bad.krf")]).unwrap_err();
     assert!(err.to_string().contains("bad.krf:1"), "{err}");
-    let err = Lexicon::from_krf("(word \"why\" (cue why))", "small.krf").unwrap_err();
+    let err = Lexicon::from_krf(&[("(word \"why\" (cue why))", "small.krf")]).unwrap_err();
     assert!(err.to_string().contains("dayIndex"), "{err}");
 }
 

@@ -7,8 +7,8 @@ use candor_dialogue::{say, understand, Act, DialogueContext, Level, Lexicon, ALL
 use candor_kb::Term;
 
 fn lexicon() -> Lexicon {
-    Lexicon::load_file(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting/lexicon.krf"),
+    Lexicon::load_knowledge_dir(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge/pill-sorting"),
     )
     .expect("the lexicon loads")
 }

@@ -7,11 +7,12 @@ use std::sync::OnceLock;
 use candor_dialogue::{understand, DialogueContext, Lexicon};
 use libfuzzer_sys::fuzz_target;
 
+static VOCABULARY: &str = include_str!("../../../../knowledge/pill-sorting/vocabulary.krf");
 static LEXICON_TEXT: &str = include_str!("../../../../knowledge/pill-sorting/lexicon.krf");
 
 fn lexicon() -> &'static Lexicon {
     static LEXICON: OnceLock<Lexicon> = OnceLock::new();
-    LEXICON.get_or_init(|| Lexicon::from_krf(LEXICON_TEXT, "lexicon.krf").expect("lexicon loads"))
+    LEXICON.get_or_init(|| Lexicon::from_krf(&[(VOCABULARY, "vocabulary.krf"), (LEXICON_TEXT, "lexicon.krf")]).expect("lexicon loads"))
 }
 
 fuzz_target!(|data: &[u8]| {
