@@ -1,0 +1,72 @@
+//! The paper's case, loaded from the repository's knowledge files.
+
+use std::path::PathBuf;
+use std::sync::{Arc, OnceLock};
+
+use candor_commonsense::{import_bundled, Index, IndexBuilder};
+use candor_dialogue::Lexicon;
+use candor_explain::{Explainer, PlanContext};
+use candor_kb::{read_term, Context, Term};
+
+/// A file of the repository.
+pub fn repo(path: &str) -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../..")).join(path)
+}
+
+/// A term from text.
+pub fn term(text: &str) -> Term {
+    read_term(text, "<test>").unwrap()
+}
+
+/// The bundled commonsense subset as an index, built once per test binary.
+pub fn index() -> Arc<Index> {
+    static INDEX: OnceLock<(tempfile::TempDir, Arc<Index>)> = OnceLock::new();
+    let (_, index) = INDEX.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("core.idx");
+        let mut builder = IndexBuilder::new();
+        import_bundled(&mut builder).unwrap();
+        builder.write(&path).unwrap();
+        let index = Arc::new(Index::open(&path).unwrap());
+        (dir, index)
+    });
+    Arc::clone(index)
+}
+
+/// The explainer with the bundled rules and the pill-sorting lexicon.
+pub fn explainer() -> Explainer {
+    let lexicon = Lexicon::load_file(repo("knowledge/pill-sorting/lexicon.krf")).unwrap();
+    Explainer::new(index(), lexicon).unwrap()
+}
+
+/// The domain and a case file.
+pub fn case(file: &str) -> Arc<Context> {
+    let mut kb = Context::new();
+    for domain in [
+        "knowledge/pill-sorting/vocabulary.krf",
+        "knowledge/pill-sorting/medication-rules.krf",
+    ] {
+        kb.load_file(repo(domain)).unwrap();
+    }
+    kb.load_file(repo(file)).unwrap();
+    Arc::new(kb)
+}
+
+/// The paper's state8 case.
+pub fn state8() -> Arc<Context> {
+    case("scenarios/paper/state8.krf")
+}
+
+/// The paper's plan, alternative and deciding preference (distance 1).
+pub fn paper_plan() -> PlanContext {
+    PlanContext::new()
+        .with_plan(term("(planFor state8 ((preference beforeActivity 1)) ((removePill Levodopa 3 1) (addPill Levodopa 3 0) (addPill Levodopa 5 2)))"))
+        .unwrap()
+        .with_deciding(term("(prefers user (medicationBeforeActivityBy Levodopa 1))"))
+        .unwrap()
+        .with_alternative(
+            term("(alternativePlanFor state8 ((preference beforeActivity 0)) ((addPill Levodopa 5 3)))"),
+            term("(prefers user (medicationBeforeActivityBy Levodopa 0))"),
+        )
+        .unwrap()
+}

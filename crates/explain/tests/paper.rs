@@ -1,0 +1,46 @@
+//! The paper's proof of concept: "Why?" after "Try removing a Levodopa from Wednesday."
+
+mod common;
+
+use candor_explain::Outcome;
+use common::*;
+
+#[test]
+fn the_papers_trace_justification_and_triples() {
+    let explainer = explainer();
+    let answers = explainer
+        .explain(&state8(), &term("(onDate Levodopa Wednesday)"), &paper_plan(), 3)
+        .unwrap();
+    assert_eq!(answers.len(), 1);
+    let Outcome::Justified(explanations) = &answers[0].outcome else {
+        panic!("not justified: {:?}", answers[0]);
+    };
+    let best = &explanations[0];
+    let trace = best.trace.to_string();
+    println!("{trace}");
+    for line in [
+        "[(IsA Levodopa pill), 'Given']",
+        "[(IsA Wednesday weekday), 'ConceptNet']",
+        "[(prefers user (before pill activity)), 'Given preference']",
+        "[(IsA appt activity), 'Given knowledge']",
+        "[(atTime appt \"1pm\"), 'calendar']",
+        "[(onDay appt Wednesday), 'calendar']",
+        "[(atTime appt afternoon), 'Rule fired']",
+    ] {
+        assert!(trace.lines().any(|l| l == line), "{line} missing from\n{trace}");
+    }
+    let justification: Vec<String> = best.justification.iter().map(|t| t.to_string()).collect();
+    assert_eq!(justification, ["(onDay pill Wednesday)", "(beforeTime pill afternoon)"]);
+    let mut triples: Vec<String> = best.triples.iter().map(|t| t.to_string()).collect();
+    triples.sort();
+    let mut expected = vec![
+        "(prefers user (before pill activity))",
+        "(IsA appt activity)",
+        "(atTime appt \"1pm\")",
+        "(onDay appt Wednesday)",
+        "(IsA \"1pm\" afternoon)",
+    ];
+    expected.sort();
+    assert_eq!(triples, expected);
+    println!("{}", best.english);
+}
