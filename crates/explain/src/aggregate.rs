@@ -48,7 +48,21 @@ pub(crate) fn aggregate(
     case_facts: &[Term],
 ) -> Result<Aggregation, ExplainError> {
     let asked = constants(query);
-    let concepts = key_concepts(bounds, &asked, case_facts);
+    // A variable may be bound to any constant the linking facts name, so a
+    // query with variables starts from all of them.
+    let mut seeds = asked.clone();
+    if !query.is_ground() {
+        for fact in case_facts {
+            if fact.functor().is_some_and(|f| bounds.links.contains(&f)) {
+                for arg in fact.args() {
+                    if matches!(arg, Term::Sym(_) | Term::Str(_)) && !seeds.contains(arg) {
+                        seeds.push(arg.clone());
+                    }
+                }
+            }
+        }
+    }
+    let concepts = key_concepts(bounds, &seeds, case_facts);
     let names = concept_names(&concepts, case_facts);
     let relations: Vec<&str> = bounds.relations.iter().map(String::as_str).collect();
 
@@ -106,11 +120,12 @@ pub(crate) fn aggregate(
     Ok(found)
 }
 
-/// The query's constants, then what case facts of the linking predicates
-/// join them to, breadth first, up to the bounds.
-fn key_concepts(bounds: &LookupBounds, asked: &[Term], case_facts: &[Term]) -> Vec<Term> {
-    let mut concepts: Vec<Term> = asked.to_vec();
-    let mut seen: FxHashSet<Term> = asked.iter().cloned().collect();
+/// The seeds, then what case facts of the linking predicates join them to,
+/// breadth first, up to the bounds.
+fn key_concepts(bounds: &LookupBounds, seeds: &[Term], case_facts: &[Term]) -> Vec<Term> {
+    let limit = bounds.concept_limit.max(seeds.len());
+    let mut concepts: Vec<Term> = seeds.to_vec();
+    let mut seen: FxHashSet<Term> = seeds.iter().cloned().collect();
     let mut frontier: FxHashSet<Term> = seen.clone();
     for _ in 0..bounds.hops {
         let mut next = FxHashSet::default();
@@ -124,7 +139,7 @@ fn key_concepts(bounds: &LookupBounds, asked: &[Term], case_facts: &[Term]) -> V
             }
             for arg in args {
                 if matches!(arg, Term::Sym(_) | Term::Str(_)) && seen.insert(arg.clone()) {
-                    if concepts.len() >= bounds.concept_limit {
+                    if concepts.len() >= limit {
                         return concepts;
                     }
                     concepts.push(arg.clone());
@@ -183,9 +198,13 @@ mod tests {
 
     fn bounds(hops: usize) -> LookupBounds {
         LookupBounds {
-            links: [Symbol::new("onDay"), Symbol::new("atTime"), Symbol::new("isa")]
-                .into_iter()
-                .collect(),
+            links: [
+                Symbol::new("onDay"),
+                Symbol::new("atTime"),
+                Symbol::new("isa"),
+            ]
+            .into_iter()
+            .collect(),
             hops,
             concept_limit: 10,
             relations: vec!["IsA".into()],
@@ -218,7 +237,10 @@ mod tests {
 
     #[test]
     fn classes_keep_the_commonsense_word() {
-        let facts = [term("(isa Levodopa Medication)"), term("(genls Medication Pill)")];
+        let facts = [
+            term("(isa Levodopa Medication)"),
+            term("(genls Medication Pill)"),
+        ];
         let names = concept_names(&[term("Levodopa"), term("Pill"), term("\"1pm\"")], &facts);
         assert_eq!(names.term("levodopa").to_string(), "Levodopa");
         assert_eq!(names.term("pill").to_string(), "pill");

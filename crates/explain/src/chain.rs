@@ -360,7 +360,10 @@ mod tests {
             lines: vec![line("(a)", "Given")],
         };
         let long = Chain {
-            lines: vec![line("(b)", "Given"), line("(prefers user (x))", "Given preference")],
+            lines: vec![
+                line("(b)", "Given"),
+                line("(prefers user (x))", "Given preference"),
+            ],
         };
         let deciding = term("(prefers user (x))");
         let (s, l) = (score(&short, &rules, None), score(&long, &rules, None));

@@ -131,7 +131,13 @@ impl Explainer {
             return Ok(vec![self.unknown(query, unknown)?]);
         }
         if query.is_ground() {
-            return Ok(vec![self.explain_ground(&session, query, &[], plan, top_k)?]);
+            return Ok(vec![self.explain_ground(
+                &session,
+                query,
+                &[],
+                plan,
+                top_k,
+            )?]);
         }
         let options = QueryOptions {
             max_answers: MAX_BINDINGS,
@@ -209,7 +215,13 @@ impl Explainer {
         let conclusion = conclusion_of(&session.case, query)?;
         let mut explanations = Vec::new();
         for (score, chain) in scored.into_iter().take(top_k.max(1)) {
-            explanations.push(self.explanation(session, query, &chain, score, conclusion.clone())?);
+            explanations.push(self.explanation(
+                session,
+                query,
+                &chain,
+                score,
+                conclusion.clone(),
+            )?);
         }
         let english = explanations
             .first()
@@ -311,11 +323,14 @@ impl Explainer {
             return Ok(candor_dialogue::explain(&self.lexicon, grounds, conclusion)?.text);
         }
         let reasons: Vec<String> = triples.iter().map(Term::to_string).collect();
-        Ok(self.rules.sentence("noConclusion")?.fill(&|name| match name {
-            "reasons" => Some(reasons.join(", ")),
-            "query" => Some(query.to_string()),
-            _ => None,
-        })?)
+        Ok(self
+            .rules
+            .sentence("noConclusion")?
+            .fill(&|name| match name {
+                "reasons" => Some(reasons.join(", ")),
+                "query" => Some(query.to_string()),
+                _ => None,
+            })?)
     }
 
     fn unknown(&self, query: &Term, unknown: Vec<Term>) -> Result<Explained, ExplainError> {
@@ -343,9 +358,10 @@ impl Explainer {
         bindings: &[(Symbol, Term)],
     ) -> Result<Explained, ExplainError> {
         let missing = missing_premise(context, query)?;
-        let english = self.rules.sentence("missingPremise")?.fill(&|p| {
-            (p == "reason").then(|| missing.reason.clone())
-        })?;
+        let english = self
+            .rules
+            .sentence("missingPremise")?
+            .fill(&|p| (p == "reason").then(|| missing.reason.clone()))?;
         Ok(Explained {
             query: query.clone(),
             bindings: bindings.to_vec(),
@@ -356,7 +372,10 @@ impl Explainer {
 }
 
 /// Why `goal` has no proof in `context`, or that it has none for a reason the kb cannot trace.
-pub(crate) fn missing_premise(context: &Context, goal: &Term) -> Result<MissingPremise, ExplainError> {
+pub(crate) fn missing_premise(
+    context: &Context,
+    goal: &Term,
+) -> Result<MissingPremise, ExplainError> {
     Ok(match context.why_not(goal)? {
         Some(WhyNot {
             failed,
@@ -391,9 +410,9 @@ fn justification_of(chain: &Chain) -> Vec<Term> {
     derived
         .iter()
         .filter(|p| {
-            !derived.iter().any(|other| {
-                other != *p && chain.below(other).iter().any(|l| l.fact == ***p)
-            })
+            !derived
+                .iter()
+                .any(|other| other != *p && chain.below(other).iter().any(|l| l.fact == ***p))
         })
         .map(|p| (*p).clone())
         .collect()
@@ -402,13 +421,14 @@ fn justification_of(chain: &Chain) -> Vec<Term> {
 /// With no deciding preference given, the case's stated preference a chain
 /// rests on decides: the first `Given preference` ground of any chain.
 fn stated_preference(session: &Session, chains: &[Chain]) -> Option<Term> {
-    chains
-        .iter()
-        .flat_map(|c| c.grounds())
-        .find(|g| {
-            g.functor().map(Symbol::as_str) == Some("prefers")
-                && session.case.supports(g).iter().any(|s| s.label().as_str() == "Given preference")
-        })
+    chains.iter().flat_map(|c| c.grounds()).find(|g| {
+        g.functor().map(Symbol::as_str) == Some("prefers")
+            && session
+                .case
+                .supports(g)
+                .iter()
+                .any(|s| s.label().as_str() == "Given preference")
+    })
 }
 
 fn same_facts(a: &Chain, b: &Chain) -> bool {

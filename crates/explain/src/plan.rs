@@ -163,14 +163,21 @@ mod tests {
             )
             .unwrap();
         assert_eq!(context.actions().len(), 3);
-        assert_eq!(context.alternatives[0].actions()[0].to_string(), "(addPill Levodopa 5 3)");
+        assert_eq!(
+            context.alternatives[0].actions()[0].to_string(),
+            "(addPill Levodopa 5 3)"
+        );
     }
 
     #[test]
     fn a_malformed_plan_is_refused_with_its_shape() {
-        let err = PlanContext::new().with_plan(term("(planFor state8)")).unwrap_err();
+        let err = PlanContext::new()
+            .with_plan(term("(planFor state8)"))
+            .unwrap_err();
         assert!(err.to_string().contains("(planFor CASE"), "{err}");
-        let err = PlanContext::new().with_deciding(term("(likes user tea)")).unwrap_err();
+        let err = PlanContext::new()
+            .with_deciding(term("(likes user tea)"))
+            .unwrap_err();
         assert!(err.to_string().contains("prefers"), "{err}");
     }
 

@@ -273,23 +273,31 @@ mod tests {
         assert!(!rules.queries.is_empty());
         assert_eq!(rules.lookup.relations[0], "IsA");
         assert!(rules.sentence("whyNot").is_ok());
-        assert!(rules.reliability_of(Symbol::new("Given"), None)
-            > rules.reliability_of(Symbol::new("Rule fired"), None));
-        assert!(rules.reliability_of(Symbol::new("Rule fired"), None)
-            > rules.reliability_of(Symbol::new("ConceptNet"), Some(3.46)));
+        assert!(
+            rules.reliability_of(Symbol::new("Given"), None)
+                > rules.reliability_of(Symbol::new("Rule fired"), None)
+        );
+        assert!(
+            rules.reliability_of(Symbol::new("Rule fired"), None)
+                > rules.reliability_of(Symbol::new("ConceptNet"), Some(3.46))
+        );
     }
 
     #[test]
     fn a_bad_setting_names_its_line() {
         let text = "(in-microtheory ExplanationSettings)\n(conceptHops -1)\n";
-        let err = ExplanationRules::from_krf(text, "x.krf").unwrap_err().to_string();
+        let err = ExplanationRules::from_krf(text, "x.krf")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("x.krf:2"), "{err}");
         assert!(err.contains("whole number"), "{err}");
     }
 
     #[test]
     fn a_missing_setting_is_named() {
-        let err = ExplanationRules::from_krf("", "x.krf").unwrap_err().to_string();
+        let err = ExplanationRules::from_krf("", "x.krf")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("conceptHops"), "{err}");
     }
 }

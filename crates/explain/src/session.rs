@@ -38,13 +38,7 @@ impl Session {
         query: &Term,
         preference: Option<&Term>,
     ) -> Result<Session, ExplainError> {
-        let mut case = Context::child(kb);
-        if let Some(preference) = preference {
-            prefer(&mut case, preference)?;
-        }
-        for rule in &rules.queries {
-            case.add_rule(rule.clone());
-        }
+        let case = case_under(kb, rules, preference)?;
 
         // The kb's own rules are asked backward only (some, such as the
         // slot-of-hour rule, compare numbers no forward step has bound), so
@@ -99,11 +93,22 @@ impl Session {
     pub fn knows(&self, constant: &Term) -> bool {
         self.constants.contains(constant) || self.aggregation.known.contains(constant)
     }
+}
 
-    /// The `(prefers user …)` facts of the case about the same choice as `preference`.
-    pub fn preferences_like(&self, preference: &Term) -> Vec<Term> {
-        preferences_like(&self.case, preference)
+/// The case under `preference` when given, with the explanation's backward rules.
+pub(crate) fn case_under(
+    kb: &Arc<Context>,
+    rules: &ExplanationRules,
+    preference: Option<&Term>,
+) -> Result<Context, ExplainError> {
+    let mut case = Context::child(kb);
+    if let Some(preference) = preference {
+        prefer(&mut case, preference)?;
     }
+    for rule in &rules.queries {
+        case.add_rule(rule.clone());
+    }
+    Ok(case)
 }
 
 /// Makes `preference` the one in force: the case's preferences about the same
@@ -120,7 +125,8 @@ fn prefer(case: &mut Context, preference: &Term) -> Result<(), ExplainError> {
     Ok(())
 }
 
-fn preferences_like(case: &Context, preference: &Term) -> Vec<Term> {
+/// The `(prefers …)` facts of `case` about the same choice as `preference`.
+pub(crate) fn preferences_like(case: &Context, preference: &Term) -> Vec<Term> {
     let mut out = Vec::new();
     let Some(pred) = Pred::of(preference) else {
         return out;

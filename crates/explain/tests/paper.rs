@@ -9,7 +9,12 @@ use common::*;
 fn the_papers_trace_justification_and_triples() {
     let explainer = explainer();
     let answers = explainer
-        .explain(&state8(), &term("(onDate Levodopa Wednesday)"), &paper_plan(), 3)
+        .explain(
+            &state8(),
+            &term("(onDate Levodopa Wednesday)"),
+            &paper_plan(),
+            3,
+        )
         .unwrap();
     assert_eq!(answers.len(), 1);
     let Outcome::Justified(explanations) = &answers[0].outcome else {
@@ -27,10 +32,16 @@ fn the_papers_trace_justification_and_triples() {
         "[(onDay appt Wednesday), 'calendar']",
         "[(atTime appt afternoon), 'Rule fired']",
     ] {
-        assert!(trace.lines().any(|l| l == line), "{line} missing from\n{trace}");
+        assert!(
+            trace.lines().any(|l| l == line),
+            "{line} missing from\n{trace}"
+        );
     }
     let justification: Vec<String> = best.justification.iter().map(|t| t.to_string()).collect();
-    assert_eq!(justification, ["(onDay pill Wednesday)", "(beforeTime pill afternoon)"]);
+    assert_eq!(
+        justification,
+        ["(onDay pill Wednesday)", "(beforeTime pill afternoon)"]
+    );
     let mut triples: Vec<String> = best.triples.iter().map(|t| t.to_string()).collect();
     triples.sort();
     let mut expected = vec![
