@@ -6,6 +6,7 @@ mod analogy;
 mod commonsense;
 mod demo;
 mod dialogue;
+mod explain;
 mod kb;
 mod knowledge;
 
@@ -49,6 +50,8 @@ enum Command {
     Say(dialogue::SayArgs),
     /// Understand what the person said as a dialogue act with a term.
     Understand(dialogue::UnderstandArgs),
+    /// Explain why a query holds: ranked chains of reasons with their sources, and English.
+    Explain(explain::ExplainArgs),
 }
 
 fn main() -> ExitCode {
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
         Command::Analogy(cmd) => analogy::run(cmd),
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
+        Command::Explain(args) => explain::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,6 +5,7 @@ mod contrast;
 mod error;
 mod explainer;
 mod help;
+mod json;
 mod judge;
 mod plan;
 mod rules;

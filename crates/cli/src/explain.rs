@@ -1,0 +1,242 @@
+//! `candor explain`: the Explanation Synthesizer from the command line.
+
+use std::error::Error;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use candor_commonsense::{import_bundled, Index, IndexBuilder};
+use candor_dialogue::Lexicon;
+use candor_explain::{
+    Explained, Explainer, ExplanationRules, HelpJustification, Outcome, PlanContext,
+};
+use candor_kb::{read_term, Symbol, Term};
+
+use crate::knowledge::{bundled_dir, krf_files};
+
+/// Files of the domain folder that are not case knowledge: the lexicon and
+/// the explanation rules are read by their own components.
+const NOT_DOMAIN: [&str; 2] = ["lexicon.krf", "explanation-rules.krf"];
+
+/// Options for `candor explain`.
+#[derive(clap::Args, Debug)]
+pub struct ExplainArgs {
+    /// The case file, such as scenarios/paper/state8.krf.
+    pub case: PathBuf,
+    /// The question, such as '(onDate Levodopa Wednesday)'; variables are answered per binding.
+    #[arg(long, required_unless_present_any = ["why_not", "judge", "why_help"])]
+    pub query: Option<String>,
+    /// How many ranked explanations to give.
+    #[arg(long, default_value_t = 3)]
+    pub top: usize,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// The preference that decided the plan, such as '(prefers user (medicationBeforeActivityBy Levodopa 0))'.
+    #[arg(long)]
+    pub deciding: Option<String>,
+    /// The plan, '(planFor CASE (PREFERENCES…) (ACTIONS…))'.
+    #[arg(long)]
+    pub plan: Option<String>,
+    /// An alternative plan, '(alternativePlanFor …)'; pair each with --alternative-preference.
+    #[arg(long)]
+    pub alternative: Vec<String>,
+    /// The preference each --alternative was made under, in the same order.
+    #[arg(long)]
+    pub alternative_preference: Vec<String>,
+    /// Answer "why not …?" for this term, such as '(inSlot Levodopa Wednesday noon)'.
+    #[arg(long)]
+    pub why_not: Option<String>,
+    /// Judge a placement the person made, such as '(pillAt Levodopa Wednesday bedtime)'.
+    #[arg(long)]
+    pub judge: Option<String>,
+    /// Answer "why did you help me?" from this need, such as '(needLevel user 4)'.
+    #[arg(long)]
+    pub why_help: Option<String>,
+    /// A cue behind --why-help, such as '(hesitated user 8)'; repeat for several.
+    #[arg(long)]
+    pub cue: Vec<String>,
+    /// The domain knowledge folder or file (default: the bundled knowledge/pill-sorting).
+    #[arg(long)]
+    pub domain: Option<PathBuf>,
+    /// A commonsense index built by `candor commonsense import` (default: the bundled subset).
+    #[arg(long)]
+    pub index: Option<PathBuf>,
+    /// The lexicon (default: the domain folder's lexicon.krf).
+    #[arg(long)]
+    pub lexicon: Option<PathBuf>,
+    /// The explanation rules (default: the bundled explanation-rules.krf).
+    #[arg(long)]
+    pub rules: Option<PathBuf>,
+}
+
+fn term(text: &str, what: &str) -> Result<Term, Box<dyn Error>> {
+    Ok(read_term(text, what)?)
+}
+
+/// Runs `candor explain`.
+pub fn run(args: ExplainArgs) -> Result<(), Box<dyn Error>> {
+    let domain = args
+        .domain
+        .clone()
+        .unwrap_or_else(|| bundled_dir(None).join("pill-sorting"));
+    let mut kb = candor_kb::Context::new();
+    for file in krf_files(&domain)? {
+        let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        if !NOT_DOMAIN.contains(&name) {
+            kb.load_file(&file)?;
+        }
+    }
+    kb.load_file(&args.case)?;
+    let kb = Arc::new(kb);
+
+    let lexicon_path = match &args.lexicon {
+        Some(path) => path.clone(),
+        None if domain.is_dir() => domain.join("lexicon.krf"),
+        None => bundled_dir(None).join("pill-sorting/lexicon.krf"),
+    };
+    let lexicon = Lexicon::load_file(&lexicon_path)?;
+    let rules = match &args.rules {
+        Some(path) => ExplanationRules::load_file(path)?,
+        None => ExplanationRules::bundled()?,
+    };
+    // The bundled subset is built into a temporary index when none is given.
+    let scratch = tempfile::tempdir()?;
+    let index = open_index(args.index.as_deref(), scratch.path())?;
+    let explainer = Explainer::with_rules(index, lexicon, rules);
+    let plan = plan_context(&args)?;
+
+    if let Some(text) = &args.why_not {
+        let answer = explainer.explain_why_not(&kb, &term(text, "--why-not")?, &plan)?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&answer.to_json())?);
+        } else {
+            println!("{}", answer.english);
+        }
+        return Ok(());
+    }
+    if let Some(text) = &args.judge {
+        let verdict = explainer.judge_placement(&kb, &term(text, "--judge")?, &plan)?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&verdict.to_json())?);
+        } else {
+            println!("{}", verdict.english);
+            let list = |facts: &[Term]| {
+                facts
+                    .iter()
+                    .map(Term::to_string)
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            };
+            println!("For:     {}", list(&verdict.facts_for));
+            println!("Against: {}", list(&verdict.facts_against));
+        }
+        return Ok(());
+    }
+    if args.why_help.is_some() && args.query.is_none() {
+        let answer = explainer.explain_help(&plan)?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&answer.to_json())?);
+        } else {
+            println!("{}", answer.english);
+        }
+        return Ok(());
+    }
+    let query = term(args.query.as_deref().unwrap_or_default(), "--query")?;
+    let answers = explainer.explain(&kb, &query, &plan, args.top)?;
+    if args.json {
+        let out: Vec<_> = answers.iter().map(Explained::to_json).collect();
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        for answer in &answers {
+            print_answer(answer);
+        }
+    }
+    Ok(())
+}
+
+fn open_index(explicit: Option<&Path>, scratch: &Path) -> Result<Arc<Index>, Box<dyn Error>> {
+    if let Some(path) = explicit {
+        return Ok(Arc::new(Index::open(path)?));
+    }
+    let path = scratch.join("bundled.idx");
+    let mut builder = IndexBuilder::new();
+    import_bundled(&mut builder)?;
+    builder.write(&path)?;
+    Ok(Arc::new(Index::open(&path)?))
+}
+
+fn plan_context(args: &ExplainArgs) -> Result<PlanContext, Box<dyn Error>> {
+    let mut plan = PlanContext::new();
+    if let Some(text) = &args.plan {
+        plan = plan.with_plan(term(text, "--plan")?)?;
+    }
+    if let Some(text) = &args.deciding {
+        plan = plan.with_deciding(term(text, "--deciding")?)?;
+    }
+    if args.alternative.len() != args.alternative_preference.len() {
+        return Err(format!(
+            "{} --alternative but {} --alternative-preference: give one preference for each alternative plan",
+            args.alternative.len(),
+            args.alternative_preference.len()
+        )
+        .into());
+    }
+    for (alternative, preference) in args.alternative.iter().zip(&args.alternative_preference) {
+        plan = plan.with_alternative(
+            term(alternative, "--alternative")?,
+            term(preference, "--alternative-preference")?,
+        )?;
+    }
+    if let Some(need) = &args.why_help {
+        let cues = args
+            .cue
+            .iter()
+            .map(|c| term(c, "--cue"))
+            .collect::<Result<Vec<_>, _>>()?;
+        plan = plan.with_help(HelpJustification {
+            need: term(need, "--why-help")?,
+            cues,
+            hint_level: None::<Symbol>,
+        });
+    }
+    Ok(plan)
+}
+
+fn print_answer(answer: &Explained) {
+    println!("{}", answer.query);
+    match &answer.outcome {
+        Outcome::Justified(explanations) => {
+            for (n, explanation) in explanations.iter().enumerate() {
+                let score = &explanation.score;
+                println!(
+                    "\nExplanation {} of {}: {} facts, reliability {:.2}{}",
+                    n + 1,
+                    explanations.len(),
+                    score.facts,
+                    score.reliability,
+                    if score.through_deciding_preference {
+                        ", through the deciding preference"
+                    } else {
+                        ""
+                    }
+                );
+                print!("{}", explanation.trace);
+                let join = |terms: &[Term]| {
+                    terms
+                        .iter()
+                        .map(Term::to_string)
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                };
+                println!("Justification: {}", join(&explanation.justification));
+                println!("Triples: {}", join(&explanation.triples));
+                println!("{}", explanation.english);
+            }
+        }
+        Outcome::Unjustified(missing) => {
+            println!("{}", answer.english);
+            println!("Missing: {}", missing.missing);
+        }
+        Outcome::Unknown(_) => println!("{}", answer.english),
+    }
+}
