@@ -167,3 +167,48 @@ pub(crate) fn substitute(term: &Term, bindings: &[(Symbol, Term)]) -> Term {
         _ => term.clone(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use candor_kb::read_term;
+
+    #[test]
+    fn substitute_binds_nested_variables_only() {
+        let query = read_term("(onDate ?med (at ?day ?other))", "<test>").unwrap();
+        let bound = substitute(
+            &query,
+            &[
+                (Symbol::new("med"), Term::sym("Levodopa")),
+                (Symbol::new("day"), Term::sym("Friday")),
+            ],
+        );
+        assert_eq!(bound.to_string(), "(onDate Levodopa (at Friday ?other))");
+    }
+
+    #[test]
+    fn a_preference_replaces_the_case_preference_about_the_same_choice() {
+        let mut kb = Context::new();
+        kb.load_str(
+            "(prefers user (medicationBeforeActivityBy Levodopa 1)) (prefers user (sortOrder byDay))",
+            "<test>",
+        )
+        .unwrap();
+        let kb = Arc::new(kb);
+        let rules = ExplanationRules::bundled().unwrap();
+        let zero = read_term(
+            "(prefers user (medicationBeforeActivityBy Levodopa 0))",
+            "<t>",
+        )
+        .unwrap();
+        let case = case_under(&kb, &rules, Some(&zero)).unwrap();
+        assert!(case.contains(&zero));
+        let one = read_term(
+            "(prefers user (medicationBeforeActivityBy Levodopa 1))",
+            "<t>",
+        )
+        .unwrap();
+        assert!(!case.contains(&one));
+        assert!(case.contains(&read_term("(prefers user (sortOrder byDay))", "<t>").unwrap()));
+    }
+}

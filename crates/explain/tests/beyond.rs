@@ -312,3 +312,26 @@ fn a_query_that_is_not_a_goal_is_an_error_not_a_panic() {
         .unwrap_err();
     assert!(err.to_string().contains("predicate name"), "{err}");
 }
+
+#[test]
+fn json_follows_the_explain_action_of_the_event_protocol() {
+    let answers = explainer()
+        .explain(
+            &state8(),
+            &term("(onDate Levodopa Wednesday)"),
+            &paper_plan(),
+            1,
+        )
+        .unwrap();
+    let json = answers[0].to_json();
+    assert_eq!(json["outcome"], "justified");
+    let explanation = &json["explanations"][0];
+    assert_eq!(explanation["trace"][0][0], "(IsA Levodopa pill)");
+    assert_eq!(explanation["trace"][0][1], "Given");
+    assert!(explanation["triples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|t| t == "(atTime appt \"1pm\")"));
+    assert_eq!(json["text"], answers[0].english.as_str());
+}
