@@ -6,6 +6,7 @@ mod analogy;
 mod commonsense;
 mod demo;
 mod dialogue;
+mod explain;
 mod kb;
 mod knowledge;
 mod plan;
@@ -52,6 +53,8 @@ enum Command {
     Understand(dialogue::UnderstandArgs),
     /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
     Plan(plan::PlanArgs),
+    /// Explain why a query holds: ranked chains of reasons with their sources, and English.
+    Explain(explain::ExplainArgs),
 }
 
 fn main() -> ExitCode {
@@ -71,6 +74,7 @@ fn main() -> ExitCode {
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
         Command::Plan(args) => plan::run(args),
+        Command::Explain(args) => explain::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
