@@ -1,0 +1,172 @@
+//! The session's hooks into the planner, the Hint Engine and the
+//! Explanation Synthesizer. The session asks through these traits so that
+//! each component can be swapped in as its crate lands; a component that is
+//! not part of this build answers with [`AgentError::Unavailable`], never
+//! with a made-up answer.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use candor_assist::{AssistState, Assistance, Cues, HintEngine};
+use candor_kb::{Context, Term};
+
+use crate::error::AgentError;
+
+/// A plan for the rest of the task, with the plans the other values of the
+/// deciding preference would give.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanOutcome {
+    /// `(planFor CASE ((preference ...)) (ACTION ...))`.
+    pub plan: Term,
+    /// `(alternativePlanFor CASE ((preference ...)) (ACTION ...))`, one per other value.
+    pub alternatives: Vec<Term>,
+    /// The plan's actions in order, such as `(removePill Levodopa 3 1)`.
+    pub actions: Vec<Term>,
+}
+
+impl PlanOutcome {
+    /// The action the person should do next, if any is left.
+    pub fn first_action(&self) -> Option<&Term> {
+        self.actions.first()
+    }
+}
+
+/// Plans the pill-sorting task from a knowledge base holding the domain,
+/// the case, the person's preferences and the grid.
+pub trait Planner {
+    /// The plan from the current state, or why there is none.
+    fn plan(&self, kb: &Context) -> Result<PlanOutcome, AgentError>;
+}
+
+/// The Hint Engine: from the need cues and the plan to the help to give.
+pub trait Advisor {
+    /// The help for the plan's first action at session time `now`, or
+    /// `None` when the person needs none; with the need level it came from.
+    fn advise(
+        &self,
+        cues: &Cues,
+        state: &AssistState,
+        plan: &[Term],
+        now: f64,
+    ) -> Result<(u8, Option<Assistance>), AgentError>;
+    /// Fails when following `hint` in the organizer `grid` would break a
+    /// prescription constraint.
+    fn check_safe(&self, grid: &Arc<Context>, hint: &Term) -> Result<(), AgentError>;
+}
+
+impl Advisor for HintEngine {
+    fn advise(
+        &self,
+        cues: &Cues,
+        state: &AssistState,
+        plan: &[Term],
+        now: f64,
+    ) -> Result<(u8, Option<Assistance>), AgentError> {
+        let hook = |e: candor_assist::AssistError| AgentError::Hook {
+            hook: "hint engine",
+            why: e.to_string(),
+        };
+        let need = self.assess_need(cues).map_err(hook)?;
+        let help = self.choose(&need, plan, state, now).map_err(hook)?;
+        Ok((need.level, help))
+    }
+
+    fn check_safe(&self, grid: &Arc<Context>, hint: &Term) -> Result<(), AgentError> {
+        HintEngine::check_safe(self, grid, hint).map_err(|e| AgentError::Hook {
+            hook: "safety guard",
+            why: e.to_string(),
+        })
+    }
+}
+
+/// What the person asked to have explained.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExplainRequest {
+    /// The query from the dialogue, such as `(onDate Levodopa Wednesday)`.
+    pub query: Term,
+    /// True for "why not ...?": the contrastive answer is wanted.
+    pub contrast: bool,
+    /// The hint the question is about, if the robot gave one.
+    pub hint: Option<Term>,
+    /// The plan the hint came from, if any.
+    pub plan: Option<PlanOutcome>,
+}
+
+/// An explanation as the session speaks it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExplanationOut {
+    /// The English text.
+    pub text: String,
+    /// The facts of the chosen chain.
+    pub triples: Vec<Term>,
+    /// Every fact the explanation stands on, with its source label.
+    pub trace: Vec<(Term, String)>,
+}
+
+/// The Explanation Synthesizer.
+pub trait Explainer {
+    /// Explains `request` from `kb`.
+    fn explain(&self, kb: &Context, request: &ExplainRequest) -> Result<ExplanationOut, AgentError>;
+}
+
+/// The three components a session calls.
+pub struct Hooks {
+    /// The domain model's planner.
+    pub planner: Box<dyn Planner>,
+    /// The Hint Engine.
+    pub advisor: Box<dyn Advisor>,
+    /// The Explanation Synthesizer.
+    pub explainer: Box<dyn Explainer>,
+}
+
+/// A component that is not part of this build: every call says so.
+#[derive(Clone, Debug)]
+pub struct NotAvailable {
+    /// Which component: `planner`, `hint engine` or `explainer`.
+    pub hook: &'static str,
+    /// Why it is missing.
+    pub why: String,
+}
+
+impl NotAvailable {
+    fn error(&self) -> AgentError {
+        AgentError::Unavailable {
+            hook: self.hook,
+            why: self.why.clone(),
+        }
+    }
+}
+
+impl Planner for NotAvailable {
+    fn plan(&self, _kb: &Context) -> Result<PlanOutcome, AgentError> {
+        Err(self.error())
+    }
+}
+
+impl Explainer for NotAvailable {
+    fn explain(&self, _kb: &Context, _request: &ExplainRequest) -> Result<ExplanationOut, AgentError> {
+        Err(self.error())
+    }
+}
+
+impl Hooks {
+    /// The components this build has, with the Hint Engine loaded from the
+    /// domain folder `knowledge_dir`. The planner (candor-htn) and the
+    /// explainer (candor-explain) are not yet part of it, so each says it is
+    /// not available.
+    pub fn available(knowledge_dir: &Path) -> Result<Hooks, AgentError> {
+        let missing = |hook, krate: &str| NotAvailable {
+            hook,
+            why: format!("{krate} is not part of this build yet"),
+        };
+        let engine = HintEngine::load(knowledge_dir).map_err(|e| AgentError::Hook {
+            hook: "hint engine",
+            why: e.to_string(),
+        })?;
+        Ok(Hooks {
+            planner: Box::new(missing("planner", "candor-htn")),
+            advisor: Box::new(engine),
+            explainer: Box::new(missing("explainer", "candor-explain")),
+        })
+    }
+}

@@ -1,0 +1,769 @@
+//! One person's session with the robot: the knowledge it reasons over (the
+//! domain, the case, the person's preferences, the organizer), the cues of
+//! the need model, the dialogue, and what it does with each event.
+//!
+//! Knowledge is layered: the domain folder is the root context, the case
+//! file a child of it, and the session's own layer on top holds what changes
+//! while the person works: `(pillAt ...)` facts from perception (source
+//! `Observed`), preferences from the user model and from what the person
+//! confirms (source `Given preference`), and calendar corrections (source
+//! `calendar`).
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use candor_dialogue::{say, understand, Act, DialogueContext, Level, Lexicon, Placement};
+use candor_kb::{Context, Pred, Source, Symbol, Term};
+
+use crate::cues::CueTracker;
+use crate::error::AgentError;
+use crate::grid::Grid;
+use crate::hooks::{ExplainRequest, ExplanationOut, Hooks, PlanOutcome};
+use crate::protocol::{parse_event, Action, Event, EventKind, Point};
+use crate::speech::{preference_words, text_of, Phrases};
+use crate::store::{preference_key, LogKind, PersonId, Provenance, UserStore};
+
+/// The source label of perceived grid facts.
+const OBSERVED: &str = "Observed";
+/// The source label of the person's preferences.
+const GIVEN_PREFERENCE: &str = "Given preference";
+/// The source label of preferences inferred by analogy and not yet confirmed.
+const INFERRED_BY_ANALOGY: &str = "Inferred by analogy";
+/// The source label of calendar facts.
+const CALENDAR: &str = "calendar";
+
+/// What a session is opened on.
+#[derive(Clone, Debug)]
+pub struct SessionConfig {
+    /// The domain folder: every `.krf` file in it is loaded, and
+    /// `lexicon.krf` gives the words.
+    pub knowledge_dir: PathBuf,
+    /// The case file: the person, their medications, calendar and organizer.
+    pub case: PathBuf,
+    /// The user database; `None` keeps nothing on disk.
+    pub db: Option<PathBuf>,
+    /// The person's name in the user database.
+    pub person: String,
+}
+
+/// Who said a line of the dialogue.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Speaker {
+    /// The person sorting the pills.
+    Person,
+    /// The robot.
+    Robot,
+}
+
+/// A change the robot has asked the person to confirm.
+#[derive(Clone, Debug, PartialEq)]
+enum Pending {
+    /// A preference to store and use.
+    Preference { term: Term, provenance: Provenance },
+    /// Calendar facts to replace.
+    Calendar { retract: Vec<Term>, assert: Vec<Term> },
+}
+
+/// One person's session.
+pub struct Session {
+    kb: Context,
+    lexicon: Lexicon,
+    phrases: Phrases,
+    hooks: Hooks,
+    user: Option<(UserStore, PersonId)>,
+    session_id: String,
+    grid: Grid,
+    cues: CueTracker,
+    dialogue: DialogueContext,
+    history: Vec<(Speaker, String)>,
+    pending: Option<Pending>,
+    plan: Option<PlanOutcome>,
+    plan_stale: bool,
+    last_hint: Option<(Term, Symbol)>,
+    last_explanation: Option<ExplanationOut>,
+    reported_unavailable: Vec<&'static str>,
+    said_done: bool,
+}
+
+/// Loads every `.krf` file of `dir`, in name order, into one context.
+fn load_domain(dir: &Path) -> Result<Context, AgentError> {
+    let io = |source| AgentError::Io {
+        path: dir.display().to_string(),
+        source,
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(io)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "krf"))
+        .collect();
+    files.sort();
+    let mut kb = Context::new();
+    for file in files {
+        kb.load_file(&file)?;
+    }
+    Ok(kb)
+}
+
+fn pred(name: &str, arity: usize) -> Pred {
+    Pred {
+        name: Symbol::new(name),
+        arity,
+    }
+}
+
+impl Session {
+    /// Opens a session: loads the domain and the case, opens the user
+    /// database (if any) and puts the person's stored preferences in place
+    /// of the case's.
+    pub fn open(config: &SessionConfig, hooks: Hooks) -> Result<Session, AgentError> {
+        let domain = Arc::new(load_domain(&config.knowledge_dir)?);
+        let lexicon = Lexicon::load_file(config.knowledge_dir.join("lexicon.krf"))?;
+        let phrases = Phrases::from_kb(&domain)?;
+        let mut case = Context::child(&domain);
+        case.load_file(&config.case)?;
+        let case = Arc::new(case);
+        let kb = Context::child(&case);
+        let user = match &config.db {
+            Some(path) => {
+                let mut store = UserStore::open(path)?;
+                let person = store.person(&config.person)?;
+                Some((store, person))
+            }
+            None => None,
+        };
+        let grid = Grid::from_kb(&kb);
+        let mut session = Session {
+            kb,
+            lexicon,
+            phrases,
+            hooks,
+            user,
+            session_id: format!(
+                "{}-{}",
+                std::process::id(),
+                std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map(|d| d.as_nanos())
+                    .unwrap_or(0)
+            ),
+            grid,
+            cues: CueTracker::default(),
+            dialogue: DialogueContext::new(),
+            history: Vec::new(),
+            pending: None,
+            plan: None,
+            plan_stale: true,
+            last_hint: None,
+            last_explanation: None,
+            reported_unavailable: Vec::new(),
+            said_done: false,
+        };
+        session.load_stored_preferences()?;
+        session.sync_dialogue_grid();
+        Ok(session)
+    }
+
+    fn load_stored_preferences(&mut self) -> Result<(), AgentError> {
+        let Some((store, person)) = &self.user else {
+            return Ok(());
+        };
+        let stored = store.preferences(*person)?;
+        for preference in stored {
+            let label = match (&preference.provenance, preference.confirmed_at) {
+                (Provenance::Analogy { .. }, None) => INFERRED_BY_ANALOGY,
+                _ => GIVEN_PREFERENCE,
+            };
+            self.replace_preference(&preference.term, label)?;
+        }
+        Ok(())
+    }
+
+    /// The knowledge the session reasons over now.
+    pub fn kb(&self) -> &Context {
+        &self.kb
+    }
+
+    /// The organizer as the robot sees it.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The lexicon the session speaks with.
+    pub fn lexicon(&self) -> &Lexicon {
+        &self.lexicon
+    }
+
+    /// The dialogue so far.
+    pub fn history(&self) -> &[(Speaker, String)] {
+        &self.history
+    }
+
+    /// The current plan, if the planner gave one.
+    pub fn plan(&self) -> Option<&PlanOutcome> {
+        self.plan.as_ref()
+    }
+
+    /// The organizer drawn as text, each pill by its initials.
+    pub fn draw_grid(&self) -> String {
+        let initials = |m: Symbol| -> String {
+            self.lexicon
+                .spoken(m)
+                .split_whitespace()
+                .filter_map(|w| w.chars().next())
+                .collect()
+        };
+        let day = |d: Symbol| self.lexicon.spoken(d).chars().take(3).collect();
+        self.grid.draw(&day, &initials)
+    }
+
+    /// Handles one event line (numbered from 1): a malformed line gets an
+    /// error action and the session goes on.
+    pub fn handle_line(&mut self, text: &str, line: usize) -> Vec<Action> {
+        match parse_event(text, line) {
+            Ok(event) => self.handle(&event),
+            Err(error) => {
+                self.log(LogKind::Event, None, text);
+                let mut actions = vec![error];
+                self.log_actions(&mut actions);
+                actions
+            }
+        }
+    }
+
+    /// Handles one event and returns what the robot does.
+    pub fn handle(&mut self, event: &Event) -> Vec<Action> {
+        self.cues.at(event.t);
+        let json = serde_json::to_string(event).unwrap_or_default();
+        self.log(LogKind::Event, Some(event.t), &json);
+        let mut out = Vec::new();
+        let result = match &event.kind {
+            EventKind::Placed { med, day, slot } => self.on_grid_change(med, day, slot, true, &mut out),
+            EventKind::Removed { med, day, slot } => self.on_grid_change(med, day, slot, false, &mut out),
+            EventKind::Hesitated { seconds } => {
+                self.cues.hesitated(*seconds);
+                self.consider_hint(false, &mut out)
+            }
+            EventKind::Gaze { target } => {
+                self.cues.looked_at(target);
+                self.consider_hint(false, &mut out)
+            }
+            EventKind::Said { text } => self.on_said(text, &mut out),
+            EventKind::Tick => self.consider_hint(false, &mut out),
+        };
+        if let Err(error) = result {
+            out.push(Action::Error {
+                line: None,
+                message: error.to_string(),
+            });
+        }
+        self.log_actions(&mut out);
+        out
+    }
+
+    fn now(&self) -> f64 {
+        self.cues.now()
+    }
+
+    fn log(&mut self, kind: LogKind, t: Option<f64>, body: &str) {
+        if let Some((store, person)) = &mut self.user {
+            // A failed log write is reported by the next action's commit; the
+            // session itself goes on.
+            let _ = store.log(*person, &self.session_id, t, kind, body);
+        }
+    }
+
+    fn log_actions(&mut self, actions: &mut [Action]) {
+        for action in actions.iter() {
+            if let Action::Say { text, .. } | Action::Confirm { text, .. } | Action::Ask { text, .. } | Action::Explain { text, .. } = action {
+                self.history.push((Speaker::Robot, text.clone()));
+            }
+            let line = action.to_json_line();
+            let t = match action {
+                Action::Say { t, .. }
+                | Action::Point { t, .. }
+                | Action::Explain { t, .. }
+                | Action::Confirm { t, .. }
+                | Action::Ask { t, .. } => Some(*t),
+                Action::Error { .. } => None,
+            };
+            self.log(LogKind::Action, t, &line);
+        }
+    }
+
+    fn ask(&mut self, kind: &str, values: &[(&str, String)], out: &mut Vec<Action>) -> Result<(), AgentError> {
+        let text = self.phrases.say(kind, values)?;
+        out.push(Action::Ask { t: self.now(), text });
+        Ok(())
+    }
+
+    fn reply(&mut self, kind: &str, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        let text = self.phrases.say(kind, &[])?;
+        self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&text, Term::sym(kind));
+        out.push(Action::Say {
+            t: self.now(),
+            text,
+            level: None,
+            focus: None,
+            plan: None,
+            point: None,
+        });
+        Ok(())
+    }
+
+    // ---------------------------------------------------------------- names
+
+    /// The symbol a `kind` word (`med`, `day` or `slot`) names: the symbol
+    /// itself when the knowledge knows it, else a lexicon word for one.
+    fn resolve(&self, kind: &str, text: &str) -> Option<Symbol> {
+        let text = text.trim();
+        if text.is_empty() {
+            return None;
+        }
+        let sym = Symbol::new(text);
+        let known = match kind {
+            "med" => self
+                .kb
+                .holds(&Term::app("isa", [Term::Sym(sym), Term::sym("Pill")]))
+                .unwrap_or(false),
+            "day" => self.grid.day_index(sym).is_some(),
+            _ => self.grid.slot_index(sym).is_some(),
+        };
+        if known {
+            return Some(sym);
+        }
+        let goal = Term::app(
+            "word",
+            [
+                Term::string(&text.to_lowercase()),
+                Term::app(kind, [Term::var("x")]),
+            ],
+        );
+        self.kb
+            .first_answer(&goal)
+            .ok()
+            .flatten()
+            .and_then(|a| a.binding("x").and_then(Term::as_sym))
+    }
+
+    fn resolve_position(
+        &mut self,
+        med: &str,
+        day: &str,
+        slot: &str,
+        out: &mut Vec<Action>,
+    ) -> Result<Option<(Symbol, Symbol, Symbol)>, AgentError> {
+        let Some(m) = self.resolve("med", med) else {
+            self.ask("unknownMedication", &[("name", med.to_owned())], out)?;
+            return Ok(None);
+        };
+        let Some(d) = self.resolve("day", day) else {
+            self.ask("unknownDay", &[("name", day.to_owned())], out)?;
+            return Ok(None);
+        };
+        let Some(s) = self.resolve("slot", slot) else {
+            self.ask("unknownSlot", &[("name", slot.to_owned())], out)?;
+            return Ok(None);
+        };
+        Ok(Some((m, d, s)))
+    }
+
+    fn sync_dialogue_grid(&mut self) {
+        self.dialogue.grid = self
+            .grid
+            .placements()
+            .into_iter()
+            .map(|(med, day, slot)| Placement { med, day, slot })
+            .collect();
+    }
+
+    // ---------------------------------------------------------------- the organizer
+
+    fn on_grid_change(
+        &mut self,
+        med: &str,
+        day: &str,
+        slot: &str,
+        placed: bool,
+        out: &mut Vec<Action>,
+    ) -> Result<(), AgentError> {
+        let Some((m, d, s)) = self.resolve_position(med, day, slot, out)? else {
+            return Ok(());
+        };
+        let fact = Term::app("pillAt", [Term::Sym(m), Term::Sym(d), Term::Sym(s)]);
+        if placed {
+            self.grid.add(m, d, s);
+            self.kb.assert(fact, Source::labelled(OBSERVED))?;
+        } else {
+            if self.grid.count(m, d, s) == 0 {
+                let values = [
+                    ("med", self.lexicon.spoken(m)),
+                    ("day", self.lexicon.spoken(d)),
+                    ("slot", text_of(&self.kb, "slotPhrase", &Term::Sym(s)).unwrap_or_default()),
+                ];
+                return self.ask("notInOrganizer", &values, out);
+            }
+            self.grid.remove(m, d, s);
+            if self.grid.count(m, d, s) == 0 {
+                self.kb.retract(&fact);
+            }
+        }
+        self.sync_dialogue_grid();
+        // The plan made before this step says whether the step was right: a
+        // placement it does not ask for, or a removal of a pill it keeps, is
+        // one it would undo.
+        let error = match (&self.plan, self.grid.day_index(d), self.grid.slot_index(s)) {
+            (Some(plan), Some(di), Some(si)) if !self.plan_stale => {
+                let asked = Term::app(
+                    if placed { "addPill" } else { "removePill" },
+                    [Term::Sym(m), Term::Int(di as i64), Term::Int(si as i64)],
+                );
+                !plan.actions.contains(&asked)
+            }
+            _ => false,
+        };
+        self.cues.acted(error);
+        self.plan_stale = true;
+        self.consider_hint(false, out)
+    }
+
+    // ---------------------------------------------------------------- hints
+
+    /// Re-plans when the state changed; false when no plan could be made
+    /// (the reason reported once for a missing component).
+    fn ensure_plan(&mut self, out: &mut Vec<Action>) -> Result<bool, AgentError> {
+        if !self.plan_stale && self.plan.is_some() {
+            return Ok(true);
+        }
+        match self.hooks.planner.plan(&self.kb) {
+            Ok(plan) => {
+                self.plan = Some(plan);
+                self.plan_stale = false;
+                Ok(true)
+            }
+            Err(AgentError::Unavailable { hook, why }) => {
+                self.plan = None;
+                if !self.reported_unavailable.contains(&hook) {
+                    self.reported_unavailable.push(hook);
+                    out.push(Action::Error {
+                        line: None,
+                        message: AgentError::Unavailable { hook, why }.to_string(),
+                    });
+                }
+                Ok(false)
+            }
+            Err(other) => {
+                self.plan = None;
+                Err(other)
+            }
+        }
+    }
+
+    /// Gives a hint if the Hint Engine says the person needs one. `asked`:
+    /// the person asked for help, so even the same hint is said again.
+    fn consider_hint(&mut self, asked: bool, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        if self.pending.is_some() || !self.ensure_plan(out)? {
+            return Ok(());
+        }
+        let Some(plan) = self.plan.clone() else {
+            return Ok(());
+        };
+        if plan.actions.is_empty() {
+            if !self.said_done {
+                self.said_done = true;
+                self.reply("taskDone", out)?;
+            }
+            return Ok(());
+        }
+        self.said_done = false;
+        let count = |name: &str| plan.actions.iter().filter(|a| a.functor().map(|f| f.as_str()) == Some(name)).count() as u32;
+        let standing = count("removePill");
+        let in_place = (self.grid.pills() as u32).saturating_sub(standing);
+        let cues = self.cues.snapshot(in_place, in_place + count("addPill"), standing);
+        let (_need, help) = self
+            .hooks
+            .advisor
+            .advise(&cues, self.cues.assist_state(), &plan.actions, self.now())?;
+        let Some(help) = help else {
+            return Ok(());
+        };
+        if !asked && self.last_hint.as_ref() == Some(&(help.focus.clone(), help.level)) {
+            return Ok(());
+        }
+        let grid = Arc::new(self.kb.clone());
+        if let Err(unsafe_hint) = self.hooks.advisor.check_safe(&grid, &help.focus) {
+            out.push(Action::Error {
+                line: None,
+                message: format!("hint withheld: {unsafe_hint}"),
+            });
+            return Ok(());
+        }
+        // The realizer has no words of its own for a demonstration: the robot
+        // says the gesture's sentence while it shows the step.
+        let spoken_level = Level::from_name(help.level.as_str()).unwrap_or(Level::Gesture);
+        let utterance = say(&self.lexicon, &help.focus, spoken_level)?;
+        let points = matches!(help.robot_action.as_str(), "point" | "highlight");
+        let point = utterance
+            .point
+            .or_else(|| points.then(|| self.position_of(&help.focus)).flatten())
+            .map(|(day, slot)| Point {
+                day: day.as_str().to_owned(),
+                slot: slot.as_str().to_owned(),
+            });
+        out.push(Action::Say {
+            t: self.now(),
+            text: utterance.text.clone(),
+            level: Some(help.level.as_str().to_owned()),
+            focus: Some(help.focus.to_string()),
+            plan: Some(plan.plan.to_string()),
+            point,
+        });
+        self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&utterance.text, help.focus.clone());
+        self.cues.hint_given(help.rank);
+        self.last_hint = Some((help.focus, help.level));
+        Ok(())
+    }
+
+    /// The (day, slot) of a grid action with indexes.
+    fn position_of(&self, action: &Term) -> Option<(Symbol, Symbol)> {
+        match action.args() {
+            [_, Term::Int(d), Term::Int(s)] => Some((
+                self.grid.day(usize::try_from(*d).ok()?)?,
+                self.grid.slot(usize::try_from(*s).ok()?)?,
+            )),
+            _ => None,
+        }
+    }
+
+    // ---------------------------------------------------------------- speech
+
+    fn on_said(&mut self, text: &str, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        self.history.push((Speaker::Person, text.to_owned()));
+        let heard = understand(&self.lexicon, text, &self.dialogue);
+        match heard.act {
+            Act::Why | Act::WhyNot => self.explain(heard.term, heard.act == Act::WhyNot, out),
+            Act::Correction => self.on_correction(&heard.term, out),
+            Act::StatedPreference => self.propose_preference(heard.term, Provenance::Stated, out),
+            Act::Calendar => self.on_calendar(&heard.term, out),
+            Act::Affirm => self.on_affirm(out),
+            Act::Deny => match self.pending.take() {
+                Some(_) => self.reply("declined", out),
+                None if self.last_explanation.is_some() => self.ask("whatWasWrong", &[], out),
+                None => Ok(()),
+            },
+            Act::HelpRequest => {
+                self.cues.asked_for_help();
+                self.consider_hint(true, out)
+            }
+            Act::Acknowledge | Act::Hint => Ok(()),
+            Act::Unknown => self.ask("notUnderstood", &[], out),
+        }
+    }
+
+    fn explain(&mut self, query: Term, contrast: bool, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        let request = ExplainRequest {
+            query: query.clone(),
+            contrast,
+            hint: self.last_hint.as_ref().map(|(focus, _)| focus.clone()),
+            plan: self.plan.clone(),
+        };
+        let explanation = self.hooks.explainer.explain(&self.kb, &request)?;
+        out.push(Action::Explain {
+            t: self.now(),
+            text: explanation.text.clone(),
+            triples: explanation.triples.iter().map(Term::to_string).collect(),
+            trace: explanation
+                .trace
+                .iter()
+                .map(|(fact, label)| (fact.to_string(), label.clone()))
+                .collect(),
+        });
+        self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&explanation.text, query);
+        self.last_explanation = Some(explanation);
+        Ok(())
+    }
+
+    /// A correction of a placement: the preference it implies, by the
+    /// knowledge's `correctionImplies` rules, is put to the person.
+    fn on_correction(&mut self, correction: &Term, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        let goal = Term::app("correctionImplies", [correction.clone(), Term::var("preference")]);
+        let implied = if correction.is_ground() {
+            self.kb
+                .first_answer(&goal)?
+                .and_then(|a| a.binding("preference").cloned())
+        } else {
+            None
+        };
+        match implied {
+            Some(preference) => {
+                let term = Term::app("prefers", [Term::sym("user"), preference]);
+                self.propose_preference(term, Provenance::Corrected, out)
+            }
+            None if self.last_explanation.is_some() => self.ask("whatWasWrong", &[], out),
+            None => self.ask("notAPreference", &[], out),
+        }
+    }
+
+    fn propose_preference(
+        &mut self,
+        term: Term,
+        provenance: Provenance,
+        out: &mut Vec<Action>,
+    ) -> Result<(), AgentError> {
+        let inner = match term.args() {
+            [_, inner] if term.is_ground() => inner.clone(),
+            _ => return self.ask("notAPreference", &[], out),
+        };
+        let Some(name) = inner.functor() else {
+            return self.ask("notAPreference", &[], out);
+        };
+        let mut kind = String::from("confirm");
+        let mut chars = name.as_str().chars();
+        if let Some(first) = chars.next() {
+            kind.extend(first.to_uppercase());
+            kind.push_str(chars.as_str());
+        }
+        if !self.phrases.has(&kind) {
+            return self.ask("notAPreference", &[], out);
+        }
+        let text = self.phrases.say(&kind, &preference_words(&self.kb, &inner))?;
+        out.push(Action::Confirm {
+            t: self.now(),
+            text: text.clone(),
+            term: term.to_string(),
+        });
+        self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&text, term.clone());
+        self.pending = Some(Pending::Preference { term, provenance });
+        Ok(())
+    }
+
+    /// Calendar feedback: the event it names (by its kind) gets the new day
+    /// or time, once the person confirms.
+    fn on_calendar(&mut self, said: &Term, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        let parts: Vec<&Term> = match said.functor().map(|f| f.as_str()) {
+            Some("and") => said.args().iter().collect(),
+            _ => vec![said],
+        };
+        let find = |name: &str| {
+            parts
+                .iter()
+                .find(|p| p.functor().map(|f| f.as_str()) == Some(name))
+                .and_then(|p| p.args().get(1).cloned())
+        };
+        let (Some(kind), time, day) = (find("isa"), find("atTime"), find("onDay")) else {
+            return self.ask("unknownActivity", &[], out);
+        };
+        let event = self.calendar_event(&kind, day.as_ref())?;
+        let Some(event) = event else {
+            return self.ask("unknownActivity", &[], out);
+        };
+        let mut retract = Vec::new();
+        let mut assert = Vec::new();
+        for (name, value) in [("atTime", &time), ("onDay", &day)] {
+            let Some(value) = value else { continue };
+            let goal = Term::app(name, [event.clone(), Term::var("old")]);
+            for answer in self.kb.query(&goal)? {
+                if let Some(old) = answer.binding("old") {
+                    retract.push(Term::app(name, [event.clone(), old.clone()]));
+                }
+            }
+            assert.push(Term::app(name, [event.clone(), value.clone()]));
+        }
+        let shown_day = day.or_else(|| {
+            self.kb
+                .first_answer(&Term::app("onDay", [event.clone(), Term::var("d")]))
+                .ok()
+                .flatten()
+                .and_then(|a| a.binding("d").cloned())
+        });
+        let shown_time = time.or_else(|| {
+            self.kb
+                .first_answer(&Term::app("atTime", [event.clone(), Term::var("t")]))
+                .ok()
+                .flatten()
+                .and_then(|a| a.binding("t").cloned())
+        });
+        let mut values = Vec::new();
+        if let Some(noun) = text_of(&self.kb, "activityNoun", &kind) {
+            values.push(("activity", noun));
+        }
+        if let Some(Term::Str(t)) = &shown_time {
+            values.push(("time", t.to_string()));
+        }
+        if let Some(d) = shown_day.as_ref().and_then(Term::as_sym) {
+            values.push(("day", self.lexicon.spoken(d)));
+        }
+        let text = self.phrases.say("confirmCalendar", &values)?;
+        let term = Term::app("and", assert.clone());
+        out.push(Action::Confirm {
+            t: self.now(),
+            text: text.clone(),
+            term: term.to_string(),
+        });
+        self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&text, term);
+        self.pending = Some(Pending::Calendar { retract, assert });
+        Ok(())
+    }
+
+    /// The calendar event of `kind` (on `day` when several are), if any.
+    fn calendar_event(&self, kind: &Term, day: Option<&Term>) -> Result<Option<Term>, AgentError> {
+        let goal = Term::app(
+            "and",
+            [
+                Term::app("isa", [Term::var("event"), kind.clone()]),
+                Term::app("onDay", [Term::var("event"), Term::var("day")]),
+            ],
+        );
+        let answers = self.kb.query(&goal)?;
+        let on_day = answers
+            .iter()
+            .find(|a| day.is_some() && a.binding("day") == day)
+            .or_else(|| answers.first());
+        Ok(on_day.and_then(|a| a.binding("event").cloned()))
+    }
+
+    fn on_affirm(&mut self, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        match self.pending.take() {
+            Some(Pending::Preference { term, provenance }) => {
+                // Committed to disk before the robot says it will remember.
+                if let Some((store, person)) = &mut self.user {
+                    store.commit_preference(*person, &term, &provenance, true)?;
+                }
+                self.replace_preference(&term, GIVEN_PREFERENCE)?;
+                self.reply("acknowledgePreference", out)?;
+            }
+            Some(Pending::Calendar { retract, assert }) => {
+                for fact in &retract {
+                    self.kb.retract(fact);
+                }
+                for fact in assert {
+                    self.kb.assert(fact, Source::labelled(CALENDAR))?;
+                }
+                self.reply("acknowledgeCalendar", out)?;
+            }
+            None => return Ok(()),
+        }
+        self.plan_stale = true;
+        self.last_hint = None;
+        self.consider_hint(false, out)
+    }
+
+    /// Puts `preference` in place of every preference with the same key.
+    fn replace_preference(&mut self, preference: &Term, label: &str) -> Result<(), AgentError> {
+        let key = preference_key(preference);
+        let mut old = Vec::new();
+        let user = Term::sym("user");
+        let _ = self.kb.for_each_fact(pred("prefers", 2), &[(0, &user)], &mut |_, fact| {
+            if preference_key(fact) == key {
+                old.push(fact.clone());
+            }
+            ControlFlow::Continue(())
+        });
+        for fact in &old {
+            self.kb.retract(fact);
+        }
+        self.kb.assert(preference.clone(), Source::labelled(label))?;
+        self.plan_stale = true;
+        Ok(())
+    }
+}
