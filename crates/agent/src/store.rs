@@ -381,14 +381,14 @@ impl UserStore {
         Ok(())
     }
 
-    /// The logged lines of one session, in order, as (kind, JSON line).
-    pub fn session_log(&self, session: &str) -> Result<Vec<(String, String)>, AgentError> {
+    /// Every logged line, in order, as (kind, JSON line): `event` or `action`.
+    pub fn all_log(&self) -> Result<Vec<(String, String)>, AgentError> {
         let mut stmt = self
             .conn
-            .prepare("SELECT kind, body FROM log WHERE session = ?1 ORDER BY id")
+            .prepare("SELECT kind, body FROM log ORDER BY id")
             .map_err(|e| self.fail(e))?;
         let rows = stmt
-            .query_map([session], |r| Ok((r.get(0)?, r.get(1)?)))
+            .query_map([], |r| Ok((r.get(0)?, r.get(1)?)))
             .map_err(|e| self.fail(e))?;
         rows.collect::<rusqlite::Result<Vec<_>>>()
             .map_err(|e| self.fail(e))

@@ -1,0 +1,184 @@
+//! A session over the real knowledge, the paper's case and a real user
+//! database, with the planner double standing in for candor-htn.
+
+mod common;
+
+use candor_agent::store::UserStore;
+use candor_agent::{Action, Hooks, Session, SessionConfig};
+use candor_kb::read_term;
+
+fn said(session: &mut Session, t: f64, text: &str) -> Vec<Action> {
+    session.handle_line(&serde_json::json!({"t": t, "event": "said", "text": text}).to_string(), 1)
+}
+
+fn texts(actions: &[Action]) -> Vec<String> {
+    actions
+        .iter()
+        .map(|a| match a {
+            Action::Say { text, .. } | Action::Confirm { text, .. } | Action::Ask { text, .. } | Action::Explain { text, .. } => text.clone(),
+            Action::Error { message, .. } => format!("error: {message}"),
+            Action::Point { point, .. } => format!("point {} {}", point.day, point.slot),
+        })
+        .collect()
+}
+
+#[test]
+fn the_proof_of_concept_hint_is_directive_and_removes_the_wednesday_levodopa() {
+    let mut session = common::session("paper/state8.krf", None);
+    let actions = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
+    let [Action::Say { text, level, focus, .. }] = actions.as_slice() else {
+        panic!("expected one hint, got {actions:?}")
+    };
+    assert_eq!(text, "Try removing a Levodopa from Wednesday.");
+    assert_eq!(level.as_deref(), Some("directive"));
+    assert_eq!(focus.as_deref(), Some("(removePill Levodopa 3 1)"));
+    // The same hint is not repeated at every tick.
+    assert!(session.handle_line(r#"{"t": 46.0, "event": "tick"}"#, 2).is_empty());
+}
+
+#[test]
+fn a_confirmed_correction_is_stored_first_then_used_for_the_next_hint() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    let mut session = common::session("paper/state8.krf", Some(db.clone()));
+    let confirm = said(&mut session, 10.0, "I like to take my Levodopa right before exercise.");
+    let [Action::Confirm { text, term, .. }] = confirm.as_slice() else {
+        panic!("expected a confirmation, got {confirm:?}")
+    };
+    assert_eq!(text, "So you'd rather take Levodopa right before your activity?");
+    assert_eq!(term, "(prefers user (medicationBeforeActivityBy Levodopa 0))");
+
+    let yes = said(&mut session, 12.0, "yes");
+    assert_eq!(texts(&yes)[0], "Okay, I'll remember that.");
+    let new = read_term("(prefers user (medicationBeforeActivityBy Levodopa 0))", "<t>").unwrap();
+    let old = read_term("(prefers user (medicationBeforeActivityBy Levodopa 1))", "<t>").unwrap();
+    assert!(session.kb().contains(&new) && !session.kb().contains(&old));
+    let labels: Vec<String> = session.kb().supports(&new).iter().map(|s| s.label().to_string()).collect();
+    assert_eq!(labels, ["Given preference"]);
+
+    let mut store = UserStore::open(&db).unwrap();
+    let user = store.person("user").unwrap();
+    let stored: Vec<String> = store.preferences(user).unwrap().iter().map(|p| p.term.to_string()).collect();
+    assert_eq!(stored, [new.to_string()]);
+    drop(store);
+
+    // With Levodopa right before the activity the Wednesday noon pill stays,
+    // and the next step is Friday at bedtime.
+    let help = said(&mut session, 20.0, "I'm stuck");
+    let hint = help.iter().find_map(|a| match a {
+        Action::Say { focus: Some(f), text, .. } => Some((f.clone(), text.clone())),
+        _ => None,
+    });
+    assert_eq!(
+        hint,
+        Some(("(addPill Levodopa 5 3)".to_string(), "Try placing a Levodopa pill at bedtime on Friday.".to_string()))
+    );
+    drop(session);
+
+    // A new session for the same person starts from the stored preference.
+    let again = common::session("paper/state8.krf", Some(db));
+    assert!(again.kb().contains(&new) && !again.kb().contains(&old));
+}
+
+#[test]
+fn a_refused_confirmation_changes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    let mut session = common::session("paper/state8.krf", Some(db.clone()));
+    said(&mut session, 1.0, "I'd rather do one day at a time.");
+    let no = said(&mut session, 2.0, "no");
+    assert_eq!(texts(&no), ["Okay, I'll leave it as it was."]);
+    let order = read_term("(prefers user (sortOrder byMedication))", "<t>").unwrap();
+    assert!(session.kb().contains(&order));
+    let mut store = UserStore::open(&db).unwrap();
+    let user = store.person("user").unwrap();
+    assert!(store.history(user).unwrap().is_empty());
+}
+
+#[test]
+fn a_calendar_correction_is_confirmed_then_replaces_the_time() {
+    let mut session = common::session("paper/state8.krf", None);
+    let confirm = said(&mut session, 5.0, "No, my physical therapy is at 3pm.");
+    assert_eq!(texts(&confirm), ["So you have a physical therapy appointment at 3pm on Wednesday?"]);
+    let yes = said(&mut session, 6.0, "yes");
+    assert_eq!(texts(&yes)[0], "Okay, I've changed your calendar.");
+    let new = read_term(r#"(atTime appt "3pm")"#, "<t>").unwrap();
+    let old = read_term(r#"(atTime appt "1pm")"#, "<t>").unwrap();
+    assert!(session.kb().contains(&new) && !session.kb().contains(&old));
+    let labels: Vec<String> = session.kb().supports(&new).iter().map(|s| s.label().to_string()).collect();
+    assert_eq!(labels, ["calendar"]);
+}
+
+#[test]
+fn unknown_medications_and_positions_get_a_clarifying_question() {
+    let mut session = common::session("paper/state8.krf", None);
+    let cases = [
+        (r#"{"t":1,"event":"placed","med":"Aspirin","day":"Monday","slot":"noon"}"#, "I don't know a medication called Aspirin. Which one do you mean?"),
+        (r#"{"t":2,"event":"placed","med":"Levodopa","day":"Funday","slot":"noon"}"#, "I don't know the day Funday. Which day do you mean?"),
+        (r#"{"t":3,"event":"removed","med":"levodopa","day":"wed","slot":"brunch"}"#, "I don't know the time of day brunch. Is it morning, noon, evening or bedtime?"),
+        (r#"{"t":4,"event":"removed","med":"VitaminD","day":"Monday","slot":"bedtime"}"#, "I don't see a Vitamin D at bedtime on Monday. Which one did you take out?"),
+    ];
+    for (line, question) in cases {
+        let actions = session.handle_line(line, 1);
+        assert!(matches!(&actions[..], [Action::Ask { text, .. }] if text == question), "{line}: {actions:?}");
+    }
+    assert_eq!(session.grid().pills(), 8);
+}
+
+#[test]
+fn words_for_medications_days_and_slots_are_understood_in_events() {
+    let mut session = common::session("paper/state8.krf", None);
+    session.handle_line(r#"{"t":1,"event":"placed","med":"levodopa","day":"fri","slot":"evening"}"#, 1);
+    let fact = read_term("(pillAt Levodopa Friday evening)", "<t>").unwrap();
+    assert!(session.kb().contains(&fact));
+    let labels: Vec<String> = session.kb().supports(&fact).iter().map(|s| s.label().to_string()).collect();
+    assert_eq!(labels, ["Observed"]);
+    session.handle_line(r#"{"t":2,"event":"removed","med":"Levodopa","day":"Friday","slot":"evening"}"#, 2);
+    assert!(!session.kb().contains(&fact));
+}
+
+#[test]
+fn without_a_planner_the_session_says_so_once_and_goes_on() {
+    let config = SessionConfig {
+        knowledge_dir: common::knowledge(),
+        case: common::scenario("paper/state8.krf"),
+        db: None,
+        person: "user".into(),
+    };
+    let mut session = Session::open(&config, Hooks::available(&common::knowledge()).unwrap()).unwrap();
+    let first = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
+    assert!(matches!(&first[..], [Action::Error { message, line: None }] if message.starts_with("planner not available")), "{first:?}");
+    assert!(session.handle_line(r#"{"t": 46.0, "event": "tick"}"#, 2).is_empty());
+    let why = said(&mut session, 47.0, "Why?");
+    assert!(matches!(&why[..], [Action::Error { message, .. }] if message.starts_with("explainer not available")), "{why:?}");
+    // Dialogue that needs no plan still works.
+    let confirm = said(&mut session, 48.0, "I'd rather do one day at a time.");
+    assert_eq!(texts(&confirm), ["So you'd rather sort one day at a time?"]);
+}
+
+#[test]
+fn a_malformed_line_gets_an_error_naming_it_and_the_session_goes_on() {
+    let mut session = common::session("paper/state8.krf", None);
+    let bad = session.handle_line("{\"t\": 3, \"event\": ", 7);
+    assert!(matches!(&bad[..], [Action::Error { line: Some(7), .. }]), "{bad:?}");
+    let good = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 8);
+    assert_eq!(texts(&good), ["Try removing a Levodopa from Wednesday."]);
+}
+
+#[test]
+fn every_event_and_action_is_logged() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    let mut session = common::session("paper/state8.krf", Some(db.clone()));
+    session.handle_line("garbage", 1);
+    session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 2);
+    drop(session);
+    let store = UserStore::open(&db).unwrap();
+    let conn_log = store.cases().unwrap();
+    assert!(conn_log.is_empty());
+    let logged = store.all_log().unwrap();
+    let kinds: Vec<&str> = logged.iter().map(|(k, _)| k.as_str()).collect();
+    assert_eq!(kinds, ["event", "action", "event", "action"]);
+    assert_eq!(logged[0].1, "garbage");
+    assert!(logged[3].1.contains("Try removing a Levodopa from Wednesday."));
+}
