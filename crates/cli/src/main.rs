@@ -3,11 +3,13 @@
 //! for scripts.
 
 mod analogy;
+mod chat;
 mod commonsense;
 mod demo;
 mod dialogue;
 mod kb;
 mod knowledge;
+mod run;
 
 use std::process::ExitCode;
 
@@ -49,6 +51,10 @@ enum Command {
     Say(dialogue::SayArgs),
     /// Understand what the person said as a dialogue act with a term.
     Understand(dialogue::UnderstandArgs),
+    /// Play a JSON-lines event script through the robot mind and print its actions.
+    Run(run::RunArgs),
+    /// Talk with the robot while sorting, in the terminal.
+    Chat(chat::ChatArgs),
 }
 
 fn main() -> ExitCode {
@@ -67,6 +73,8 @@ fn main() -> ExitCode {
         Command::Analogy(cmd) => analogy::run(cmd),
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
+        Command::Run(args) => run::run(args),
+        Command::Chat(args) => chat::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
