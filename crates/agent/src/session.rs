@@ -694,7 +694,10 @@ impl Session {
             values.push(("day", self.lexicon.spoken(d)));
         }
         let text = self.phrases.say("confirmCalendar", &values)?;
-        let term = Term::app("and", assert.clone());
+        let term = match assert.as_slice() {
+            [one] => one.clone(),
+            _ => Term::app("and", assert.clone()),
+        };
         out.push(Action::Confirm {
             t: self.now(),
             text: text.clone(),
