@@ -143,7 +143,11 @@ impl Grid {
 
     /// The organizer as text: a row per slot, a column per day, each pill by
     /// its `initials`.
-    pub fn draw(&self, day_label: &dyn Fn(Symbol) -> String, initials: &dyn Fn(Symbol) -> String) -> String {
+    pub fn draw(
+        &self,
+        day_label: &dyn Fn(Symbol) -> String,
+        initials: &dyn Fn(Symbol) -> String,
+    ) -> String {
         const WIDTH: usize = 7;
         let label_width = self
             .slots
@@ -170,7 +174,12 @@ impl Grid {
                 let text = self
                     .cells
                     .get(&(d, s))
-                    .map(|meds| meds.iter().map(|m| initials(*m)).collect::<Vec<_>>().join(" "))
+                    .map(|meds| {
+                        meds.iter()
+                            .map(|m| initials(*m))
+                            .collect::<Vec<_>>()
+                            .join(" ")
+                    })
                     .unwrap_or_default();
                 let text: String = text.chars().take(WIDTH - 1).collect();
                 out.push_str(&format!("|{text:^width$}", width = WIDTH - 1));
@@ -200,7 +209,11 @@ mod tests {
     #[test]
     fn the_grid_follows_adds_and_removes() {
         let mut grid = Grid::from_kb(&kb());
-        let (l, mon, noon) = (Symbol::new("Levodopa"), Symbol::new("Monday"), Symbol::new("noon"));
+        let (l, mon, noon) = (
+            Symbol::new("Levodopa"),
+            Symbol::new("Monday"),
+            Symbol::new("noon"),
+        );
         assert_eq!(grid.day_index(mon), Some(1));
         assert_eq!(grid.pills(), 2);
         assert!(grid.add(l, mon, noon));
@@ -209,13 +222,22 @@ mod tests {
         assert!(grid.remove(l, mon, noon));
         assert!(!grid.remove(l, mon, noon));
         assert!(!grid.add(l, Symbol::new("Funday"), noon));
-        assert_eq!(grid.placements(), [(Symbol::new("VitaminD"), Symbol::new("Sunday"), Symbol::new("morning"))]);
+        assert_eq!(
+            grid.placements(),
+            [(
+                Symbol::new("VitaminD"),
+                Symbol::new("Sunday"),
+                Symbol::new("morning")
+            )]
+        );
     }
 
     #[test]
     fn the_picture_shows_each_pill_in_its_compartment() {
         let grid = Grid::from_kb(&kb());
-        let picture = grid.draw(&|d| d.as_str()[..3].to_string(), &|m| m.as_str()[..1].to_string());
+        let picture = grid.draw(&|d| d.as_str()[..3].to_string(), &|m| {
+            m.as_str()[..1].to_string()
+        });
         let lines: Vec<&str> = picture.lines().collect();
         assert_eq!(lines[0], "        | Sun  | Mon  |");
         assert_eq!(lines[2], "morning |  V   |      |");

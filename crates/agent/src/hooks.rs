@@ -106,7 +106,8 @@ pub struct ExplanationOut {
 /// The Explanation Synthesizer.
 pub trait Explainer {
     /// Explains `request` from `kb`.
-    fn explain(&self, kb: &Context, request: &ExplainRequest) -> Result<ExplanationOut, AgentError>;
+    fn explain(&self, kb: &Context, request: &ExplainRequest)
+        -> Result<ExplanationOut, AgentError>;
 }
 
 /// The three components a session calls.
@@ -144,7 +145,11 @@ impl Planner for NotAvailable {
 }
 
 impl Explainer for NotAvailable {
-    fn explain(&self, _kb: &Context, _request: &ExplainRequest) -> Result<ExplanationOut, AgentError> {
+    fn explain(
+        &self,
+        _kb: &Context,
+        _request: &ExplainRequest,
+    ) -> Result<ExplanationOut, AgentError> {
         Err(self.error())
     }
 }

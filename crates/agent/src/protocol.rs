@@ -156,25 +156,44 @@ impl Action {
     }
 }
 
-/// Reads one event line; `line` (from 1) names it in the error action.
-pub fn parse_event(text: &str, line: usize) -> Result<Event, Action> {
-    serde_json::from_str(text).map_err(|e| Action::Error {
-        line: Some(line),
+/// An event line that could not be read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BadLine {
+    /// The line, counted from 1.
+    pub line: usize,
+    /// What was wrong with it, naming the line.
+    pub message: String,
+}
+
+impl BadLine {
+    /// The error action the robot answers the line with.
+    pub fn to_action(&self) -> Action {
+        Action::Error {
+            line: Some(self.line),
+            message: self.message.clone(),
+        }
+    }
+}
+
+/// Reads one event line; `line` (from 1) names it in the error.
+pub fn parse_event(text: &str, line: usize) -> Result<Event, BadLine> {
+    serde_json::from_str(text).map_err(|e| BadLine {
+        line,
         message: format!("line {line}: not an event: {e}"),
     })
 }
 
 /// Reads JSON-lines events; blank lines are skipped, each malformed or
-/// unreadable line yields its error action and reading goes on.
-pub fn read_events<R: BufRead>(reader: R) -> impl Iterator<Item = Result<Event, Action>> {
+/// unreadable line yields its error and reading goes on.
+pub fn read_events<R: BufRead>(reader: R) -> impl Iterator<Item = Result<Event, BadLine>> {
     reader
         .lines()
         .enumerate()
         .filter_map(|(i, line)| match line {
             Ok(text) if text.trim().is_empty() => None,
             Ok(text) => Some(parse_event(&text, i + 1)),
-            Err(e) => Some(Err(Action::Error {
-                line: Some(i + 1),
+            Err(e) => Some(Err(BadLine {
+                line: i + 1,
                 message: format!("line {}: cannot read: {e}", i + 1),
             })),
         })
@@ -230,14 +249,21 @@ mod tests {
         assert_eq!(items.len(), 4);
         assert!(items[0].is_ok() && items[3].is_ok());
         for (item, line) in [(&items[1], 2), (&items[2], 3)] {
-            let Err(Action::Error { line: got, message }) = item else {
-                panic!("expected an error action, got {item:?}")
+            let Err(bad) = item else {
+                panic!("expected an error, got {item:?}")
             };
-            assert_eq!(*got, Some(line));
-            assert!(message.contains(&format!("line {line}")), "{message}");
+            assert_eq!(bad.line, line);
+            assert!(
+                bad.message.contains(&format!("line {line}")),
+                "{}",
+                bad.message
+            );
         }
-        let json = items[1].as_ref().unwrap_err().to_json_line();
-        assert!(json.starts_with(r#"{"action":"error","line":2,"message":"#), "{json}");
+        let json = items[1].as_ref().unwrap_err().to_action().to_json_line();
+        assert!(
+            json.starts_with(r#"{"action":"error","line":2,"message":"#),
+            "{json}"
+        );
     }
 
     #[test]

@@ -62,7 +62,10 @@ enum Pending {
     /// A preference to store and use.
     Preference { term: Term, provenance: Provenance },
     /// Calendar facts to replace.
-    Calendar { retract: Vec<Term>, assert: Vec<Term> },
+    Calendar {
+        retract: Vec<Term>,
+        assert: Vec<Term>,
+    },
 }
 
 /// One person's session.
@@ -224,7 +227,7 @@ impl Session {
             Ok(event) => self.handle(&event),
             Err(error) => {
                 self.log(LogKind::Event, None, text);
-                let mut actions = vec![error];
+                let mut actions = vec![error.to_action()];
                 self.log_actions(&mut actions);
                 actions
             }
@@ -238,8 +241,12 @@ impl Session {
         self.log(LogKind::Event, Some(event.t), &json);
         let mut out = Vec::new();
         let result = match &event.kind {
-            EventKind::Placed { med, day, slot } => self.on_grid_change(med, day, slot, true, &mut out),
-            EventKind::Removed { med, day, slot } => self.on_grid_change(med, day, slot, false, &mut out),
+            EventKind::Placed { med, day, slot } => {
+                self.on_grid_change(med, day, slot, true, &mut out)
+            }
+            EventKind::Removed { med, day, slot } => {
+                self.on_grid_change(med, day, slot, false, &mut out)
+            }
             EventKind::Hesitated { seconds } => {
                 self.cues.hesitated(*seconds);
                 self.consider_hint(false, &mut out)
@@ -275,7 +282,11 @@ impl Session {
 
     fn log_actions(&mut self, actions: &mut [Action]) {
         for action in actions.iter() {
-            if let Action::Say { text, .. } | Action::Confirm { text, .. } | Action::Ask { text, .. } | Action::Explain { text, .. } = action {
+            if let Action::Say { text, .. }
+            | Action::Confirm { text, .. }
+            | Action::Ask { text, .. }
+            | Action::Explain { text, .. } = action
+            {
                 self.history.push((Speaker::Robot, text.clone()));
             }
             let line = action.to_json_line();
@@ -291,9 +302,17 @@ impl Session {
         }
     }
 
-    fn ask(&mut self, kind: &str, values: &[(&str, String)], out: &mut Vec<Action>) -> Result<(), AgentError> {
+    fn ask(
+        &mut self,
+        kind: &str,
+        values: &[(&str, String)],
+        out: &mut Vec<Action>,
+    ) -> Result<(), AgentError> {
         let text = self.phrases.say(kind, values)?;
-        out.push(Action::Ask { t: self.now(), text });
+        out.push(Action::Ask {
+            t: self.now(),
+            text,
+        });
         Ok(())
     }
 
@@ -399,7 +418,10 @@ impl Session {
                 let values = [
                     ("med", self.lexicon.spoken(m)),
                     ("day", self.lexicon.spoken(d)),
-                    ("slot", text_of(&self.kb, "slotPhrase", &Term::Sym(s)).unwrap_or_default()),
+                    (
+                        "slot",
+                        text_of(&self.kb, "slotPhrase", &Term::Sym(s)).unwrap_or_default(),
+                    ),
                 ];
                 return self.ask("notInOrganizer", &values, out);
             }
@@ -476,14 +498,23 @@ impl Session {
             return Ok(());
         }
         self.said_done = false;
-        let count = |name: &str| plan.actions.iter().filter(|a| a.functor().map(|f| f.as_str()) == Some(name)).count() as u32;
+        let count = |name: &str| {
+            plan.actions
+                .iter()
+                .filter(|a| a.functor().map(|f| f.as_str()) == Some(name))
+                .count() as u32
+        };
         let standing = count("removePill");
         let in_place = (self.grid.pills() as u32).saturating_sub(standing);
-        let cues = self.cues.snapshot(in_place, in_place + count("addPill"), standing);
-        let (_need, help) = self
-            .hooks
-            .advisor
-            .advise(&cues, self.cues.assist_state(), &plan.actions, self.now())?;
+        let cues = self
+            .cues
+            .snapshot(in_place, in_place + count("addPill"), standing);
+        let (_need, help) = self.hooks.advisor.advise(
+            &cues,
+            self.cues.assist_state(),
+            &plan.actions,
+            self.now(),
+        )?;
         let Some(help) = help else {
             return Ok(());
         };
@@ -518,7 +549,8 @@ impl Session {
             plan: Some(plan.plan.to_string()),
             point,
         });
-        self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&utterance.text, help.focus.clone());
+        self.dialogue =
+            std::mem::take(&mut self.dialogue).after_saying(&utterance.text, help.focus.clone());
         self.cues.hint_given(help.rank);
         self.last_hint = Some((help.focus, help.level));
         Ok(())
@@ -560,7 +592,12 @@ impl Session {
         }
     }
 
-    fn explain(&mut self, query: Term, contrast: bool, out: &mut Vec<Action>) -> Result<(), AgentError> {
+    fn explain(
+        &mut self,
+        query: Term,
+        contrast: bool,
+        out: &mut Vec<Action>,
+    ) -> Result<(), AgentError> {
         let request = ExplainRequest {
             query: query.clone(),
             contrast,
@@ -585,8 +622,15 @@ impl Session {
 
     /// A correction of a placement: the preference it implies, by the
     /// knowledge's `correctionImplies` rules, is put to the person.
-    fn on_correction(&mut self, correction: &Term, out: &mut Vec<Action>) -> Result<(), AgentError> {
-        let goal = Term::app("correctionImplies", [correction.clone(), Term::var("preference")]);
+    fn on_correction(
+        &mut self,
+        correction: &Term,
+        out: &mut Vec<Action>,
+    ) -> Result<(), AgentError> {
+        let goal = Term::app(
+            "correctionImplies",
+            [correction.clone(), Term::var("preference")],
+        );
         let implied = if correction.is_ground() {
             self.kb
                 .first_answer(&goal)?
@@ -626,7 +670,9 @@ impl Session {
         if !self.phrases.has(&kind) {
             return self.ask("notAPreference", &[], out);
         }
-        let text = self.phrases.say(&kind, &preference_words(&self.kb, &inner))?;
+        let text = self
+            .phrases
+            .say(&kind, &preference_words(&self.kb, &inner))?;
         out.push(Action::Confirm {
             t: self.now(),
             text: text.clone(),
@@ -756,16 +802,19 @@ impl Session {
         let key = preference_key(preference);
         let mut old = Vec::new();
         let user = Term::sym("user");
-        let _ = self.kb.for_each_fact(pred("prefers", 2), &[(0, &user)], &mut |_, fact| {
-            if preference_key(fact) == key {
-                old.push(fact.clone());
-            }
-            ControlFlow::Continue(())
-        });
+        let _ = self
+            .kb
+            .for_each_fact(pred("prefers", 2), &[(0, &user)], &mut |_, fact| {
+                if preference_key(fact) == key {
+                    old.push(fact.clone());
+                }
+                ControlFlow::Continue(())
+            });
         for fact in &old {
             self.kb.retract(fact);
         }
-        self.kb.assert(preference.clone(), Source::labelled(label))?;
+        self.kb
+            .assert(preference.clone(), Source::labelled(label))?;
         self.plan_stale = true;
         Ok(())
     }

@@ -77,12 +77,12 @@ impl Phrases {
 
     /// The sentence of template `kind`, with `values` for its placeholders.
     pub fn say(&self, kind: &str, values: &[(&str, String)]) -> Result<String, AgentError> {
-        let template = self
-            .templates
-            .get(&Symbol::new(kind))
-            .ok_or_else(|| AgentError::Missing {
-                what: format!("(agentSays {kind} \"...\") template"),
-            })?;
+        let template =
+            self.templates
+                .get(&Symbol::new(kind))
+                .ok_or_else(|| AgentError::Missing {
+                    what: format!("(agentSays {kind} \"...\") template"),
+                })?;
         Ok(template.fill(&|name| {
             values
                 .iter()
@@ -111,7 +111,10 @@ pub fn preference_words(kb: &Context, preference: &Term) -> Vec<(&'static str, S
         } else if let Some(text) = text_of(kb, "orderPhrase", arg) {
             values.push(("order", text));
         } else if let Some(text) = text_of(kb, "spoken", arg) {
-            let name = if matches!(kb.holds(&Term::app("dayIndex", [arg.clone(), Term::var("i")])), Ok(true)) {
+            let name = if matches!(
+                kb.holds(&Term::app("dayIndex", [arg.clone(), Term::var("i")])),
+                Ok(true)
+            ) {
                 "day"
             } else {
                 "med"

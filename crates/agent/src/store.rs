@@ -124,6 +124,7 @@ pub enum LogKind {
 }
 
 /// The open user database.
+#[derive(Debug)]
 pub struct UserStore {
     conn: Connection,
     path: PathBuf,
@@ -211,9 +212,8 @@ impl UserStore {
             ));
         }
         // FULL: a committed update is on disk, not only in the OS, before we return.
-        self.conn.execute_batch(
-            "PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON; BEGIN IMMEDIATE;",
-        )?;
+        self.conn
+            .execute_batch("PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON; BEGIN IMMEDIATE;")?;
         let created = self.conn.execute_batch(SCHEMA);
         match created {
             Ok(()) => self.conn.execute_batch("COMMIT"),
@@ -237,7 +237,9 @@ impl UserStore {
     pub fn person(&mut self, name: &str) -> Result<PersonId, AgentError> {
         let found: Option<i64> = self
             .conn
-            .query_row("SELECT id FROM people WHERE name = ?1", [name], |r| r.get(0))
+            .query_row("SELECT id FROM people WHERE name = ?1", [name], |r| {
+                r.get(0)
+            })
             .optional()
             .map_err(|e| self.fail(e))?;
         if let Some(id) = found {
@@ -438,7 +440,9 @@ impl UserStore {
     /// The pool named `name` as `.krf` text, if stored.
     pub fn pool(&self, name: &str) -> Result<Option<String>, AgentError> {
         self.conn
-            .query_row("SELECT krf FROM pools WHERE name = ?1", [name], |r| r.get(0))
+            .query_row("SELECT krf FROM pools WHERE name = ?1", [name], |r| {
+                r.get(0)
+            })
             .optional()
             .map_err(|e| self.fail(e))
     }
@@ -586,13 +590,17 @@ mod tests {
         ] {
             let path = dir.path().join(name);
             std::fs::write(&path, &bytes).unwrap();
-            let error = UserStore::open(&path).err().expect("must refuse");
+            let error = UserStore::open(&path).expect_err("must refuse");
             assert!(matches!(error, AgentError::Corrupt { .. }), "{error}");
             assert!(error.to_string().contains(name), "{error}");
             assert_eq!(std::fs::read(&path).unwrap(), bytes, "{name} was changed");
-            assert!(!dir.path().join(format!("{name}-wal")).exists() || {
-                std::fs::read(dir.path().join(format!("{name}-wal"))).unwrap().is_empty()
-            });
+            assert!(
+                !dir.path().join(format!("{name}-wal")).exists() || {
+                    std::fs::read(dir.path().join(format!("{name}-wal")))
+                        .unwrap()
+                        .is_empty()
+                }
+            );
         }
     }
 
@@ -616,11 +624,10 @@ mod tests {
                 &Provenance::Stated,
                 true,
             )
-            .err()
-            .expect("must fail while locked");
+            .expect_err("must fail while locked");
         assert!(matches!(error, AgentError::Locked { .. }), "{error}");
         assert!(error.to_string().contains("locked"), "{error}");
-        let opening = UserStore::open(&path).err().expect("open must fail too");
+        let opening = UserStore::open(&path).expect_err("open must fail too");
         assert!(matches!(opening, AgentError::Locked { .. }), "{opening}");
         other.execute_batch("ROLLBACK").unwrap();
 
@@ -656,7 +663,9 @@ mod tests {
     #[test]
     fn the_key_is_everything_but_the_last_argument() {
         assert_eq!(
-            preference_key(&term("(prefers user (medicationBeforeActivityBy Levodopa 0))")),
+            preference_key(&term(
+                "(prefers user (medicationBeforeActivityBy Levodopa 0))"
+            )),
             "medicationBeforeActivityBy Levodopa"
         );
         assert_eq!(

@@ -17,7 +17,11 @@ fn write_until_killed(path: &str) {
     let mut store = UserStore::open(path).unwrap();
     let user = store.person("user").unwrap();
     for n in 0..UPDATES {
-        let term = read_term(&format!("(prefers user (crashProbe item{n} {n}))"), "<child>").unwrap();
+        let term = read_term(
+            &format!("(prefers user (crashProbe item{n} {n}))"),
+            "<child>",
+        )
+        .unwrap();
         store
             .commit_preference(user, &term, &Provenance::Stated, true)
             .unwrap();
@@ -34,7 +38,12 @@ fn every_acknowledged_update_survives_sigkill() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("users.db");
     let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["every_acknowledged_update_survives_sigkill", "--exact", "--nocapture", "--test-threads=1"])
+        .args([
+            "every_acknowledged_update_survives_sigkill",
+            "--exact",
+            "--nocapture",
+            "--test-threads=1",
+        ])
         .env(CHILD_DB, &path)
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
@@ -54,8 +63,15 @@ fn every_acknowledged_update_survives_sigkill() {
         }
     }
     let status = child.wait().unwrap();
-    assert!(!status.success(), "the writer must have been killed, not finished");
-    assert_eq!(acknowledged.len(), 60, "the writer acknowledged too few updates");
+    assert!(
+        !status.success(),
+        "the writer must have been killed, not finished"
+    );
+    assert_eq!(
+        acknowledged.len(),
+        60,
+        "the writer acknowledged too few updates"
+    );
 
     let mut store = UserStore::open(&path).unwrap();
     let user = store.person("user").unwrap();

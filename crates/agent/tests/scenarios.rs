@@ -68,9 +68,18 @@ fn matches(expected: &Value, actual: &Value, explainer: bool) -> Result<(), Stri
             let labels: Vec<&str> = got
                 .get("trace")
                 .and_then(Value::as_array)
-                .map(|t| t.iter().filter_map(|p| p.get(1).and_then(Value::as_str)).collect())
+                .map(|t| {
+                    t.iter()
+                        .filter_map(|p| p.get(1).and_then(Value::as_str))
+                        .collect()
+                })
                 .unwrap_or_default();
-            for label in value.as_array().into_iter().flatten().filter_map(Value::as_str) {
+            for label in value
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(Value::as_str)
+            {
                 if !labels.contains(&label) {
                     return Err(format!("trace label {label:?}"));
                 }
@@ -83,7 +92,10 @@ fn matches(expected: &Value, actual: &Value, explainer: bool) -> Result<(), Stri
 }
 
 fn play(events: &Path) -> Result<(), String> {
-    let name = events.to_string_lossy().trim_end_matches(".events.jsonl").to_string();
+    let name = events
+        .to_string_lossy()
+        .trim_end_matches(".events.jsonl")
+        .to_string();
     let case = PathBuf::from(format!("{name}.krf"));
     let expected_path = PathBuf::from(format!("{name}.expected.jsonl"));
     let expected_text = std::fs::read_to_string(&expected_path)
@@ -108,7 +120,11 @@ fn play(events: &Path) -> Result<(), String> {
             actual.push(serde_json::to_value(&action).unwrap());
         }
     }
-    let shown = actual.iter().map(Value::to_string).collect::<Vec<_>>().join("\n");
+    let shown = actual
+        .iter()
+        .map(Value::to_string)
+        .collect::<Vec<_>>()
+        .join("\n");
     if actual.len() != expected.len() {
         return Err(format!(
             "{name}: {} actions, expected {}:\n{shown}",
@@ -117,9 +133,8 @@ fn play(events: &Path) -> Result<(), String> {
         ));
     }
     for (i, (want, got)) in expected.iter().zip(&actual).enumerate() {
-        matches(want, got, explainer).map_err(|why| {
-            format!("{name}: action {} should have {why}; got\n{shown}", i + 1)
-        })?;
+        matches(want, got, explainer)
+            .map_err(|why| format!("{name}: action {} should have {why}; got\n{shown}", i + 1))?;
     }
     Ok(())
 }
@@ -131,7 +146,12 @@ fn every_scenario_gives_its_expected_actions() {
     files.sort();
     let names: Vec<String> = files
         .iter()
-        .map(|f| f.strip_prefix(common::scenario("")).unwrap().to_string_lossy().into_owned())
+        .map(|f| {
+            f.strip_prefix(common::scenario(""))
+                .unwrap()
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect();
     for required in [
         "paper/state8.events.jsonl",
@@ -144,7 +164,10 @@ fn every_scenario_gives_its_expected_actions() {
         "calendar/therapy-moved.events.jsonl",
         "bad-input/unknown-things.events.jsonl",
     ] {
-        assert!(names.iter().any(|n| n == required), "scenario {required} is missing");
+        assert!(
+            names.iter().any(|n| n == required),
+            "scenario {required} is missing"
+        );
     }
     let failures: Vec<String> = files.iter().filter_map(|f| play(f).err()).collect();
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));

@@ -8,14 +8,20 @@ use candor_agent::{Action, Hooks, Session, SessionConfig};
 use candor_kb::read_term;
 
 fn said(session: &mut Session, t: f64, text: &str) -> Vec<Action> {
-    session.handle_line(&serde_json::json!({"t": t, "event": "said", "text": text}).to_string(), 1)
+    session.handle_line(
+        &serde_json::json!({"t": t, "event": "said", "text": text}).to_string(),
+        1,
+    )
 }
 
 fn texts(actions: &[Action]) -> Vec<String> {
     actions
         .iter()
         .map(|a| match a {
-            Action::Say { text, .. } | Action::Confirm { text, .. } | Action::Ask { text, .. } | Action::Explain { text, .. } => text.clone(),
+            Action::Say { text, .. }
+            | Action::Confirm { text, .. }
+            | Action::Ask { text, .. }
+            | Action::Explain { text, .. } => text.clone(),
             Action::Error { message, .. } => format!("error: {message}"),
             Action::Point { point, .. } => format!("point {} {}", point.day, point.slot),
         })
@@ -26,14 +32,19 @@ fn texts(actions: &[Action]) -> Vec<String> {
 fn the_proof_of_concept_hint_is_directive_and_removes_the_wednesday_levodopa() {
     let mut session = common::session("paper/state8.krf", None);
     let actions = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
-    let [Action::Say { text, level, focus, .. }] = actions.as_slice() else {
+    let [Action::Say {
+        text, level, focus, ..
+    }] = actions.as_slice()
+    else {
         panic!("expected one hint, got {actions:?}")
     };
     assert_eq!(text, "Try removing a Levodopa from Wednesday.");
     assert_eq!(level.as_deref(), Some("directive"));
     assert_eq!(focus.as_deref(), Some("(removePill Levodopa 3 1)"));
     // The same hint is not repeated at every tick.
-    assert!(session.handle_line(r#"{"t": 46.0, "event": "tick"}"#, 2).is_empty());
+    assert!(session
+        .handle_line(r#"{"t": 46.0, "event": "tick"}"#, 2)
+        .is_empty());
 }
 
 #[test]
@@ -41,24 +52,52 @@ fn a_confirmed_correction_is_stored_first_then_used_for_the_next_hint() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("users.db");
     let mut session = common::session("paper/state8.krf", Some(db.clone()));
-    let confirm = said(&mut session, 10.0, "I like to take my Levodopa right before exercise.");
+    let confirm = said(
+        &mut session,
+        10.0,
+        "I like to take my Levodopa right before exercise.",
+    );
     let [Action::Confirm { text, term, .. }] = confirm.as_slice() else {
         panic!("expected a confirmation, got {confirm:?}")
     };
-    assert_eq!(text, "So you'd rather take Levodopa right before your activity?");
-    assert_eq!(term, "(prefers user (medicationBeforeActivityBy Levodopa 0))");
+    assert_eq!(
+        text,
+        "So you'd rather take Levodopa right before your activity?"
+    );
+    assert_eq!(
+        term,
+        "(prefers user (medicationBeforeActivityBy Levodopa 0))"
+    );
 
     let yes = said(&mut session, 12.0, "yes");
     assert_eq!(texts(&yes)[0], "Okay, I'll remember that.");
-    let new = read_term("(prefers user (medicationBeforeActivityBy Levodopa 0))", "<t>").unwrap();
-    let old = read_term("(prefers user (medicationBeforeActivityBy Levodopa 1))", "<t>").unwrap();
+    let new = read_term(
+        "(prefers user (medicationBeforeActivityBy Levodopa 0))",
+        "<t>",
+    )
+    .unwrap();
+    let old = read_term(
+        "(prefers user (medicationBeforeActivityBy Levodopa 1))",
+        "<t>",
+    )
+    .unwrap();
     assert!(session.kb().contains(&new) && !session.kb().contains(&old));
-    let labels: Vec<String> = session.kb().supports(&new).iter().map(|s| s.label().to_string()).collect();
+    let labels: Vec<String> = session
+        .kb()
+        .supports(&new)
+        .iter()
+        .map(|s| s.label().to_string())
+        .collect();
     assert_eq!(labels, ["Given preference"]);
 
     let mut store = UserStore::open(&db).unwrap();
     let user = store.person("user").unwrap();
-    let stored: Vec<String> = store.preferences(user).unwrap().iter().map(|p| p.term.to_string()).collect();
+    let stored: Vec<String> = store
+        .preferences(user)
+        .unwrap()
+        .iter()
+        .map(|p| p.term.to_string())
+        .collect();
     assert_eq!(stored, [new.to_string()]);
     drop(store);
 
@@ -66,12 +105,19 @@ fn a_confirmed_correction_is_stored_first_then_used_for_the_next_hint() {
     // and the next step is Friday at bedtime.
     let help = said(&mut session, 20.0, "I'm stuck");
     let hint = help.iter().find_map(|a| match a {
-        Action::Say { focus: Some(f), text, .. } => Some((f.clone(), text.clone())),
+        Action::Say {
+            focus: Some(f),
+            text,
+            ..
+        } => Some((f.clone(), text.clone())),
         _ => None,
     });
     assert_eq!(
         hint,
-        Some(("(addPill Levodopa 5 3)".to_string(), "Try placing a Levodopa pill at bedtime on Friday.".to_string()))
+        Some((
+            "(addPill Levodopa 5 3)".to_string(),
+            "Try placing a Levodopa pill at bedtime on Friday.".to_string()
+        ))
     );
     drop(session);
 
@@ -99,13 +145,21 @@ fn a_refused_confirmation_changes_nothing() {
 fn a_calendar_correction_is_confirmed_then_replaces_the_time() {
     let mut session = common::session("paper/state8.krf", None);
     let confirm = said(&mut session, 5.0, "No, my physical therapy is at 3pm.");
-    assert_eq!(texts(&confirm), ["So you have a physical therapy appointment at 3pm on Wednesday?"]);
+    assert_eq!(
+        texts(&confirm),
+        ["So you have a physical therapy appointment at 3pm on Wednesday?"]
+    );
     let yes = said(&mut session, 6.0, "yes");
     assert_eq!(texts(&yes)[0], "Okay, I've changed your calendar.");
     let new = read_term(r#"(atTime appt "3pm")"#, "<t>").unwrap();
     let old = read_term(r#"(atTime appt "1pm")"#, "<t>").unwrap();
     assert!(session.kb().contains(&new) && !session.kb().contains(&old));
-    let labels: Vec<String> = session.kb().supports(&new).iter().map(|s| s.label().to_string()).collect();
+    let labels: Vec<String> = session
+        .kb()
+        .supports(&new)
+        .iter()
+        .map(|s| s.label().to_string())
+        .collect();
     assert_eq!(labels, ["calendar"]);
 }
 
@@ -113,14 +167,29 @@ fn a_calendar_correction_is_confirmed_then_replaces_the_time() {
 fn unknown_medications_and_positions_get_a_clarifying_question() {
     let mut session = common::session("paper/state8.krf", None);
     let cases = [
-        (r#"{"t":1,"event":"placed","med":"Aspirin","day":"Monday","slot":"noon"}"#, "I don't know a medication called Aspirin. Which one do you mean?"),
-        (r#"{"t":2,"event":"placed","med":"Levodopa","day":"Funday","slot":"noon"}"#, "I don't know the day Funday. Which day do you mean?"),
-        (r#"{"t":3,"event":"removed","med":"levodopa","day":"wed","slot":"brunch"}"#, "I don't know the time of day brunch. Is it morning, noon, evening or bedtime?"),
-        (r#"{"t":4,"event":"removed","med":"VitaminD","day":"Monday","slot":"bedtime"}"#, "I don't see a Vitamin D at bedtime on Monday. Which one did you take out?"),
+        (
+            r#"{"t":1,"event":"placed","med":"Aspirin","day":"Monday","slot":"noon"}"#,
+            "I don't know a medication called Aspirin. Which one do you mean?",
+        ),
+        (
+            r#"{"t":2,"event":"placed","med":"Levodopa","day":"Funday","slot":"noon"}"#,
+            "I don't know the day Funday. Which day do you mean?",
+        ),
+        (
+            r#"{"t":3,"event":"removed","med":"levodopa","day":"wed","slot":"brunch"}"#,
+            "I don't know the time of day brunch. Is it morning, noon, evening or bedtime?",
+        ),
+        (
+            r#"{"t":4,"event":"removed","med":"VitaminD","day":"Monday","slot":"bedtime"}"#,
+            "I don't see a Vitamin D at bedtime on Monday. Which one did you take out?",
+        ),
     ];
     for (line, question) in cases {
         let actions = session.handle_line(line, 1);
-        assert!(matches!(&actions[..], [Action::Ask { text, .. }] if text == question), "{line}: {actions:?}");
+        assert!(
+            matches!(&actions[..], [Action::Ask { text, .. }] if text == question),
+            "{line}: {actions:?}"
+        );
     }
     assert_eq!(session.grid().pills(), 8);
 }
@@ -128,12 +197,23 @@ fn unknown_medications_and_positions_get_a_clarifying_question() {
 #[test]
 fn words_for_medications_days_and_slots_are_understood_in_events() {
     let mut session = common::session("paper/state8.krf", None);
-    session.handle_line(r#"{"t":1,"event":"placed","med":"levodopa","day":"fri","slot":"evening"}"#, 1);
+    session.handle_line(
+        r#"{"t":1,"event":"placed","med":"levodopa","day":"fri","slot":"evening"}"#,
+        1,
+    );
     let fact = read_term("(pillAt Levodopa Friday evening)", "<t>").unwrap();
     assert!(session.kb().contains(&fact));
-    let labels: Vec<String> = session.kb().supports(&fact).iter().map(|s| s.label().to_string()).collect();
+    let labels: Vec<String> = session
+        .kb()
+        .supports(&fact)
+        .iter()
+        .map(|s| s.label().to_string())
+        .collect();
     assert_eq!(labels, ["Observed"]);
-    session.handle_line(r#"{"t":2,"event":"removed","med":"Levodopa","day":"Friday","slot":"evening"}"#, 2);
+    session.handle_line(
+        r#"{"t":2,"event":"removed","med":"Levodopa","day":"Friday","slot":"evening"}"#,
+        2,
+    );
     assert!(!session.kb().contains(&fact));
 }
 
@@ -145,12 +225,21 @@ fn without_a_planner_the_session_says_so_once_and_goes_on() {
         db: None,
         person: "user".into(),
     };
-    let mut session = Session::open(&config, Hooks::available(&common::knowledge()).unwrap()).unwrap();
+    let mut session =
+        Session::open(&config, Hooks::available(&common::knowledge()).unwrap()).unwrap();
     let first = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
-    assert!(matches!(&first[..], [Action::Error { message, line: None }] if message.starts_with("planner not available")), "{first:?}");
-    assert!(session.handle_line(r#"{"t": 46.0, "event": "tick"}"#, 2).is_empty());
+    assert!(
+        matches!(&first[..], [Action::Error { message, line: None }] if message.starts_with("planner not available")),
+        "{first:?}"
+    );
+    assert!(session
+        .handle_line(r#"{"t": 46.0, "event": "tick"}"#, 2)
+        .is_empty());
     let why = said(&mut session, 47.0, "Why?");
-    assert!(matches!(&why[..], [Action::Error { message, .. }] if message.starts_with("explainer not available")), "{why:?}");
+    assert!(
+        matches!(&why[..], [Action::Error { message, .. }] if message.starts_with("explainer not available")),
+        "{why:?}"
+    );
     // Dialogue that needs no plan still works.
     let confirm = said(&mut session, 48.0, "I'd rather do one day at a time.");
     assert_eq!(texts(&confirm), ["So you'd rather sort one day at a time?"]);
@@ -160,7 +249,10 @@ fn without_a_planner_the_session_says_so_once_and_goes_on() {
 fn a_malformed_line_gets_an_error_naming_it_and_the_session_goes_on() {
     let mut session = common::session("paper/state8.krf", None);
     let bad = session.handle_line("{\"t\": 3, \"event\": ", 7);
-    assert!(matches!(&bad[..], [Action::Error { line: Some(7), .. }]), "{bad:?}");
+    assert!(
+        matches!(&bad[..], [Action::Error { line: Some(7), .. }]),
+        "{bad:?}"
+    );
     let good = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 8);
     assert_eq!(texts(&good), ["Try removing a Levodopa from Wednesday."]);
 }
@@ -180,5 +272,7 @@ fn every_event_and_action_is_logged() {
     let kinds: Vec<&str> = logged.iter().map(|(k, _)| k.as_str()).collect();
     assert_eq!(kinds, ["event", "action", "event", "action"]);
     assert_eq!(logged[0].1, "garbage");
-    assert!(logged[3].1.contains("Try removing a Levodopa from Wednesday."));
+    assert!(logged[3]
+        .1
+        .contains("Try removing a Levodopa from Wednesday."));
 }

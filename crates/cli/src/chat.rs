@@ -70,13 +70,17 @@ fn read_typed(line: &str) -> Typed {
             _ => Typed::Usage("wait SECONDS, such as: wait 8"),
         },
         ["wait"] => Typed::Usage("wait SECONDS, such as: wait 8"),
-        ["look", target] => Typed::Event(EventKind::Gaze { target: target.to_string() }),
+        ["look", target] => Typed::Event(EventKind::Gaze {
+            target: target.to_string(),
+        }),
         ["look"] => Typed::Usage("look robot|organizer|away"),
         ["tick"] => Typed::Event(EventKind::Tick),
         ["grid"] => Typed::Grid,
         ["help"] => Typed::Help,
         ["quit" | "exit"] => Typed::Quit,
-        _ => Typed::Event(EventKind::Said { text: line.trim().to_owned() }),
+        _ => Typed::Event(EventKind::Said {
+            text: line.trim().to_owned(),
+        }),
     }
 }
 
@@ -118,7 +122,12 @@ impl Voice {
 
 /// Runs `candor chat`.
 pub fn run(args: ChatArgs) -> CmdResult {
-    let mut session = open_session(&args.case, args.db.as_deref(), &args.person, args.knowledge.as_deref())?;
+    let mut session = open_session(
+        &args.case,
+        args.db.as_deref(),
+        &args.person,
+        args.knowledge.as_deref(),
+    )?;
     let voice = Voice::new(args.speak);
     let mut editor = rustyline::DefaultEditor::new()?;
     let started = Instant::now();
@@ -155,7 +164,10 @@ pub fn run(args: ChatArgs) -> CmdResult {
             waited += seconds;
         }
         let before = session.draw_grid();
-        let event = Event { t: started.elapsed().as_secs_f64() + waited, kind };
+        let event = Event {
+            t: started.elapsed().as_secs_f64() + waited,
+            kind,
+        };
         let actions = session.handle(&event);
         let after = session.draw_grid();
         if after != before {
@@ -163,7 +175,11 @@ pub fn run(args: ChatArgs) -> CmdResult {
         }
         for action in &actions {
             println!("{}", readable(action));
-            if let Action::Say { text, .. } | Action::Confirm { text, .. } | Action::Ask { text, .. } | Action::Explain { text, .. } = action {
+            if let Action::Say { text, .. }
+            | Action::Confirm { text, .. }
+            | Action::Ask { text, .. }
+            | Action::Explain { text, .. } = action
+            {
                 voice.speak(text);
             }
         }
@@ -179,15 +195,36 @@ mod tests {
     fn typed_commands_become_events() {
         assert_eq!(
             read_typed("place vitamin d mon morning"),
-            Typed::Event(EventKind::Placed { med: "vitamin d".into(), day: "mon".into(), slot: "morning".into() })
+            Typed::Event(EventKind::Placed {
+                med: "vitamin d".into(),
+                day: "mon".into(),
+                slot: "morning".into()
+            })
         );
         assert_eq!(
             read_typed("remove vitamind mon morning"),
-            Typed::Event(EventKind::Removed { med: "vitamind".into(), day: "mon".into(), slot: "morning".into() })
+            Typed::Event(EventKind::Removed {
+                med: "vitamind".into(),
+                day: "mon".into(),
+                slot: "morning".into()
+            })
         );
-        assert_eq!(read_typed("wait 8"), Typed::Event(EventKind::Hesitated { seconds: 8.0 }));
-        assert_eq!(read_typed("look robot"), Typed::Event(EventKind::Gaze { target: "robot".into() }));
-        assert_eq!(read_typed("Why?"), Typed::Event(EventKind::Said { text: "Why?".into() }));
+        assert_eq!(
+            read_typed("wait 8"),
+            Typed::Event(EventKind::Hesitated { seconds: 8.0 })
+        );
+        assert_eq!(
+            read_typed("look robot"),
+            Typed::Event(EventKind::Gaze {
+                target: "robot".into()
+            })
+        );
+        assert_eq!(
+            read_typed("Why?"),
+            Typed::Event(EventKind::Said {
+                text: "Why?".into()
+            })
+        );
         assert!(matches!(read_typed("place levodopa"), Typed::Usage(_)));
         assert!(matches!(read_typed("wait soon"), Typed::Usage(_)));
         assert_eq!(read_typed("quit"), Typed::Quit);

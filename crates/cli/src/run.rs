@@ -57,15 +57,26 @@ pub fn open_session(
 /// An action as a line a person reads.
 pub fn readable(action: &Action) -> String {
     match action {
-        Action::Say { t, text, level, point, .. } => {
-            let level = level.as_ref().map(|l| format!(" ({l})")).unwrap_or_default();
+        Action::Say {
+            t,
+            text,
+            level,
+            point,
+            ..
+        } => {
+            let level = level
+                .as_ref()
+                .map(|l| format!(" ({l})"))
+                .unwrap_or_default();
             let point = point
                 .as_ref()
                 .map(|p| format!("  [points at {} {}]", p.day, p.slot))
                 .unwrap_or_default();
             format!("[{t:>6.1}] robot{level}: {text}{point}")
         }
-        Action::Point { t, point } => format!("[{t:>6.1}] robot points at {} {}", point.day, point.slot),
+        Action::Point { t, point } => {
+            format!("[{t:>6.1}] robot points at {} {}", point.day, point.slot)
+        }
         Action::Explain { t, text, trace, .. } => {
             let mut out = format!("[{t:>6.1}] robot explains: {text}");
             for (fact, label) in trace {
@@ -75,8 +86,14 @@ pub fn readable(action: &Action) -> String {
         }
         Action::Confirm { t, text, term } => format!("[{t:>6.1}] robot checks: {text}  {term}"),
         Action::Ask { t, text } => format!("[{t:>6.1}] robot asks: {text}"),
-        Action::Error { line: Some(n), message } => format!("error at event line {n}: {message}"),
-        Action::Error { line: None, message } => format!("error: {message}"),
+        Action::Error {
+            line: Some(n),
+            message,
+        } => format!("error at event line {n}: {message}"),
+        Action::Error {
+            line: None,
+            message,
+        } => format!("error: {message}"),
     }
 }
 
@@ -85,10 +102,16 @@ pub fn run(args: RunArgs) -> CmdResult {
     let input: Box<dyn BufRead> = if args.events == "-" {
         Box::new(BufReader::new(std::io::stdin()))
     } else {
-        let file = std::fs::File::open(&args.events).map_err(|e| format!("{}: {e}", args.events))?;
+        let file =
+            std::fs::File::open(&args.events).map_err(|e| format!("{}: {e}", args.events))?;
         Box::new(BufReader::new(file))
     };
-    let mut session = open_session(&args.case, args.db.as_deref(), &args.person, args.knowledge.as_deref())?;
+    let mut session = open_session(
+        &args.case,
+        args.db.as_deref(),
+        &args.person,
+        args.knowledge.as_deref(),
+    )?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     for (i, line) in input.lines().enumerate() {
@@ -97,7 +120,11 @@ pub fn run(args: RunArgs) -> CmdResult {
             continue;
         }
         for action in session.handle_line(&line, i + 1) {
-            let text = if args.json { action.to_json_line() } else { readable(&action) };
+            let text = if args.json {
+                action.to_json_line()
+            } else {
+                readable(&action)
+            };
             writeln!(out, "{text}")?;
         }
         // Each reply is out before the next event is read, for a robot or a
@@ -120,13 +147,22 @@ mod tests {
             level: Some("gesture".into()),
             focus: None,
             plan: None,
-            point: Some(Point { day: "Wednesday".into(), slot: "noon".into() }),
+            point: Some(Point {
+                day: "Wednesday".into(),
+                slot: "noon".into(),
+            }),
         };
         assert_eq!(
             readable(&say),
             "[  45.0] robot (gesture): Try removing a Levodopa from here.  [points at Wednesday noon]"
         );
-        let error = Action::Error { line: Some(3), message: "line 3: not an event".into() };
-        assert_eq!(readable(&error), "error at event line 3: line 3: not an event");
+        let error = Action::Error {
+            line: Some(3),
+            message: "line 3: not an event".into(),
+        };
+        assert_eq!(
+            readable(&error),
+            "error at event line 3: line 3: not an event"
+        );
     }
 }

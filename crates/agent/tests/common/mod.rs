@@ -12,7 +12,10 @@ use candor_kb::{Context, Term};
 
 /// The repository's pill-sorting knowledge.
 pub fn knowledge() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting"))
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../knowledge/pill-sorting"
+    ))
 }
 
 /// A scenario file under `scenarios/`.
@@ -47,7 +50,11 @@ impl Planner for GoalPlanner {
     fn plan(&self, kb: &Context) -> Result<PlanOutcome, AgentError> {
         let mut goal: Vec<(Term, i64, i64)> = Vec::new();
         for v in answers(kb, "(beforeActivity ?m ?d ?s ?a)", &["m", "d", "s"]) {
-            goal.push((v[0].clone(), index(kb, "dayIndex", &v[1]), index(kb, "slotIndex", &v[2])));
+            goal.push((
+                v[0].clone(),
+                index(kb, "dayIndex", &v[1]),
+                index(kb, "slotIndex", &v[2]),
+            ));
         }
         let preferred = answers(kb, "(prefers user (takenAt ?m ?s))", &["m", "s"]);
         let mut taken = preferred.clone();
@@ -63,7 +70,13 @@ impl Planner for GoalPlanner {
         }
         let mut have: Vec<(Term, i64, i64)> = answers(kb, "(pillAt ?m ?d ?s)", &["m", "d", "s"])
             .into_iter()
-            .map(|v| (v[0].clone(), index(kb, "dayIndex", &v[1]), index(kb, "slotIndex", &v[2])))
+            .map(|v| {
+                (
+                    v[0].clone(),
+                    index(kb, "dayIndex", &v[1]),
+                    index(kb, "slotIndex", &v[2]),
+                )
+            })
             .collect();
         let mut adds = Vec::new();
         for g in &goal {
@@ -84,13 +97,22 @@ impl Planner for GoalPlanner {
         };
         adds.sort_by(|a, b| key(a).cmp(&key(b)).then((a.1, a.2).cmp(&(b.1, b.2))));
         have.sort_by_key(|h| (h.1, h.2));
-        let step = |name: &str, p: &(Term, i64, i64)| Term::app(name, [p.0.clone(), Term::Int(p.1), Term::Int(p.2)]);
+        let step = |name: &str, p: &(Term, i64, i64)| {
+            Term::app(name, [p.0.clone(), Term::Int(p.1), Term::Int(p.2)])
+        };
         let actions: Vec<Term> = have
             .iter()
             .map(|h| step("removePill", h))
             .chain(adds.iter().map(|a| step("addPill", a)))
             .collect();
-        let plan = Term::app("planFor", [Term::sym("goalDouble"), Term::list([]), Term::list(actions.clone())]);
+        let plan = Term::app(
+            "planFor",
+            [
+                Term::sym("goalDouble"),
+                Term::list([]),
+                Term::list(actions.clone()),
+            ],
+        );
         Ok(PlanOutcome {
             plan,
             alternatives: Vec::new(),
