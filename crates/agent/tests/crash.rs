@@ -3,6 +3,8 @@
 //! is chosen by an environment variable), kills it, reopens the database and
 //! looks for every acknowledged preference.
 
+mod common;
+
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 
@@ -53,7 +55,8 @@ fn every_acknowledged_update_survives_sigkill() {
     let mut acknowledged = Vec::new();
     for line in BufReader::new(stdout).lines() {
         let Ok(line) = line else { break };
-        if let Some(n) = line.strip_prefix("ack ") {
+        // The test harness may print its own words before the first one on a line.
+        if let Some(n) = line.find("ack ").map(|at| &line[at + 4..]) {
             acknowledged.push(n.parse::<usize>().unwrap());
             if acknowledged.len() == 60 {
                 // SAFETY: kill(2) on our own child's pid.
@@ -84,5 +87,96 @@ fn every_acknowledged_update_survives_sigkill() {
     for n in acknowledged {
         let want = format!("(prefers user (crashProbe item{n} {n}))");
         assert!(kept.contains(&want), "acknowledged update {n} was lost");
+    }
+}
+
+const CHILD_SESSION_DB: &str = "CANDOR_CRASH_TEST_SESSION_DB";
+
+/// The two preferences the session child states and confirms in turn.
+const SLOTS: [&str; 2] = ["evening", "bedtime"];
+
+/// Plays "I prefer to take Metformin SLOT" and "yes" again and again through
+/// a session, printing `ack N` for each acknowledgement the robot speaks.
+fn confirm_until_killed(path: &str) {
+    let config = candor_agent::SessionConfig {
+        knowledge_dir: common::knowledge(),
+        case: common::scenario("food/metformin-with-meals.krf"),
+        db: Some(path.into()),
+        person: "user".into(),
+    };
+    let hooks = candor_agent::Hooks::available(&common::knowledge()).unwrap();
+    let mut session = candor_agent::Session::open(&config, hooks).unwrap();
+    for n in 0..UPDATES {
+        let slot = SLOTS[n % 2];
+        let say = |text: &str| {
+            serde_json::json!({"t": n as f64, "event": "said", "text": text}).to_string()
+        };
+        session.handle_line(&say(&format!("I prefer to take Metformin at {slot}")), 1);
+        let actions = session.handle_line(&say("yes"), 2);
+        let acknowledged = actions.iter().any(|a| {
+            matches!(a, candor_agent::Action::Say { text, .. } if text == "Okay, I'll remember that.")
+        });
+        if acknowledged {
+            println!("ack {n}");
+        }
+    }
+}
+
+#[test]
+fn every_preference_the_robot_acknowledged_survives_sigkill() {
+    if let Ok(path) = std::env::var(CHILD_SESSION_DB) {
+        confirm_until_killed(&path);
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("users.db");
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args([
+            "every_preference_the_robot_acknowledged_survives_sigkill",
+            "--exact",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD_SESSION_DB, &path)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let mut acknowledged = Vec::new();
+    for line in BufReader::new(stdout).lines() {
+        let Ok(line) = line else { break };
+        // The test harness may print its own words before the first one on a line.
+        if let Some(n) = line.find("ack ").map(|at| &line[at + 4..]) {
+            acknowledged.push(n.parse::<usize>().unwrap());
+            if acknowledged.len() == 25 {
+                // SAFETY: kill(2) on our own child's pid.
+                unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGKILL) };
+                break;
+            }
+        }
+    }
+    assert!(!child.wait().unwrap().success());
+    assert_eq!(acknowledged, (0..25).collect::<Vec<_>>());
+
+    let mut store = UserStore::open(&path).unwrap();
+    let user = store.person("user").unwrap();
+    let history: Vec<String> = store
+        .history(user)
+        .unwrap()
+        .iter()
+        .map(|p| p.term.to_string())
+        .collect();
+    assert!(
+        history.len() >= acknowledged.len(),
+        "only {} of {} acknowledged preferences stored",
+        history.len(),
+        acknowledged.len()
+    );
+    for (n, stored) in acknowledged.iter().zip(&history) {
+        assert_eq!(
+            *stored,
+            format!("(prefers user (takenAt Metformin {}))", SLOTS[n % 2])
+        );
     }
 }
