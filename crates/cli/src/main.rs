@@ -9,6 +9,7 @@ mod demo;
 mod dialogue;
 mod kb;
 mod knowledge;
+mod plan;
 mod run;
 
 use std::process::ExitCode;
@@ -55,6 +56,8 @@ enum Command {
     Run(run::RunArgs),
     /// Talk with the robot while sorting, in the terminal.
     Chat(chat::ChatArgs),
+    /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
+    Plan(plan::PlanArgs),
 }
 
 fn main() -> ExitCode {
@@ -75,6 +78,7 @@ fn main() -> ExitCode {
         Command::Understand(args) => dialogue::run_understand(args),
         Command::Run(args) => run::run(args),
         Command::Chat(args) => chat::run(args),
+        Command::Plan(args) => plan::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
