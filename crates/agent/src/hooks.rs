@@ -6,8 +6,11 @@
 
 use std::path::Path;
 use std::sync::Arc;
+use std::time::Duration;
 
 use candor_assist::{AssistState, Assistance, Cues, HintEngine};
+use candor_htn::pill::{load_pill_domain, plan_with_alternatives};
+use candor_htn::{Domain, Options};
 use candor_kb::{Context, Term};
 
 use crate::error::AgentError;
@@ -36,6 +39,53 @@ impl PlanOutcome {
 pub trait Planner {
     /// The plan from the current state, or why there is none.
     fn plan(&self, kb: &Context) -> Result<PlanOutcome, AgentError>;
+}
+
+/// The HTN planner (candor-htn) with the pill-sorting domain of `sorting.shop`.
+pub struct HtnPlanner {
+    domain: Domain,
+    options: Options,
+}
+
+/// The longest one plan may take before the session gives up on it.
+const PLAN_TIME_LIMIT: Duration = Duration::from_secs(5);
+
+impl HtnPlanner {
+    /// Reads the HTN from the domain folder `knowledge_dir`.
+    pub fn load(knowledge_dir: &Path) -> Result<HtnPlanner, AgentError> {
+        let pill = load_pill_domain(knowledge_dir).map_err(|e| AgentError::Hook {
+            hook: "planner",
+            why: e.to_string(),
+        })?;
+        Ok(HtnPlanner {
+            domain: pill.domain,
+            options: Options {
+                max_time: Some(PLAN_TIME_LIMIT),
+                ..Options::default()
+            },
+        })
+    }
+}
+
+impl Planner for HtnPlanner {
+    fn plan(&self, kb: &Context) -> Result<PlanOutcome, AgentError> {
+        let view = Arc::new(kb.clone());
+        let plans = plan_with_alternatives(&self.domain, &view, &self.options).map_err(|e| {
+            AgentError::Hook {
+                hook: "planner",
+                why: e.to_string(),
+            }
+        })?;
+        Ok(PlanOutcome {
+            plan: plans.main.to_term("planFor"),
+            alternatives: plans
+                .alternatives
+                .iter()
+                .map(|a| a.to_term("alternativePlanFor"))
+                .collect(),
+            actions: plans.main.steps(),
+        })
+    }
 }
 
 /// The Hint Engine: from the need cues and the plan to the help to give.
@@ -155,10 +205,9 @@ impl Explainer for NotAvailable {
 }
 
 impl Hooks {
-    /// The components this build has, with the Hint Engine loaded from the
-    /// domain folder `knowledge_dir`. The planner (candor-htn) and the
-    /// explainer (candor-explain) are not yet part of it, so each says it is
-    /// not available.
+    /// The components this build has, loaded from the domain folder
+    /// `knowledge_dir`: the HTN planner and the Hint Engine. The explainer
+    /// (candor-explain) is not yet part of it, so it says it is not available.
     pub fn available(knowledge_dir: &Path) -> Result<Hooks, AgentError> {
         let missing = |hook, krate: &str| NotAvailable {
             hook,
@@ -169,7 +218,7 @@ impl Hooks {
             why: e.to_string(),
         })?;
         Ok(Hooks {
-            planner: Box::new(missing("planner", "candor-htn")),
+            planner: Box::new(HtnPlanner::load(knowledge_dir)?),
             advisor: Box::new(engine),
             explainer: Box::new(missing("explainer", "candor-explain")),
         })

@@ -6,9 +6,8 @@
 //! expected `traceLabels` list must all appear among the action's trace
 //! labels.
 //!
-//! Components this build lacks are checked as such: without candor-htn the
-//! planner double of `common` stands in for it; without candor-explain an
-//! expected `explain` must come out as the error saying the explainer is
+//! A component this build lacks is checked as such: without candor-explain
+//! an expected `explain` must come out as the error saying the explainer is
 //! not available.
 
 mod common;
@@ -32,10 +31,7 @@ fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 fn hooks() -> (Hooks, bool) {
-    let mut hooks = Hooks::available(&common::knowledge()).unwrap();
-    if let Err(AgentError::Unavailable { .. }) = hooks.planner.plan(&Context::new()) {
-        hooks.planner = Box::new(common::GoalPlanner);
-    }
+    let hooks = Hooks::available(&common::knowledge()).unwrap();
     let request = ExplainRequest {
         query: Term::sym("probe"),
         contrast: false,

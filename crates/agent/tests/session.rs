@@ -1,8 +1,9 @@
-//! A session over the real knowledge, the paper's case and a real user
-//! database, with the planner double standing in for candor-htn.
+//! A session over the real knowledge, the paper's case, the real planner and
+//! Hint Engine, and a real user database.
 
 mod common;
 
+use candor_agent::hooks::NotAvailable;
 use candor_agent::store::UserStore;
 use candor_agent::{Action, Hooks, Session, SessionConfig};
 use candor_kb::read_term;
@@ -225,8 +226,12 @@ fn without_a_planner_the_session_says_so_once_and_goes_on() {
         db: None,
         person: "user".into(),
     };
-    let mut session =
-        Session::open(&config, Hooks::available(&common::knowledge()).unwrap()).unwrap();
+    let mut hooks = Hooks::available(&common::knowledge()).unwrap();
+    hooks.planner = Box::new(NotAvailable {
+        hook: "planner",
+        why: "no planner in this test".into(),
+    });
+    let mut session = Session::open(&config, hooks).unwrap();
     let first = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
     assert!(
         matches!(&first[..], [Action::Error { message, line: None }] if message.starts_with("planner not available")),
