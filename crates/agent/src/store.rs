@@ -265,13 +265,30 @@ impl UserStore {
         confirmed: bool,
     ) -> Result<i64, AgentError> {
         let path = self.path.display().to_string();
+        self.conn
+            .execute_batch("PRAGMA synchronous=FULL")
+            .map_err(|e| classify(&path, e))?;
+        let committed = self.insert_preference(person, preference, provenance, confirmed);
+        let relaxed = self.conn.execute_batch("PRAGMA synchronous=NORMAL");
+        let id = committed.map_err(|e| classify(&path, e))?;
+        relaxed.map_err(|e| classify(&path, e))?;
+        Ok(id)
+    }
+
+    fn insert_preference(
+        &mut self,
+        person: PersonId,
+        preference: &Term,
+        provenance: &Provenance,
+        confirmed: bool,
+    ) -> rusqlite::Result<i64> {
         let at = now();
         let key = preference_key(preference);
         let (case, score) = match provenance {
             Provenance::Analogy { case, score } => (Some(case.as_str()), Some(*score)),
             _ => (None, None),
         };
-        let tx = self.conn.transaction().map_err(|e| classify(&path, e))?;
+        let tx = self.conn.transaction()?;
         tx.execute(
             "INSERT INTO preferences (person, key, term, provenance, analogy_case, analogy_score, stated_at, confirmed_at)
              VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
@@ -285,16 +302,14 @@ impl UserStore {
                 at,
                 confirmed.then_some(at)
             ],
-        )
-        .map_err(|e| classify(&path, e))?;
+        )?;
         let id = tx.last_insert_rowid();
         tx.execute(
             "UPDATE preferences SET superseded_at = ?1, superseded_by = ?2
              WHERE person = ?3 AND key = ?4 AND superseded_at IS NULL AND id <> ?2",
             params![at, id, person.0, key],
-        )
-        .map_err(|e| classify(&path, e))?;
-        tx.commit().map_err(|e| classify(&path, e))?;
+        )?;
+        tx.commit()?;
         Ok(id)
     }
 
