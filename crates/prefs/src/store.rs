@@ -1,0 +1,100 @@
+//! Where preferences, cases and pools are kept: the [`PreferenceStore`]
+//! trait the agent implements over its user-model database, and an
+//! in-memory store for tests and one-off runs.
+
+use candor_kb::Term;
+use rustc_hash::FxHashMap;
+
+use crate::error::PrefsError;
+use crate::record::PreferenceRecord;
+
+/// A stored analogy case: whose it is, its name and its `.krf` text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StoredCase {
+    /// The person whose episode it was.
+    pub person: String,
+    /// The case's name.
+    pub name: String,
+    /// The episode as `.krf` text (see [`crate::Episode::to_krf`]).
+    pub krf: String,
+}
+
+/// Storage for preference records (never deleted: retired), cases and SAGE pools as `.krf` text.
+pub trait PreferenceStore {
+    /// Every record of `person`, oldest first, retired ones included.
+    fn history(&self, person: &str) -> Result<Vec<PreferenceRecord>, PrefsError>;
+    /// Appends a record.
+    fn commit(&mut self, person: &str, record: &PreferenceRecord) -> Result<(), PrefsError>;
+    /// Retires the current record of `person` for `term` at `at`; false when none holds.
+    fn retire(&mut self, person: &str, term: &Term, at: f64) -> Result<bool, PrefsError>;
+    /// Stores a case.
+    fn add_case(&mut self, case: &StoredCase) -> Result<(), PrefsError>;
+    /// Every stored case, oldest first.
+    fn cases(&self) -> Result<Vec<StoredCase>, PrefsError>;
+    /// Stores (or replaces) a pool's `.krf` text.
+    fn save_pool(&mut self, name: &str, krf: &str) -> Result<(), PrefsError>;
+    /// The pool named `name`, if stored.
+    fn pool(&self, name: &str) -> Result<Option<String>, PrefsError>;
+}
+
+/// A store in memory.
+#[derive(Clone, Debug, Default)]
+pub struct MemoryStore {
+    records: FxHashMap<String, Vec<PreferenceRecord>>,
+    cases: Vec<StoredCase>,
+    pools: FxHashMap<String, String>,
+}
+
+impl MemoryStore {
+    /// An empty store.
+    pub fn new() -> MemoryStore {
+        MemoryStore::default()
+    }
+}
+
+impl PreferenceStore for MemoryStore {
+    fn history(&self, person: &str) -> Result<Vec<PreferenceRecord>, PrefsError> {
+        Ok(self.records.get(person).cloned().unwrap_or_default())
+    }
+
+    fn commit(&mut self, person: &str, record: &PreferenceRecord) -> Result<(), PrefsError> {
+        self.records
+            .entry(person.to_owned())
+            .or_default()
+            .push(record.clone());
+        Ok(())
+    }
+
+    fn retire(&mut self, person: &str, term: &Term, at: f64) -> Result<bool, PrefsError> {
+        let Some(records) = self.records.get_mut(person) else {
+            return Ok(false);
+        };
+        let mut retired = false;
+        for record in records
+            .iter_mut()
+            .filter(|r| r.is_current() && &r.term == term)
+        {
+            record.retired_at = Some(at);
+            retired = true;
+        }
+        Ok(retired)
+    }
+
+    fn add_case(&mut self, case: &StoredCase) -> Result<(), PrefsError> {
+        self.cases.push(case.clone());
+        Ok(())
+    }
+
+    fn cases(&self) -> Result<Vec<StoredCase>, PrefsError> {
+        Ok(self.cases.clone())
+    }
+
+    fn save_pool(&mut self, name: &str, krf: &str) -> Result<(), PrefsError> {
+        self.pools.insert(name.to_owned(), krf.to_owned());
+        Ok(())
+    }
+
+    fn pool(&self, name: &str) -> Result<Option<String>, PrefsError> {
+        Ok(self.pools.get(name).cloned())
+    }
+}
