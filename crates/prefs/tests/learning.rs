@@ -97,3 +97,127 @@ fn one_correction_is_inferred_for_a_new_medication_and_activity() {
     );
     assert_eq!(why.case.as_deref(), Some("ann-week1-correction"));
 }
+
+fn reasoner(domain: &Arc<Context>) -> Reasoner<MemoryStore> {
+    Reasoner::new(
+        PrefsKnowledge::from_context(domain.clone()).unwrap(),
+        MemoryStore::new(),
+    )
+}
+
+#[test]
+fn pools_and_cases_come_back_from_the_store() {
+    let domain = domain();
+    let mut first = reasoner(&domain);
+    first.learn(&levodopa_correction("ann")).unwrap();
+    let store = first.into_store();
+    // A new session over the same store: the pools are read back from their .krf text.
+    let mut second = Reasoner::new(PrefsKnowledge::from_context(domain.clone()).unwrap(), store);
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let hypotheses = second.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    assert!(
+        hypotheses.iter().any(|h| h.used
+            && h.preference == term("(prefers user (medicationBeforeActivityBy Ropinirole 0))")),
+        "{hypotheses:?}"
+    );
+}
+
+#[test]
+fn another_persons_case_counts_less_but_still_counts() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("bob")).unwrap();
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    let h = &hypotheses[0];
+    // The population pool's weight (0.8 in preferences.krf) scales a full match.
+    assert!((h.confidence - 0.8).abs() < 1e-9, "{h:?}");
+    assert!(h.used);
+    assert_eq!(h.case.as_deref(), Some("bob-week1-correction"));
+}
+
+#[test]
+fn episodes_that_disagree_lead_to_a_confirmation_question() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let mut later = levodopa_correction("ann");
+    later.name = "ann-week2-placement".into();
+    later.kind = EpisodeKind::Placement;
+    later.at = WEEK1 + WEEK;
+    later.medication.name = Symbol::new("Pramipexole");
+    later.slots_before = 1;
+    later.refused_slots_before = None;
+    later.preference = term("(prefers user (medicationBeforeActivityBy Pramipexole 1))");
+    reasoner.learn(&later).unwrap();
+
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + 2.0 * WEEK).unwrap();
+    assert!(hypotheses.len() >= 2, "{hypotheses:?}");
+    for h in &hypotheses {
+        assert!(!h.used, "{h:?}");
+        assert!(h.confidence < reasoner.knowledge().confidence_threshold);
+    }
+    let texts: Vec<&str> = hypotheses
+        .iter()
+        .filter_map(|h| h.question.as_ref().map(|q| q.text.as_str()))
+        .collect();
+    assert!(texts.contains(&"So you prefer to take Ropinirole immediately before activity?"));
+    assert!(texts.contains(&"So you prefer to take Ropinirole a few hours before activity?"));
+    assert!(reasoner.preferences("ann").unwrap().iter().all(|r| !r
+        .term
+        .to_string()
+        .contains("Ropinirole")));
+}
+
+#[test]
+fn a_stated_preference_overrides_an_inferred_one() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
+    let stated = term("(prefers user (medicationBeforeActivityBy Ropinirole 1))");
+    let outcome = reasoner
+        .state("ann", stated.clone(), "a few hours before dance", WEEK1 + WEEK + 60.0)
+        .unwrap();
+    assert_eq!(
+        outcome,
+        candor_prefs::Statement::Recorded {
+            overrode: vec![inferred.clone()]
+        }
+    );
+    let held: Vec<Term> = reasoner
+        .preferences("ann")
+        .unwrap()
+        .into_iter()
+        .map(|r| r.term)
+        .collect();
+    assert!(held.contains(&stated) && !held.contains(&inferred), "{held:?}");
+    // Inferring again does not override what the person said.
+    let again = reasoner.infer("ann", &situation, WEEK1 + WEEK + 120.0).unwrap();
+    assert!(again.iter().all(|h| !h.used && h.question.is_none()), "{again:?}");
+}
+
+#[test]
+fn forgetting_a_preference_withdraws_what_rested_on_it() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let week1 = week(
+        &domain,
+        r#"(isa Levodopa Medication) (takenBeforeActivity Levodopa)
+           (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")"#,
+    );
+    let preference = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
+    let forgetting = reasoner.forget("ann", &preference, &week1, WEEK1 + 60.0).unwrap();
+    let replan: Vec<String> = forgetting.replan.iter().map(Term::to_string).collect();
+    assert_eq!(replan, ["(beforeActivity Levodopa Wednesday noon appt)"]);
+    assert!(forgetting
+        .withdrawn
+        .contains(&term("(medicationBeforeActivityBy Levodopa 0)")));
+    assert!(reasoner.preferences("ann").unwrap().is_empty());
+    let again = reasoner.forget("ann", &preference, &week1, WEEK1 + 120.0);
+    assert!(again.unwrap_err().to_string().contains("holds no such preference"));
+}
