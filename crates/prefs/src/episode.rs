@@ -22,6 +22,11 @@ pub const CASE_PILL: &str = "pill1";
 /// The generic entity a case gives the episode's activity.
 pub const CASE_ACTIVITY: &str = "activity1";
 
+/// The predicates of what a person did or said and of the label: a probe
+/// of a new situation never has them, so retrieval's content vectors leave
+/// them out and compare situations alone.
+pub const EVIDENCE_PREDICATES: [&str; 4] = ["placedSlotsBefore", "correction", "said", "prefers"];
+
 /// A medication of the week with its one-place constraints.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Medication {

@@ -45,7 +45,7 @@ mod sort_order;
 mod speech;
 mod store;
 
-pub use episode::{probe_case, Activity, Episode, EpisodeKind, Medication, Situation, CASE_ACTIVITY, CASE_PILL};
+pub use episode::{probe_case, Activity, Episode, EpisodeKind, Medication, Situation, CASE_ACTIVITY, CASE_PILL, EVIDENCE_PREDICATES};
 pub use error::PrefsError;
 pub use knowledge::{PrefsKnowledge, SortOrderSign, DOMAIN_FILES};
 pub use pools::{OwnerPools, Reminder};
