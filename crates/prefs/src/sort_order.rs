@@ -53,3 +53,67 @@ pub fn sort_order_shown(knowledge: &PrefsKnowledge, placements: &[Placement]) ->
         (kept && different.len() == first.len()).then_some(sign.order)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn knowledge() -> PrefsKnowledge {
+        PrefsKnowledge::load_dir(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../knowledge/pill-sorting"
+        ))
+        .unwrap()
+    }
+
+    fn placed(med: &str, day: &str) -> Placement {
+        Placement {
+            med: Symbol::new(med),
+            day: Symbol::new(day),
+            slot: Symbol::new("morning"),
+        }
+    }
+
+    #[test]
+    fn one_medication_on_different_days_is_by_medication() {
+        let k = knowledge();
+        let first = [
+            placed("Levodopa", "Sunday"),
+            placed("Levodopa", "Monday"),
+            placed("Levodopa", "Tuesday"),
+            placed("VitaminD", "Tuesday"),
+        ];
+        assert_eq!(sort_order_shown(&k, &first).map(Symbol::as_str), Some("byMedication"));
+    }
+
+    #[test]
+    fn different_medications_on_one_day_is_by_day() {
+        let k = knowledge();
+        let first = [
+            placed("Levodopa", "Sunday"),
+            placed("VitaminD", "Sunday"),
+            placed("Metformin", "Sunday"),
+        ];
+        assert_eq!(sort_order_shown(&k, &first).map(Symbol::as_str), Some("byDay"));
+    }
+
+    #[test]
+    fn too_few_or_mixed_placements_show_nothing() {
+        let k = knowledge();
+        assert_eq!(k.sort_order_evidence, 3);
+        let two = [placed("Levodopa", "Sunday"), placed("Levodopa", "Monday")];
+        assert_eq!(sort_order_shown(&k, &two), None);
+        let mixed = [
+            placed("Levodopa", "Sunday"),
+            placed("VitaminD", "Monday"),
+            placed("Levodopa", "Tuesday"),
+        ];
+        assert_eq!(sort_order_shown(&k, &mixed), None);
+        let repeated = [
+            placed("Levodopa", "Sunday"),
+            placed("Levodopa", "Sunday"),
+            placed("Levodopa", "Monday"),
+        ];
+        assert_eq!(sort_order_shown(&k, &repeated), None);
+    }
+}
