@@ -37,6 +37,7 @@
 
 mod episode;
 mod error;
+mod file_store;
 mod knowledge;
 mod pools;
 mod reasoner;
@@ -47,6 +48,7 @@ mod store;
 
 pub use episode::{probe_case, Activity, Episode, EpisodeKind, Medication, Situation, CASE_ACTIVITY, CASE_PILL, EVIDENCE_PREDICATES};
 pub use error::PrefsError;
+pub use file_store::FileStore;
 pub use knowledge::{PrefsKnowledge, SortOrderSign, DOMAIN_FILES};
 pub use pools::{OwnerPools, Reminder};
 pub use reasoner::{
