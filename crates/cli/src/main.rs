@@ -9,6 +9,7 @@ mod dialogue;
 mod kb;
 mod knowledge;
 mod plan;
+mod prefs;
 
 use std::process::ExitCode;
 
@@ -52,6 +53,9 @@ enum Command {
     Understand(dialogue::UnderstandArgs),
     /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
     Plan(plan::PlanArgs),
+    /// A person's preferences: list them with their sources, forget one.
+    #[command(subcommand)]
+    Prefs(prefs::PrefsCommand),
 }
 
 fn main() -> ExitCode {
@@ -71,6 +75,7 @@ fn main() -> ExitCode {
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
         Command::Plan(args) => plan::run(args),
+        Command::Prefs(cmd) => prefs::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
