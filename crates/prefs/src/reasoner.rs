@@ -2,6 +2,7 @@
 //! what their first placements show, and what analogy with their past
 //! episodes (and other people's) suggests, kept in a [`PreferenceStore`].
 
+use std::cell::OnceCell;
 use std::sync::Arc;
 
 use candor_analogy::{MacFacParams, SageParams, Vocabulary};
@@ -86,6 +87,7 @@ pub struct Reasoner<S: PreferenceStore> {
     sage: SageParams,
     macfac: MacFacParams,
     pools: FxHashMap<String, OwnerPools>,
+    episodes: OnceCell<Vec<Episode>>,
 }
 
 fn person_pool(person: &str) -> String {
@@ -109,6 +111,7 @@ impl<S: PreferenceStore> Reasoner<S> {
                 ..MacFacParams::default()
             },
             pools: FxHashMap::default(),
+            episodes: OnceCell::new(),
         }
     }
 
@@ -253,6 +256,9 @@ impl<S: PreferenceStore> Reasoner<S> {
             name: episode.name.clone(),
             krf: episode.to_krf(),
         })?;
+        if let Some(episodes) = self.episodes.get_mut() {
+            episodes.push(episode.clone());
+        }
         for owner in [person_pool(&episode.person), person_pool(POPULATION)] {
             self.load_pools(&owner)?;
             let (sage, vocabulary) = (&self.sage, &self.vocabulary);
@@ -402,7 +408,11 @@ impl<S: PreferenceStore> Reasoner<S> {
                 options: vec![preference.clone()],
             })
         };
-        if used {
+        let already = current.iter().any(|r| {
+            r.term == preference
+                && matches!(&r.provenance, Provenance::Analogy { case: c, .. } if Some(c) == case.as_ref())
+        });
+        if used && !already {
             let record = PreferenceRecord::new(
                 preference.clone(),
                 Provenance::Analogy {
@@ -439,13 +449,18 @@ impl<S: PreferenceStore> Reasoner<S> {
             .map(|e| e.name.clone()))
     }
 
-    /// Every stored episode.
-    pub fn episodes(&self) -> Result<Vec<Episode>, PrefsError> {
-        self.store
+    /// Every stored episode, read from the store once.
+    pub fn episodes(&self) -> Result<&[Episode], PrefsError> {
+        if let Some(episodes) = self.episodes.get() {
+            return Ok(episodes);
+        }
+        let episodes = self
+            .store
             .cases()?
             .iter()
             .map(|c| Episode::parse_krf(&c.krf, &c.name))
-            .collect()
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(self.episodes.get_or_init(|| episodes))
     }
 
     /// Reads the sorting order off the person's first placements; when they
@@ -528,7 +543,7 @@ impl<S: PreferenceStore> Reasoner<S> {
             (Provenance::Analogy { case, .. }, None) => {
                 let episode = self
                     .episodes()?
-                    .into_iter()
+                    .iter()
                     .find(|e| &e.name == case)
                     .ok_or_else(|| PrefsError::Stored {
                         what: format!("case {case}"),
