@@ -12,6 +12,7 @@ mod kb;
 mod knowledge;
 mod plan;
 mod run;
+mod prefs;
 
 use std::process::ExitCode;
 
@@ -61,6 +62,9 @@ enum Command {
     Plan(plan::PlanArgs),
     /// Explain why a query holds: ranked chains of reasons with their sources, and English.
     Explain(explain::ExplainArgs),
+    /// A person's preferences: list them with their sources, forget one.
+    #[command(subcommand)]
+    Prefs(prefs::PrefsCommand),
 }
 
 fn main() -> ExitCode {
@@ -83,6 +87,7 @@ fn main() -> ExitCode {
         Command::Chat(args) => chat::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Explain(args) => explain::run(args),
+        Command::Prefs(cmd) => prefs::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
