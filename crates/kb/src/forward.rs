@@ -18,8 +18,12 @@ use crate::symbol::Symbol;
 use crate::term::Term;
 
 /// What one run of forward chaining did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct DeriveReport {
+    /// Rules left to backward chaining: their bodies need values that only a
+    /// caller's query gives (such as `(slotOfHour ?hour ?slot)` comparing an
+    /// unbound hour), each with why.
+    pub backward_only: Vec<String>,
     /// Facts that became true.
     pub derived: usize,
     /// Evaluation rounds, over all strata.
@@ -82,6 +86,15 @@ impl Context {
     pub fn derive(&mut self) -> Result<DeriveReport, KbError> {
         let graph = self.rule_graph()?;
         let mut report = DeriveReport::default();
+        let mut backward: Vec<&Arc<Rule>> = graph.backward.values().collect();
+        backward.sort_by_key(|r| r.origin.clone());
+        for rule in backward {
+            let at = rule.origin.clone().unwrap_or_else(|| rule.head.to_string());
+            report.backward_only.push(format!(
+                "{at}: {} needs a caller's bindings, so it is proved backward when needed",
+                rule.head
+            ));
+        }
         for stratum in &graph.strata {
             if stratum.is_empty() {
                 continue;
@@ -116,25 +129,35 @@ impl Context {
                 })
                 .collect();
             let mut delta: Option<std::ops::Range<FactIndex>> = None;
+            let mut skipped: FxHashSet<usize> = FxHashSet::default();
             loop {
                 report.rounds += 1;
                 let mut derived = Vec::new();
                 for (i, rule) in stratum.iter().enumerate() {
-                    match &delta {
-                        None => derived.extend(fire_rule(self, &graph, rule, None)?),
-                        Some(_) if nested[i] => {
-                            derived.extend(fire_rule(self, &graph, rule, None)?)
+                    if skipped.contains(&i) {
+                        continue;
+                    }
+                    let fired = match &delta {
+                        None => fire_rule(self, &graph, rule, None),
+                        Some(_) if nested[i] => fire_rule(self, &graph, rule, None),
+                        Some(range) => positions[i]
+                            .iter()
+                            .map(|&position| {
+                                fire_rule(self, &graph, rule, Some((position, range.clone())))
+                            })
+                            .collect::<Result<Vec<_>, _>>()
+                            .map(|all| all.into_iter().flatten().collect()),
+                    };
+                    match fired {
+                        Ok(facts) => derived.extend(facts),
+                        // A rule that cannot run without a caller's bindings is
+                        // for backward chaining; forward chaining leaves it be.
+                        Err(error @ (KbError::Unbound { .. } | KbError::BadRule { .. })) => {
+                            skipped.insert(i);
+                            let at = rule.origin.clone().unwrap_or_else(|| rule.head.to_string());
+                            report.backward_only.push(format!("{at}: {error}"));
                         }
-                        Some(range) => {
-                            for &position in &positions[i] {
-                                derived.extend(fire_rule(
-                                    self,
-                                    &graph,
-                                    rule,
-                                    Some((position, range.clone())),
-                                )?);
-                            }
-                        }
+                        Err(error) => return Err(error),
                     }
                 }
                 let start = self.store.len() as FactIndex;
@@ -362,6 +385,9 @@ impl Context {
                     rules.push(Arc::clone(r));
                     std::ops::ControlFlow::Continue(())
                 });
+                // Follow the rule that got furthest: the one whose body holds
+                // for the longest prefix before a premise fails.
+                let mut best: Option<(usize, Term)> = None;
                 for rule in rules {
                     let renamed = rename_apart(&rule, depth);
                     let mut bindings = FxHashMap::default();
@@ -369,11 +395,27 @@ impl Context {
                         continue;
                     }
                     let pairs: Vec<(Symbol, Term)> = bindings.into_iter().collect();
-                    let body = Term::List(
-                        std::iter::once(Term::sym("and"))
-                            .chain(renamed.1.iter().map(|t| substitute(t, &pairs)))
-                            .collect(),
-                    );
+                    let premises: Vec<Term> =
+                        renamed.1.iter().map(|t| substitute(t, &pairs)).collect();
+                    let mut held = 0;
+                    while held < premises.len() {
+                        let prefix = Term::List(
+                            std::iter::once(Term::sym("and"))
+                                .chain(premises[..=held].iter().cloned())
+                                .collect(),
+                        );
+                        if !self.holds(&prefix)? {
+                            break;
+                        }
+                        held += 1;
+                    }
+                    if best.as_ref().is_none_or(|(most, _)| held > *most) {
+                        let body =
+                            Term::List(std::iter::once(Term::sym("and")).chain(premises).collect());
+                        best = Some((held, body));
+                    }
+                }
+                if let Some((_, body)) = best {
                     return self.first_failure(&body, chain, depth + 1);
                 }
                 Ok((goal.clone(), format!("no rule for {pred} matches {goal}")))

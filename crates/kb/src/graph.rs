@@ -5,8 +5,11 @@ use std::sync::Arc;
 
 use rustc_hash::{FxHashMap, FxHashSet};
 
+use crate::builtin::Builtin;
 use crate::error::KbError;
-use crate::rule::{Pred, Rule};
+use crate::rule::{Goal, Pred, Rule};
+use crate::symbol::Symbol;
+use crate::term::Term;
 
 /// What the prover and forward chainer need to know about a rule set.
 #[derive(Debug, Default)]
@@ -14,8 +17,13 @@ pub(crate) struct RuleGraph {
     /// Predicates that depend on themselves through some rule.
     pub(crate) recursive: FxHashSet<Pred>,
     /// The rules grouped by stratum, lowest first; within one stratum a
-    /// rule's negated premises are all of lower strata.
+    /// rule's negated premises are all of lower strata. Only rules that
+    /// forward chaining can run are here.
     pub(crate) strata: Vec<Vec<Arc<Rule>>>,
+    /// Predicates with a rule that needs a caller's bindings to run (not
+    /// range-restricted), with that rule; forward chaining proves them
+    /// backward when it needs them.
+    pub(crate) backward: FxHashMap<Pred, Arc<Rule>>,
 }
 
 /// The predicates a rule's body uses, with whether each use is negated.
@@ -99,14 +107,26 @@ impl RuleGraph {
             stratum_of_component[i] = level;
         }
         let top = stratum_of_component.iter().copied().max().unwrap_or(0);
-        let mut strata: Vec<Vec<Arc<Rule>>> = vec![Vec::new(); top + 1];
+        let mut backward = FxHashMap::default();
         for rule in rules {
+            if !range_restricted(rule) {
+                backward
+                    .entry(rule.pred())
+                    .or_insert_with(|| Arc::clone(rule));
+            }
+        }
+        let mut strata: Vec<Vec<Arc<Rule>>> = vec![Vec::new(); top + 1];
+        for rule in rules.iter().filter(|r| !backward.contains_key(&r.pred())) {
             let level = component_of
                 .get(&rule.pred())
                 .map_or(0, |&c| stratum_of_component[c]);
             strata[level].push(Arc::clone(rule));
         }
-        Ok(RuleGraph { recursive, strata })
+        Ok(RuleGraph {
+            recursive,
+            strata,
+            backward,
+        })
     }
 }
 
@@ -179,4 +199,90 @@ fn strongly_connected(
         }
     }
     out
+}
+
+/// True when evaluating the body left to right over stored facts binds
+/// every variable before a built-in needs it, and every head variable.
+fn range_restricted(rule: &Rule) -> bool {
+    let mut bound: FxHashSet<Symbol> = FxHashSet::default();
+    rule.body.iter().all(|g| binds(g, &mut bound))
+        && rule.head.vars().iter().all(|v| bound.contains(v))
+}
+
+/// Adds the variables `goal` binds to `bound`; false if it needs one unbound.
+fn binds(goal: &Goal, bound: &mut FxHashSet<Symbol>) -> bool {
+    let all_bound =
+        |t: &Term, bound: &FxHashSet<Symbol>| t.vars().iter().all(|v| bound.contains(v));
+    match goal {
+        Goal::Atom(t) => {
+            bound.extend(t.vars());
+            true
+        }
+        Goal::And(goals) => goals.iter().all(|g| binds(g, bound)),
+        Goal::Or(goals) => {
+            let mut common: Option<FxHashSet<Symbol>> = None;
+            for g in goals {
+                let mut branch = bound.clone();
+                if !binds(g, &mut branch) {
+                    return false;
+                }
+                common = Some(match common {
+                    None => branch,
+                    Some(c) => c.intersection(&branch).copied().collect(),
+                });
+            }
+            if let Some(c) = common {
+                *bound = c;
+            }
+            true
+        }
+        Goal::Not(inner) => {
+            let mut scratch = bound.clone();
+            binds(inner, &mut scratch)
+        }
+        Goal::Builtin(builtin, call) => {
+            let args = call.args();
+            match builtin {
+                Builtin::Equal => {
+                    if all_bound(&args[0], bound) || all_bound(&args[1], bound) {
+                        bound.extend(call.vars());
+                        true
+                    } else {
+                        false
+                    }
+                }
+                Builtin::Different | Builtin::Compare(_) => all_bound(call, bound),
+                Builtin::Arithmetic(_) => {
+                    let known = args.iter().filter(|a| all_bound(a, bound)).count();
+                    if known >= 2 {
+                        bound.extend(call.vars());
+                        true
+                    } else {
+                        false
+                    }
+                }
+                Builtin::Member | Builtin::ClockHour => {
+                    let input = if matches!(builtin, Builtin::Member) {
+                        &args[1]
+                    } else {
+                        &args[0]
+                    };
+                    if all_bound(input, bound) {
+                        bound.extend(call.vars());
+                        true
+                    } else {
+                        false
+                    }
+                }
+                Builtin::Isa => {
+                    bound.extend(call.vars());
+                    true
+                }
+                Builtin::Count => {
+                    bound.extend(args[0].vars());
+                    true
+                }
+            }
+        }
+    }
 }

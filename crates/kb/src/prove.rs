@@ -492,7 +492,13 @@ impl<'k, 'v> Solver<'k, 'v> {
             }
             CGoal::Builtin(builtin, args) => self.builtin(*builtin, args, base, next, depth),
             CGoal::Atom(pred, args) => {
-                if let Some(forward) = &self.forward {
+                // Forward chaining matches stored facts, except for predicates
+                // whose rules only run backward.
+                if let Some(forward) = self
+                    .forward
+                    .as_ref()
+                    .filter(|_| !self.graph.backward.contains_key(pred))
+                {
                     let window = match &forward.delta {
                         Some((restricted, range)) if std::ptr::eq(*restricted, goal) => {
                             Some(range.clone())
@@ -1133,29 +1139,30 @@ impl<'k, 'v> Solver<'k, 'v> {
                 fail
             }
             Builtin::ClockHour => {
-                let text = match self.env.ground(&args[0], base) {
-                    Some(Term::Str(s)) => s.to_string(),
-                    Some(Term::Sym(s)) => s.as_str().to_string(),
-                    Some(other) => {
-                        return Err(KbError::BadArgument {
-                            call: self.instance(name, args, base).to_string(),
-                            why: format!(
-                                "clockHour reads a clock time such as \"1pm\", not {other}"
-                            ),
-                        })
-                    }
+                // A string must be a clock time: anything else there is a typo
+                // worth reporting. A symbol such as `afternoon` is simply not a
+                // clock time, so the call fails and other rules may apply.
+                let hour = match self.env.ground(&args[0], base) {
+                    Some(Term::Str(text)) => match clock_hour(&text).and_then(|h| h.to_term()) {
+                        Some(hour) => hour,
+                        None => {
+                            return Err(KbError::BadArgument {
+                                call: self.instance(name, args, base).to_string(),
+                                why: format!("\"{text}\" is not a clock time such as \"1pm\", \"8:30pm\" or \"13:00\""),
+                            })
+                        }
+                    },
+                    Some(Term::Sym(s)) => match clock_hour(s.as_str()).and_then(|h| h.to_term()) {
+                        Some(hour) => hour,
+                        None => return fail,
+                    },
+                    Some(_) => return fail,
                     None => {
                         return Err(KbError::Unbound {
                             call: self.instance(name, args, base).to_string(),
                             why: "clockHour needs its clock time bound".into(),
                         })
                     }
-                };
-                let Some(hour) = clock_hour(&text).and_then(|h| h.to_term()) else {
-                    return Err(KbError::BadArgument {
-                        call: self.instance(name, args, base).to_string(),
-                        why: format!("\"{text}\" is not a clock time such as \"1pm\", \"8:30pm\" or \"13:00\""),
-                    });
                 };
                 self.succeed_if_unified(
                     &args[1],

@@ -105,6 +105,7 @@ pub fn read_knowledge(text: &str, origin: &str) -> Result<Vec<Item>, KbError> {
                 let mut rule =
                     Rule::new(rule_head.clone(), body).map_err(|e| e.at(location.clone()))?;
                 rule.origin = Some(format!("{}:{}", location.origin, location.line));
+                rule.microtheory = microtheory;
                 items.push(Item {
                     statement: Statement::Rule(rule),
                     source,

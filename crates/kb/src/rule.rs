@@ -132,6 +132,8 @@ pub struct Rule {
     pub body: Vec<Goal>,
     /// Where the rule was written, `file:line`, when it came from a file.
     pub origin: Option<String>,
+    /// The microtheory it was stated in, when it came from a file.
+    pub microtheory: Option<Symbol>,
     pred: Pred,
     pub(crate) compiled: CompiledRule,
 }
@@ -165,6 +167,7 @@ impl Rule {
             head,
             body,
             origin: None,
+            microtheory: None,
             pred,
         })
     }

@@ -90,3 +90,45 @@ fn a_different_preference_in_a_child_context_moves_the_slot() {
         .collect();
     assert_eq!(slots, ["morning"]);
 }
+
+#[test]
+fn forward_chaining_leaves_rules_that_need_a_callers_bindings_to_backward_chaining() {
+    let mut kb = paper_kb();
+    let report = kb.derive().unwrap();
+    assert!(
+        report
+            .backward_only
+            .iter()
+            .any(|r| r.contains("medication-rules.krf:8") && r.contains("(slotOfHour ?hour ?slot)")),
+        "{:?}",
+        report.backward_only
+    );
+    // What could run forward did: the activities' slots are stored facts now.
+    let slot = read_term("(activityAt appt Wednesday noon)", "<t>").unwrap();
+    assert!(kb.find(&slot).is_some());
+    let rule = kb
+        .rules()
+        .into_iter()
+        .find(|r| r.pred().name.as_str() == "beforeActivity")
+        .unwrap();
+    assert_eq!(
+        rule.microtheory.map(|m| m.as_str()),
+        Some("PillSortingRules")
+    );
+}
+
+#[test]
+fn clock_hours_of_parts_of_the_day_simply_fail() {
+    let kb = paper_kb();
+    let goal = read_term("(clockHour afternoon ?h)", "<t>").unwrap();
+    assert!(kb.query(&goal).unwrap().is_empty());
+}
+
+#[test]
+fn why_not_follows_the_rule_that_got_furthest() {
+    let mut kb = paper_kb();
+    kb.load_str("(<- (onDate ?pill ?day) (pillAt ?pill ?day ?slot))\n(<- (onDate ?pill ?day) (beforeActivity ?pill ?day ?slot ?activity) (pillAt ?pill ?day ?slot))", "<why-not>").unwrap();
+    let goal = read_term("(onDate Levodopa Friday)", "<t>").unwrap();
+    let why = kb.why_not(&goal).unwrap().unwrap();
+    assert_eq!(why.failed.to_string(), "(pillAt Levodopa Friday evening)");
+}
