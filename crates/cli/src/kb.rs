@@ -116,6 +116,11 @@ pub fn run(cmd: KbCommand) -> CmdResult {
         } => {
             let mut kb = load(&files)?;
             let report = kb.derive()?;
+            if !json {
+                for rule in &report.backward_only {
+                    eprintln!("left to backward chaining: {rule}");
+                }
+            }
             if summary {
                 println!(
                     "{} facts derived in {} rounds",
@@ -141,7 +146,8 @@ pub fn run(cmd: KbCommand) -> CmdResult {
                 println!(
                     "{}",
                     serde_json::to_string_pretty(
-                        &json!({ "derived": report.derived, "rounds": report.rounds, "facts": list })
+                        &json!({ "derived": report.derived, "rounds": report.rounds,
+                                 "backward_only": report.backward_only, "facts": list })
                     )?
                 );
             } else {
