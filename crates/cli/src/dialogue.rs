@@ -40,21 +40,22 @@ pub struct UnderstandArgs {
     pub json: bool,
 }
 
+/// The lexicon from the given knowledge folder, or the default one.
 fn load_lexicon(path: Option<&Path>) -> Result<Lexicon, Box<dyn std::error::Error>> {
     let path = match path {
         Some(p) => p.to_path_buf(),
         None => {
-            let here = PathBuf::from(DEFAULT_LEXICON);
+            let here = PathBuf::from(DEFAULT_KNOWLEDGE);
             if here.exists() {
                 here
             } else {
                 Path::new(env!("CARGO_MANIFEST_DIR"))
                     .join("../..")
-                    .join(DEFAULT_LEXICON)
+                    .join(DEFAULT_KNOWLEDGE)
             }
         }
     };
-    Ok(Lexicon::load_file(path)?)
+    Ok(Lexicon::load_knowledge_dir(path)?)
 }
 
 /// Runs `candor say`.
