@@ -105,18 +105,7 @@ impl DialogueContext {
                 })
                 .unwrap_or_default();
         };
-        let args = term.args();
-        let med = args.first().and_then(Term::as_sym);
-        let day = args.get(1).and_then(|t| match t {
-            Term::Int(i) => lexicon.day(*i),
-            Term::Sym(s) => Some(*s),
-            _ => None,
-        });
-        let slot = args.get(2).and_then(|t| match t {
-            Term::Int(i) => lexicon.slot(*i),
-            Term::Sym(s) => Some(*s),
-            _ => None,
-        });
+        let (med, day, slot) = about(lexicon, term);
         let slot_said = self.last_utterance.as_deref().is_some_and(|said| {
             read(lexicon, said).units.iter().any(|u| {
                 u.time.is_some() || u.meanings.iter().any(|m| matches!(m, Meaning::Slot(_)))
@@ -128,5 +117,40 @@ impl DialogueContext {
             slot,
             slot_said,
         }
+    }
+}
+
+/// The medication, day and slot a term of the robot's is about: an action
+/// or placement, or the placement or medication inside a preference or
+/// correction.
+fn about(lexicon: &Lexicon, term: &Term) -> (Option<Symbol>, Option<Symbol>, Option<Symbol>) {
+    let args = term.args();
+    let med = || args.first().and_then(Term::as_sym);
+    let day = |i: usize| {
+        args.get(i).and_then(|t| match t {
+            Term::Int(n) => lexicon.day(*n),
+            Term::Sym(s) => Some(*s),
+            _ => None,
+        })
+    };
+    let slot = |i: usize| {
+        args.get(i).and_then(|t| match t {
+            Term::Int(n) => lexicon.slot(*n),
+            Term::Sym(s) => Some(*s),
+            _ => None,
+        })
+    };
+    match term.functor().map(Symbol::as_str) {
+        Some("addPill" | "removePill" | "pillAt" | "inSlot") => (med(), day(1), slot(2)),
+        Some("onDate") => (med(), day(1), None),
+        Some("takenAt") => (med(), None, slot(1)),
+        Some("medicationBeforeActivityBy") => (med(), None, None),
+        Some("prefers" | "correction") => args
+            .iter()
+            .rev()
+            .map(|inner| about(lexicon, inner))
+            .find(|found| *found != (None, None, None))
+            .unwrap_or_default(),
+        _ => (None, None, None),
     }
 }

@@ -85,6 +85,8 @@ pub struct Lexicon {
     pub(crate) order_phrase: FxHashMap<Symbol, String>,
     pub(crate) hint_templates: FxHashMap<(Symbol, Symbol), Template>,
     pub(crate) explanation_templates: FxHashMap<Symbol, Template>,
+    pub(crate) confirm_templates: FxHashMap<Symbol, Template>,
+    pub(crate) confirm_distance_phrase: BTreeMap<i64, String>,
 }
 
 impl Lexicon {
@@ -239,6 +241,21 @@ impl Lexicon {
             Ok(())
         })?;
 
+        let mut confirm_templates = FxHashMap::default();
+        facts.each("confirmTemplate", 2, |fact, args| {
+            let template = facts.template(fact, &args[1])?;
+            confirm_templates.insert(facts.sym(fact, &args[0])?, template);
+            Ok(())
+        })?;
+        let mut confirm_distance_phrase = BTreeMap::new();
+        facts.each("confirmDistancePhrase", 2, |fact, args| {
+            confirm_distance_phrase.insert(
+                facts.int(fact, &args[0])?,
+                facts.string(fact, &args[1])?.to_owned(),
+            );
+            Ok(())
+        })?;
+
         Ok(Lexicon {
             phrases,
             spelling: SpellingIndex::new(single_words.iter().map(String::as_str)),
@@ -259,6 +276,8 @@ impl Lexicon {
             order_phrase,
             hint_templates,
             explanation_templates,
+            confirm_templates,
+            confirm_distance_phrase,
         })
     }
 
@@ -320,12 +339,23 @@ impl Lexicon {
     /// The words for a distance in slots: the phrase of the largest distance
     /// in the lexicon not above it.
     pub fn distance_words(&self, distance: i64) -> Option<&str> {
-        self.distance_phrase
-            .range(..=distance)
-            .next_back()
-            .or_else(|| self.distance_phrase.iter().next())
-            .map(|(_, p)| p.as_str())
+        nearest_below(&self.distance_phrase, distance)
     }
+
+    /// As [`Lexicon::distance_words`], in conversation ("right before").
+    pub fn confirm_distance_words(&self, distance: i64) -> Option<&str> {
+        nearest_below(&self.confirm_distance_phrase, distance)
+            .or_else(|| self.distance_words(distance))
+    }
+}
+
+/// The phrase of the largest key not above `key`, or of the smallest key.
+fn nearest_below(phrases: &BTreeMap<i64, String>, key: i64) -> Option<&str> {
+    phrases
+        .range(..=key)
+        .next_back()
+        .or_else(|| phrases.iter().next())
+        .map(|(_, p)| p.as_str())
 }
 
 /// Reading typed lexicon facts, with errors that name the fact.

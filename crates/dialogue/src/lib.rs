@@ -46,7 +46,9 @@
 //!
 //! [`say`] realizes `(addPill MED DAY SLOT)` and `(removePill MED DAY SLOT)`
 //! at a [`Level`]; [`explain()`] realizes an explanation's facts and its
-//! conclusion (see the [`explain`](mod@explain) module for the facts it speaks).
+//! conclusion (see the [`explain`](mod@explain) module for the facts it
+//! speaks); [`confirm`] asks a preference or correction back ("So you prefer
+//! to take Levodopa right before an activity?").
 //!
 //! ```
 //! use candor_dialogue::{say, understand, DialogueContext, Level, Lexicon, Act};
@@ -62,6 +64,7 @@
 //! assert_eq!(why.term.to_string(), "(onDate Levodopa Wednesday)");
 //! ```
 
+mod confirm;
 mod context;
 mod error;
 pub mod explain;
@@ -72,6 +75,7 @@ mod spelling;
 mod template;
 mod understand;
 
+pub use confirm::confirm;
 pub use context::{DialogueContext, Focus, Placement};
 pub use error::DialogueError;
 pub use explain::{explain, Explanation};

@@ -97,3 +97,17 @@ fn broken_context_facts_are_named_with_their_line() {
     let err = DialogueContext::from_krf("\n(robotSaid 3)", "ctx.krf").unwrap_err();
     assert!(err.to_string().contains("ctx.krf:2"), "{err}");
 }
+
+#[test]
+fn after_a_confirmation_it_refers_to_the_preferences_medication() {
+    let ctx = DialogueContext::new().after_saying(
+        "So you prefer to take Levodopa right before an activity?",
+        candor_kb::read_term(
+            "(prefers user (medicationBeforeActivityBy Levodopa 0))",
+            "<t>",
+        )
+        .unwrap(),
+    );
+    let got = understand(lexicon(), "why not on Friday?", &ctx);
+    assert_eq!(got.term.to_string(), "(onDate Levodopa Friday)");
+}

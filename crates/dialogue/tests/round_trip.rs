@@ -142,3 +142,41 @@ fn terms_that_are_not_actions_are_refused_with_a_reason() {
         assert!(!err.to_string().is_empty());
     }
 }
+
+#[test]
+fn confirmations_ask_back_and_yes_affirms_the_same_term() {
+    let lexicon = lexicon();
+    let cases = [
+        (
+            "(prefers user (medicationBeforeActivityBy Levodopa 0))",
+            "So you prefer to take Levodopa right before an activity?",
+        ),
+        (
+            "(prefers user (sortOrder byDay))",
+            "So you'd like to sort one day at a time?",
+        ),
+        (
+            "(prefers user (sortFirst Amlodipine))",
+            "So you'd like to start with Amlodipine?",
+        ),
+        (
+            "(prefers user (takenAt VitaminD morning))",
+            "So you prefer to take Vitamin D in the morning?",
+        ),
+        (
+            "(correction (pillAt Levodopa Wednesday morning) (pillAt Levodopa Wednesday noon))",
+            "So you want Levodopa at noon on Wednesday instead?",
+        ),
+    ];
+    for (term, question) in cases {
+        let term = candor_kb::read_term(term, "<test>").unwrap();
+        let asked = candor_dialogue::confirm(&lexicon, &term).unwrap();
+        assert_eq!(asked, question);
+        let context = DialogueContext::new().after_saying(&asked, term.clone());
+        let yes = understand(&lexicon, "Yes, that's right.", &context);
+        assert_eq!(yes.act, Act::Affirm);
+        assert_eq!(yes.term, Term::app("affirms", [Term::sym("user"), term]));
+    }
+    let not_a_preference = candor_kb::read_term("(addPill Levodopa 3 0)", "<test>").unwrap();
+    assert!(candor_dialogue::confirm(&lexicon, &not_a_preference).is_err());
+}
