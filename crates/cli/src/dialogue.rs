@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use candor_dialogue::{say, understand, DialogueContext, Level, Lexicon};
+use candor_dialogue::{confirm, say, understand, DialogueContext, Level, Lexicon};
 use candor_kb::read_term;
 
 /// Where the lexicon and vocabulary are looked for when `--knowledge` is not given.
@@ -11,7 +11,8 @@ const DEFAULT_KNOWLEDGE: &str = "knowledge/pill-sorting";
 /// Options for `candor say`.
 #[derive(clap::Args, Debug)]
 pub struct SayArgs {
-    /// The action term, such as '(addPill Levodopa 3 0)'.
+    /// The action term, such as '(addPill Levodopa 3 0)', or a (prefers user …)
+    /// or (correction …) term to ask back as a confirmation question.
     pub term: String,
     /// The assistance level: supportive, non-directive, directive or gesture.
     #[arg(long, default_value = "directive")]
@@ -68,6 +69,20 @@ pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
         )
     })?;
     let term = read_term(&args.term, "<term>")?;
+    if matches!(
+        term.functor().map(|f| f.as_str()),
+        Some("prefers" | "correction")
+    ) {
+        let text = confirm(&lexicon, &term)?;
+        if args.json {
+            let out =
+                serde_json::json!({"action": "confirm", "text": text, "term": term.to_string()});
+            println!("{out}");
+        } else {
+            println!("{text}");
+        }
+        return Ok(());
+    }
     let said = say(&lexicon, &term, level)?;
     if args.json {
         let mut out = serde_json::json!({
