@@ -98,6 +98,29 @@ impl Lexicon {
         Lexicon::load_files(&KNOWLEDGE_FILES.map(|f| dir.join(f)))
     }
 
+    /// Loads the lexicon from one `.krf` file. When the file does not give
+    /// the grid's days (`dayIndex`), the `vocabulary.krf` beside it is read
+    /// too, as in the pill-sorting knowledge folder.
+    pub fn load_file(path: impl AsRef<Path>) -> Result<Lexicon, DialogueError> {
+        let path = path.as_ref();
+        let mut kb = Context::new();
+        kb.load_file(path)?;
+        let mut origin = path.display().to_string();
+        let day_index = Pred {
+            name: Symbol::new("dayIndex"),
+            arity: 2,
+        };
+        let has_days = kb
+            .for_each_fact(day_index, &[], &mut |_, _| ControlFlow::Break(()))
+            .is_break();
+        let vocabulary = path.with_file_name(KNOWLEDGE_FILES[0]);
+        if !has_days && vocabulary != path && vocabulary.exists() {
+            kb.load_file(&vocabulary)?;
+            origin = format!("{} + {origin}", vocabulary.display());
+        }
+        Lexicon::from_context(&kb, &origin)
+    }
+
     /// Loads the lexicon from `.krf` files that together hold its facts.
     pub fn load_files(paths: &[impl AsRef<Path>]) -> Result<Lexicon, DialogueError> {
         let mut kb = Context::new();

@@ -111,3 +111,10 @@ fn after_a_confirmation_it_refers_to_the_preferences_medication() {
     let got = understand(lexicon(), "why not on Friday?", &ctx);
     assert_eq!(got.term.to_string(), "(onDate Levodopa Friday)");
 }
+
+#[test]
+fn the_lexicon_file_alone_finds_its_vocabulary_beside_it() {
+    let alone = Lexicon::load_file(lexicon_path().join("lexicon.krf")).expect("lexicon.krf loads");
+    let got = understand(&alone, "why not at noon?", &context());
+    assert_eq!(got.term.to_string(), "(inSlot Levodopa Wednesday noon)");
+}
