@@ -10,6 +10,7 @@ use candor_kb::{Builtin, Comparison, Operation, Pred, Symbol, Term};
 use crate::domain::{Axiom, Cond, Domain, Expr, Fun};
 use crate::pattern::{Env, Pat, Slot};
 use crate::state::State;
+use crate::tables::Tables;
 
 type Flow = ControlFlow<()>;
 
@@ -43,6 +44,7 @@ pub struct Prover<'a> {
     depth: u32,
     /// Goals tried, for the planner's limits.
     pub steps: u64,
+    tables: Option<&'a Tables>,
 }
 
 const MAX_AXIOM_DEPTH: u32 = 400;
@@ -57,6 +59,15 @@ impl<'a> Prover<'a> {
             support: Vec::new(),
             depth: 0,
             steps: 0,
+            tables: None,
+        }
+    }
+
+    /// A prover that reuses the answers of static derived predicates from `tables`.
+    pub fn with_tables(domain: &'a Domain, state: &'a State, tables: &'a Tables) -> Prover<'a> {
+        Prover {
+            tables: Some(tables),
+            ..Prover::new(domain, state)
         }
     }
 
@@ -81,6 +92,39 @@ impl<'a> Prover<'a> {
         out
     }
 
+    /// Every answer of `cond`; when it has none and is a conjunction, also
+    /// the index of the first conjunct that no answer got past.
+    pub fn answers_or_blocker(&mut self, cond: &Cond, base: u32) -> (Vec<Answer>, Option<usize>) {
+        let Cond::And(cs) = cond else {
+            let a = self.answers(cond, base, usize::MAX);
+            let blocked = a.is_empty().then_some(0);
+            return (a, blocked);
+        };
+        let mark = self.env.mark();
+        let sup = self.support.len();
+        let mut out = Vec::new();
+        let mut reached = 0;
+        let _ = self.chain(cs, 0, base, &mut reached, &mut |p| {
+            out.push(Answer {
+                bindings: p.env.since(mark),
+                support: p.support[sup..].to_vec(),
+            });
+            Flow::Continue(())
+        });
+        self.env.undo(mark);
+        self.support.truncate(sup);
+        let blocked = out.is_empty().then_some(reached);
+        (out, blocked)
+    }
+
+    fn chain(&mut self, cs: &[Cond], i: usize, base: u32, reached: &mut usize, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        *reached = (*reached).max(i);
+        match cs.get(i) {
+            None => k(self),
+            Some(c) => self.prove(c, base, &mut |p| p.chain(cs, i + 1, base, reached, k)),
+        }
+    }
+
     /// True when `cond` has an answer; leaves no bindings.
     pub fn holds(&mut self, cond: &Cond, base: u32) -> bool {
         let mark = self.env.mark();
@@ -96,12 +140,7 @@ impl<'a> Prover<'a> {
     }
 
     /// Calls `k` with each answer of `cond`, its bindings in place.
-    pub fn prove(
-        &mut self,
-        cond: &Cond,
-        base: u32,
-        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
-    ) -> Flow {
+    pub fn prove(&mut self, cond: &Cond, base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
         self.steps += 1;
         match cond {
             Cond::True => k(self),
@@ -219,13 +258,7 @@ impl<'a> Prover<'a> {
         }
     }
 
-    fn bind_then(
-        &mut self,
-        pat: &Pat,
-        base: u32,
-        value: &Term,
-        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
-    ) -> Flow {
+    fn bind_then(&mut self, pat: &Pat, base: u32, value: &Term, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
         let mark = self.env.mark();
         let r = if self.env.unify_term(pat, base, value) {
             k(self)
@@ -236,13 +269,53 @@ impl<'a> Prover<'a> {
         r
     }
 
-    fn atom(
-        &mut self,
-        pred: Pred,
-        args: &[Pat],
-        base: u32,
-        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
-    ) -> Flow {
+    fn atom(&mut self, pred: Pred, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+        if let Some(tables) = self.tables.filter(|t| t.is_static(pred)) {
+            let pattern: Vec<Option<Term>> = args.iter().map(|a| self.env.ground(a, base)).collect();
+            let answers = match tables.get(pred, &pattern) {
+                Some(a) => a,
+                None => {
+                    let mut found: Vec<(Vec<Term>, Vec<Support>)> = Vec::new();
+                    let mut complete = true;
+                    let sup = self.support.len();
+                    let _ = self.atom_untabled(pred, args, base, &mut |p| {
+                        match args.iter().map(|a| p.env.ground(a, base)).collect::<Option<Vec<_>>>() {
+                            Some(ground) => {
+                                if !found.iter().any(|(g, _)| *g == ground) {
+                                    found.push((ground, p.support[sup..].to_vec()));
+                                }
+                            }
+                            None => complete = false,
+                        }
+                        Flow::Continue(())
+                    });
+                    if !complete {
+                        return self.atom_untabled(pred, args, base, k);
+                    }
+                    let found = std::rc::Rc::new(found);
+                    tables.put(pred, pattern, std::rc::Rc::clone(&found));
+                    found
+                }
+            };
+            for (ground, support) in answers.iter() {
+                let mark = self.env.mark();
+                if self.env.unify_args(args, base, ground) {
+                    let sup = self.support.len();
+                    self.support.extend(support.iter().cloned());
+                    let r = k(self);
+                    self.support.truncate(sup);
+                    self.env.undo(mark);
+                    r?;
+                } else {
+                    self.env.undo(mark);
+                }
+            }
+            return Flow::Continue(());
+        }
+        self.atom_untabled(pred, args, base, k)
+    }
+
+    fn atom_untabled(&mut self, pred: Pred, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
         let state = self.state;
         let first = args.first().and_then(|a| self.env.ground(a, base));
         for fact in state.candidates(pred, first.as_ref()) {
@@ -250,9 +323,7 @@ impl<'a> Prover<'a> {
             if self.env.unify_args(args, base, fact.args()) {
                 self.support.push(Support {
                     fact: fact.clone(),
-                    label: state
-                        .label(fact)
-                        .unwrap_or_else(|| Symbol::new("Plan step")),
+                    label: state.label(fact).unwrap_or_else(|| Symbol::new("Plan step")),
                 });
                 let r = k(self);
                 self.support.pop();
@@ -277,14 +348,7 @@ impl<'a> Prover<'a> {
         Flow::Continue(())
     }
 
-    fn axiom(
-        &mut self,
-        pred: Pred,
-        axiom: &Axiom,
-        args: &[Pat],
-        base: u32,
-        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
-    ) -> Flow {
+    fn axiom(&mut self, pred: Pred, axiom: &Axiom, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
         let frame = self.env.alloc(axiom.vars.len());
         let mark = self.env.mark();
         let mut result = Flow::Continue(());
@@ -330,13 +394,7 @@ impl<'a> Prover<'a> {
         result
     }
 
-    fn builtin(
-        &mut self,
-        b: Builtin,
-        args: &[Pat],
-        base: u32,
-        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
-    ) -> Flow {
+    fn builtin(&mut self, b: Builtin, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
         let g = |p: &Prover, i: usize| args.get(i).and_then(|a| p.env.ground(a, base));
         match b {
             Builtin::Equal => {
@@ -361,10 +419,7 @@ impl<'a> Prover<'a> {
                     Flow::Continue(())
                 }
             }
-            Builtin::Compare(how) => match (
-                g(self, 0).and_then(|t| num(&t)),
-                g(self, 1).and_then(|t| num(&t)),
-            ) {
+            Builtin::Compare(how) => match (g(self, 0).and_then(|t| num(&t)), g(self, 1).and_then(|t| num(&t))) {
                 (Some(a), Some(b)) if compare(a, b, how) => k(self),
                 _ => Flow::Continue(()),
             },
@@ -410,34 +465,51 @@ impl<'a> Prover<'a> {
 
     /// `(isa x class)`: an `isa` fact or rule, closed upward through `genls`.
     fn isa(&mut self, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
-        let isa = Pred {
-            name: Symbol::new("isa"),
-            arity: 2,
-        };
-        let genls = Pred {
-            name: Symbol::new("genls"),
-            arity: 2,
-        };
+        let isa = Pred { name: Symbol::new("isa"), arity: 2 };
+        let genls = Pred { name: Symbol::new("genls"), arity: 2 };
+        // A class asked about with its members unknown: walk down from the
+        // class, which visits far fewer facts than walking up from each member.
+        if let (None, Some(class)) = (self.env.ground(&args[0], base), self.env.ground(&args[1], base)) {
+            if !self.domain.axioms.contains_key(&isa) && !self.domain.axioms.contains_key(&genls) {
+                let state = self.state;
+                let mut classes = vec![class];
+                let mut i = 0;
+                while i < classes.len() {
+                    for f in state.candidates(genls, None) {
+                        if f.args()[1] == classes[i] && !classes.contains(&f.args()[0]) {
+                            classes.push(f.args()[0].clone());
+                        }
+                    }
+                    i += 1;
+                }
+                let mut members: Vec<(&Term, &Term)> = Vec::new();
+                for f in state.candidates(isa, None) {
+                    if classes.contains(&f.args()[1]) && !members.iter().any(|(m, _)| *m == &f.args()[0]) {
+                        members.push((&f.args()[0], f));
+                    }
+                }
+                for (member, fact) in members {
+                    self.support.push(Support {
+                        fact: fact.clone(),
+                        label: state.label(fact).unwrap_or_else(|| Symbol::new("Plan step")),
+                    });
+                    let r = self.bind_then(&args[0], base, member, k);
+                    self.support.pop();
+                    r?;
+                }
+                return Flow::Continue(());
+            }
+        }
         let frame = self.env.alloc(1);
         let direct = [args[0].clone(), Pat::Var(frame - base)];
         // The fresh variable lives in its own frame: address it from `base`.
-        let found = self.answers(
-            &Cond::Atom {
-                pred: isa,
-                args: direct.into(),
-            },
-            base,
-            usize::MAX,
-        );
+        let found = self.answers(&Cond::Atom { pred: isa, args: direct.into() }, base, usize::MAX);
         let mut result = Flow::Continue(());
         let mut seen: Vec<(Term, Term)> = Vec::new();
         'outer: for answer in found {
             let m = self.env.mark();
             self.env.restore(&answer.bindings);
-            let (Some(x), Some(class)) = (
-                self.env.ground(&args[0], base),
-                self.env.value(0, frame).cloned(),
-            ) else {
+            let (Some(x), Some(class)) = (self.env.ground(&args[0], base), self.env.value(0, frame).cloned()) else {
                 self.env.undo(m);
                 continue;
             };
@@ -479,21 +551,12 @@ impl<'a> Prover<'a> {
         match expr {
             Expr::Pat(p) => self.env.ground(p, base),
             Expr::Call(f, args) => {
-                let vals: Vec<Term> = args
-                    .iter()
-                    .map(|a| self.eval(a, base))
-                    .collect::<Option<_>>()?;
+                let vals: Vec<Term> = args.iter().map(|a| self.eval(a, base)).collect::<Option<_>>()?;
                 let nums = || vals.iter().map(num).collect::<Option<Vec<Num>>>();
                 let truth = |b: bool| if b { Term::sym("t") } else { Term::list([]) };
                 Some(match f {
-                    Fun::Add => nums()?
-                        .into_iter()
-                        .try_fold(Num::I(0), |a, b| a.add(b))?
-                        .term(),
-                    Fun::Mul => nums()?
-                        .into_iter()
-                        .try_fold(Num::I(1), |a, b| a.mul(b))?
-                        .term(),
+                    Fun::Add => nums()?.into_iter().try_fold(Num::I(0), |a, b| a.add(b))?.term(),
+                    Fun::Mul => nums()?.into_iter().try_fold(Num::I(1), |a, b| a.mul(b))?.term(),
                     Fun::Sub => {
                         let ns = nums()?;
                         match ns.split_first()? {
@@ -519,12 +582,7 @@ impl<'a> Prover<'a> {
                     }
                     Fun::Abs => {
                         let n = *nums()?.first()?;
-                        if compare(n, Num::I(0), Comparison::Less) {
-                            Num::I(0).sub(n)?
-                        } else {
-                            n
-                        }
-                        .term()
+                        if compare(n, Num::I(0), Comparison::Less) { Num::I(0).sub(n)? } else { n }.term()
                     }
                     Fun::Lt | Fun::Le | Fun::Gt | Fun::Ge => {
                         let how = match f {
@@ -556,9 +614,7 @@ fn is_nil(t: &Term) -> bool {
 
 fn same_value(a: &Term, b: &Term) -> bool {
     match (num(a), num(b)) {
-        (Some(x), Some(y)) => {
-            compare(x, y, Comparison::LessOrEqual) && compare(y, x, Comparison::LessOrEqual)
-        }
+        (Some(x), Some(y)) => compare(x, y, Comparison::LessOrEqual) && compare(y, x, Comparison::LessOrEqual),
         _ => a == b,
     }
 }
@@ -620,9 +676,7 @@ impl Num {
     fn term(self) -> Term {
         match self {
             Num::I(i) => Term::Int(i),
-            Num::F(f) => candor_kb::Decimal::new(f)
-                .map(Term::Dec)
-                .unwrap_or(Term::Int(0)),
+            Num::F(f) => candor_kb::Decimal::new(f).map(Term::Dec).unwrap_or(Term::Int(0)),
         }
     }
     fn add(self, o: Num) -> Option<Num> {
