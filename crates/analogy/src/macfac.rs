@@ -59,7 +59,7 @@ impl ContentVector {
             .into_iter()
             .map(|(s, c)| (s, if norm > 0.0 { c / norm } else { 0.0 }))
             .collect();
-        entries.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        entries.sort_unstable_by_key(|e| e.0);
         ContentVector { entries }
     }
 

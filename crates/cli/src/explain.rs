@@ -52,7 +52,7 @@ pub struct ExplainArgs {
     /// Answer "why did you help me?" from this need, such as '(needLevel user 4)'.
     #[arg(long)]
     pub why_help: Option<String>,
-    /// A cue behind --why-help, such as '(hesitated user 8)'; repeat for several.
+    /// A cue behind --why-help, such as '(needCue user hesitated 2)'; repeat for several.
     #[arg(long)]
     pub cue: Vec<String>,
     /// The domain knowledge folder or file (default: the bundled knowledge/pill-sorting).

@@ -9,6 +9,7 @@ mod dialogue;
 mod explain;
 mod kb;
 mod knowledge;
+mod plan;
 
 use std::process::ExitCode;
 
@@ -52,6 +53,8 @@ enum Command {
     Understand(dialogue::UnderstandArgs),
     /// Explain why a query holds: ranked chains of reasons with their sources, and English.
     Explain(explain::ExplainArgs),
+    /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
+    Plan(plan::PlanArgs),
 }
 
 fn main() -> ExitCode {
@@ -71,6 +74,7 @@ fn main() -> ExitCode {
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
         Command::Explain(args) => explain::run(args),
+        Command::Plan(args) => plan::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -62,6 +62,8 @@
 //! assert!(explanations[0].trace.contains("(atTime appt afternoon)", "Rule fired"));
 //! assert!(answers[0].english.ends_with("you should take it in the morning."));
 //! ```
+#![warn(missing_docs)]
+
 mod aggregate;
 mod chain;
 mod contrast;

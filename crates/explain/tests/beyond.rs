@@ -169,14 +169,30 @@ fn why_not_with_no_reason_at_all_names_what_is_missing() {
 fn why_did_you_help_gives_the_need_and_its_cues() {
     let plan = paper_plan().with_help(HelpJustification {
         need: term("(needLevel user 4)"),
-        cues: vec![term("(hesitated user 8)"), term("(misplaced Levodopa 3 1)")],
+        cues: vec![
+            term("(needCue user hesitated 2)"),
+            term("(needCue user madeAnError 3)"),
+        ],
         hint_level: Some(Symbol::new("directive")),
     });
     let answer = explainer().explain_help(&plan).unwrap();
     assert_eq!(
         answer.english,
-        "I helped because you paused for 8 seconds and a Levodopa was in the wrong place, so I \
-         judged your need for help at level 4 and gave a directive hint."
+        "I helped because you paused and a pill went where it does not belong, so I judged your \
+         need for help at level 4 and gave a directive hint."
+    );
+    let seconds = paper_plan().with_help(HelpJustification {
+        need: term("(needLevel user 2)"),
+        cues: vec![
+            term("(hesitationSeconds user 8)"),
+            term("(somethingNew user)"),
+        ],
+        hint_level: None,
+    });
+    assert_eq!(
+        explainer().explain_help(&seconds).unwrap().english,
+        "I helped because you paused for 8 seconds and (somethingNew user), so I judged your \
+         need for help at level 2."
     );
     let none = explainer().explain_help(&PlanContext::new()).unwrap();
     assert_eq!(none.english, "I have no record of why I helped.");

@@ -11,6 +11,7 @@ use std::ops::{ControlFlow, Range};
 use std::sync::Arc;
 
 use rustc_hash::{FxHashMap, FxHashSet};
+use smallvec::SmallVec;
 
 use crate::builtin::{clock_hour, solve_arithmetic, Builtin, Number, Solved};
 use crate::compiled::{CGoal, PTerm, VarTable};
@@ -600,7 +601,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                         .map(|a| self.env.resolve(a, 0))
                         .collect(),
                 );
-                let mut premises = Vec::new();
+                let mut premises = SmallVec::new();
                 let mut absent = Vec::new();
                 for item in &self.items[*start..] {
                     match item {
@@ -620,7 +621,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                         head,
                         Justification {
                             rule: Arc::clone(rule),
-                            premises: premises.into(),
+                            premises,
                             absent: absent.into(),
                         },
                     ));
@@ -744,7 +745,7 @@ impl<'k, 'v> Solver<'k, 'v> {
     }
 
     /// The ground arguments of a goal, by position, for index look-ups.
-    fn bound_args(&self, args: &[PTerm], base: u32) -> Vec<(usize, Term)> {
+    fn bound_args(&self, args: &[PTerm], base: u32) -> SmallVec<[(usize, Term); 4]> {
         args.iter()
             .enumerate()
             .filter_map(|(i, a)| self.env.ground(a, base).map(|t| (i, t)))
@@ -776,7 +777,8 @@ impl<'k, 'v> Solver<'k, 'v> {
         window: Option<Range<FactIndex>>,
     ) -> Result<Flow, KbError> {
         let bound = self.bound_args(args, base);
-        let bound_refs: Vec<(usize, &Term)> = bound.iter().map(|(i, t)| (*i, t)).collect();
+        let bound_refs: SmallVec<[(usize, &Term); 4]> =
+            bound.iter().map(|(i, t)| (*i, t)).collect();
         let kb = self.kb;
         let mut error = None;
         let mut visit = |fact: FactRef, term: &Term| {
@@ -968,6 +970,30 @@ impl<'k, 'v> Solver<'k, 'v> {
         Ok(())
     }
 
+    /// Succeeds when two terms unify, undoing the bindings afterwards.
+    #[allow(clippy::too_many_arguments)]
+    fn succeed_if_unified(
+        &mut self,
+        a: &PTerm,
+        a_base: u32,
+        b: &PTerm,
+        b_base: u32,
+        builtin: Builtin,
+        args: &Arc<[PTerm]>,
+        base: u32,
+        next: &Cont,
+        depth: usize,
+    ) -> Result<Flow, KbError> {
+        let mark = self.env.trail.len();
+        let flow = if self.env.unify(a, a_base, b, b_base) {
+            self.succeed(builtin, args, base, next, depth)
+        } else {
+            Ok(ControlFlow::Continue(()))
+        };
+        self.env.undo_to(mark);
+        flow
+    }
+
     fn succeed(
         &mut self,
         builtin: Builtin,
@@ -997,16 +1023,9 @@ impl<'k, 'v> Solver<'k, 'v> {
         let name = builtin_name(builtin);
         let fail = Ok(ControlFlow::Continue(()));
         match builtin {
-            Builtin::Equal => {
-                let mark = self.env.trail.len();
-                let flow = if self.env.unify(&args[0], base, &args[1], base) {
-                    self.succeed(builtin, args, base, next, depth)
-                } else {
-                    fail
-                };
-                self.env.undo_to(mark);
-                flow
-            }
+            Builtin::Equal => self.succeed_if_unified(
+                &args[0], base, &args[1], base, builtin, args, base, next, depth,
+            ),
             Builtin::Different => {
                 let mut values = Vec::with_capacity(args.len());
                 for arg in args.iter() {
@@ -1075,14 +1094,17 @@ impl<'k, 'v> Solver<'k, 'v> {
                         let Some(value) = value.to_term() else {
                             return fail;
                         };
-                        let mark = self.env.trail.len();
-                        let flow = if self.env.unify(&args[i], base, &PTerm::Ground(value), 0) {
-                            self.succeed(builtin, args, base, next, depth)
-                        } else {
-                            fail
-                        };
-                        self.env.undo_to(mark);
-                        flow
+                        self.succeed_if_unified(
+                            &args[i],
+                            base,
+                            &PTerm::Ground(value),
+                            0,
+                            builtin,
+                            args,
+                            base,
+                            next,
+                            depth,
+                        )
                     }
                 }
             }
@@ -1100,13 +1122,10 @@ impl<'k, 'v> Solver<'k, 'v> {
                     });
                 };
                 for item in items.iter().cloned() {
-                    let mark = self.env.trail.len();
-                    let flow = if self.env.unify(&args[0], base, &PTerm::Ground(item), 0) {
-                        self.succeed(builtin, args, base, next, depth)
-                    } else {
-                        Ok(ControlFlow::Continue(()))
-                    };
-                    self.env.undo_to(mark);
+                    let item = PTerm::Ground(item);
+                    let flow = self.succeed_if_unified(
+                        &args[0], base, &item, 0, builtin, args, base, next, depth,
+                    );
                     if flow?.is_break() {
                         return Ok(ControlFlow::Break(()));
                     }
@@ -1138,16 +1157,39 @@ impl<'k, 'v> Solver<'k, 'v> {
                         why: format!("\"{text}\" is not a clock time such as \"1pm\", \"8:30pm\" or \"13:00\""),
                     });
                 };
-                let mark = self.env.trail.len();
-                let flow = if self.env.unify(&args[1], base, &PTerm::Ground(hour), 0) {
-                    self.succeed(builtin, args, base, next, depth)
-                } else {
-                    fail
-                };
-                self.env.undo_to(mark);
-                flow
+                self.succeed_if_unified(
+                    &args[1],
+                    base,
+                    &PTerm::Ground(hour),
+                    0,
+                    builtin,
+                    args,
+                    base,
+                    next,
+                    depth,
+                )
             }
             Builtin::Isa => self.isa(args, base, next, depth),
+            Builtin::Count => {
+                // The counted goal's own variables are local to it; those bound
+                // outside are fixed by resolving the goal first.
+                let inner = self.env.resolve(&args[1], base);
+                let query = Query::new(&inner)?;
+                let options = QueryOptions {
+                    proofs: false,
+                    distinct: true,
+                    ..self.options.clone()
+                };
+                let mut solutions: i64 = 0;
+                self.kb.solve(&query, &[], &options, &mut |_| {
+                    solutions += 1;
+                    ControlFlow::Continue(())
+                })?;
+                let solutions = PTerm::Ground(Term::Int(solutions));
+                self.succeed_if_unified(
+                    &args[0], base, &solutions, 0, builtin, args, base, next, depth,
+                )
+            }
         }
     }
 
@@ -1303,6 +1345,7 @@ fn builtin_name(builtin: Builtin) -> Symbol {
         Builtin::Member => "member",
         Builtin::Isa => "isa",
         Builtin::ClockHour => "clockHour",
+        Builtin::Count => "count",
     })
 }
 
