@@ -199,8 +199,23 @@ impl Explainer {
             }
             chains
         };
+        let mut bridge = None;
         if chains.is_empty() {
-            return self.unjustified(&session.derived, query, bindings);
+            let bridged = session.bridge()?;
+            if let Some(answer) = bridged.first_answer(query)? {
+                for proof in &answer.proofs {
+                    chains.extend(builder.of_proof(proof));
+                }
+            }
+            bridge = Some(bridged);
+        }
+        if chains.is_empty() {
+            let pred = candor_kb::Pred::of(query);
+            let context = match &bridge {
+                Some(b) if !pred.is_some_and(|p| session.derived.has_rules_for(p)) => b,
+                _ => &session.derived,
+            };
+            return self.unjustified(context, query, bindings);
         }
         let deciding = plan
             .deciding

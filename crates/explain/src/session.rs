@@ -89,6 +89,24 @@ impl Session {
         })
     }
 
+    /// The case, with the backward rules, seeing what forward chaining
+    /// derived: for queries such as `(inSlot …)` whose proof needs both the
+    /// explanation's derivations and the domain's backward-only rules. Only
+    /// derived facts of predicates the case does not use are shown, so the
+    /// domain's rules see the case's facts as they are (`(atTime appt "1pm")`,
+    /// not `(atTime appt afternoon)`). They are labelled `Rule fired`; their
+    /// chains come from `derived`.
+    pub fn bridge(&self) -> Result<Context, ExplainError> {
+        let case_preds = self.case.preds();
+        let mut bridge = Context::child(&Arc::new(self.case.clone()));
+        for (fact, _) in self.derived.derived_facts() {
+            if Pred::of(&fact).is_some_and(|p| !case_preds.contains(&p)) {
+                bridge.assert(fact, Source::labelled(RULE_FIRED))?;
+            }
+        }
+        Ok(bridge)
+    }
+
     /// True when the case or the commonsense index knows `constant`.
     pub fn knows(&self, constant: &Term) -> bool {
         self.constants.contains(constant) || self.aggregation.known.contains(constant)

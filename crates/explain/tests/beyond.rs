@@ -35,6 +35,43 @@ fn preference_one_reads_a_few_hours_before_in_the_morning() {
 }
 
 #[test]
+fn why_after_try_placing_in_the_morning_joins_both_chains() {
+    let answers = explainer()
+        .explain(
+            &state8(),
+            &term("(inSlot Levodopa Wednesday morning)"),
+            &paper_plan(),
+            1,
+        )
+        .unwrap();
+    let explanation = best(&answers[0].outcome);
+    assert!(explanation
+        .trace
+        .contains("(atTime appt afternoon)", "Rule fired"));
+    assert!(explanation
+        .trace
+        .contains("(atTime appt \"1pm\")", "calendar"));
+    assert!(explanation
+        .justification
+        .contains(&term("(onDate Levodopa Wednesday)")));
+    assert!(answers[0]
+        .english
+        .ends_with("you should take it in the morning."));
+    let noon = explainer()
+        .explain(
+            &state8(),
+            &term("(inSlot Levodopa Wednesday noon)"),
+            &paper_plan(),
+            1,
+        )
+        .unwrap();
+    assert!(
+        matches!(noon[0].outcome, Outcome::Unjustified(_)),
+        "{noon:?}"
+    );
+}
+
+#[test]
 fn preference_zero_reads_immediately_before_in_the_afternoon() {
     let plan = PlanContext::new()
         .with_deciding(term(
