@@ -1,11 +1,12 @@
 //! The Explanation Synthesizer: a query in, ranked explanations out, each as
 //! symbolic triples, a trace with sources, a justification and English.
 
+use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use candor_commonsense::Index;
 use candor_dialogue::Lexicon;
-use candor_kb::{Context, QueryOptions, Symbol, Term, Trace, WhyNot};
+use candor_kb::{Context, Query, QueryOptions, Symbol, Term, Trace, WhyNot};
 
 use crate::aggregate::constants;
 use crate::chain::{score, Chain, ChainBuilder, LineKind, Score};
@@ -140,31 +141,20 @@ impl Explainer {
             )?]);
         }
         let options = QueryOptions {
-            max_answers: MAX_BINDINGS,
             proofs: false,
             ..QueryOptions::default()
         };
-        let answers = match session.derived.query_with(query, &options) {
-            Ok(answers) => answers,
-            Err(candor_kb::KbError::LimitReached { .. }) => {
-                let mut first = Vec::new();
-                session.derived.solve(
-                    &candor_kb::Query::new(query)?,
-                    &[],
-                    &options,
-                    &mut |answer| {
-                        first.push(answer);
-                        if first.len() >= MAX_BINDINGS {
-                            std::ops::ControlFlow::Break(())
-                        } else {
-                            std::ops::ControlFlow::Continue(())
-                        }
-                    },
-                )?;
-                first
-            }
-            Err(e) => return Err(e.into()),
-        };
+        let mut answers = Vec::new();
+        session
+            .derived
+            .solve(&Query::new(query)?, &[], &options, &mut |answer| {
+                answers.push(answer);
+                if answers.len() >= MAX_BINDINGS {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            })?;
         if answers.is_empty() {
             return Ok(vec![self.unjustified(&session.derived, query, &[])?]);
         }
@@ -279,7 +269,8 @@ impl Explainer {
             }
         }
         let grounds = chain.grounds();
-        let english = self.english(&grounds, &leaves, query, conclusion.as_ref())?;
+        let source = chain.root().map(|r| r.label);
+        let english = self.english(&grounds, &leaves, query, conclusion.as_ref(), source)?;
         Ok(Explanation {
             query: query.clone(),
             triples: leaves,
@@ -333,11 +324,24 @@ impl Explainer {
         triples: &[Term],
         query: &Term,
         conclusion: Option<&Term>,
+        source: Option<Symbol>,
     ) -> Result<String, ExplainError> {
         if let Some(conclusion) = conclusion {
             return Ok(candor_dialogue::explain(&self.lexicon, grounds, conclusion)?.text);
         }
-        let reasons: Vec<String> = triples.iter().map(Term::to_string).collect();
+        let reasons: Vec<String> = triples
+            .iter()
+            .filter(|t| *t != query)
+            .map(Term::to_string)
+            .collect();
+        if reasons.is_empty() {
+            let source = source.map(Symbol::as_str).unwrap_or_default().to_string();
+            return Ok(self.rules.sentence("givenFact")?.fill(&|name| match name {
+                "query" => Some(query.to_string()),
+                "source" => Some(source.clone()),
+                _ => None,
+            })?);
+        }
         Ok(self
             .rules
             .sentence("noConclusion")?

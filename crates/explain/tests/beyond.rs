@@ -359,6 +359,22 @@ fn a_query_with_a_variable_is_answered_per_binding() {
 }
 
 #[test]
+fn a_given_fact_is_explained_by_its_source() {
+    let answers = explainer()
+        .explain(&state8(), &term("(onDay appt Wednesday)"), &paper_plan(), 3)
+        .unwrap();
+    let explanation = best(&answers[0].outcome);
+    assert_eq!(
+        explanation.trace.to_string(),
+        "[(onDay appt Wednesday), 'calendar']\n"
+    );
+    assert_eq!(
+        answers[0].english,
+        "(onDay appt Wednesday) is given (calendar)."
+    );
+}
+
+#[test]
 fn a_query_that_is_not_a_goal_is_an_error_not_a_panic() {
     let err = explainer()
         .explain(&state8(), &term("Levodopa"), &paper_plan(), 3)
