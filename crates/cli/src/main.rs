@@ -3,6 +3,7 @@
 //! for scripts.
 
 mod analogy;
+mod chat;
 mod commonsense;
 mod demo;
 mod dialogue;
@@ -10,6 +11,8 @@ mod explain;
 mod kb;
 mod knowledge;
 mod plan;
+mod run;
+mod prefs;
 
 use std::process::ExitCode;
 
@@ -51,10 +54,17 @@ enum Command {
     Say(dialogue::SayArgs),
     /// Understand what the person said as a dialogue act with a term.
     Understand(dialogue::UnderstandArgs),
-    /// Explain why a query holds: ranked chains of reasons with their sources, and English.
-    Explain(explain::ExplainArgs),
+    /// Play a JSON-lines event script through the robot mind and print its actions.
+    Run(run::RunArgs),
+    /// Talk with the robot while sorting, in the terminal.
+    Chat(chat::ChatArgs),
     /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
     Plan(plan::PlanArgs),
+    /// Explain why a query holds: ranked chains of reasons with their sources, and English.
+    Explain(explain::ExplainArgs),
+    /// A person's preferences: list them with their sources, forget one.
+    #[command(subcommand)]
+    Prefs(prefs::PrefsCommand),
 }
 
 fn main() -> ExitCode {
@@ -73,8 +83,11 @@ fn main() -> ExitCode {
         Command::Analogy(cmd) => analogy::run(cmd),
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
-        Command::Explain(args) => explain::run(args),
+        Command::Run(args) => run::run(args),
+        Command::Chat(args) => chat::run(args),
         Command::Plan(args) => plan::run(args),
+        Command::Explain(args) => explain::run(args),
+        Command::Prefs(cmd) => prefs::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

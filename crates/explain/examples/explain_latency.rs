@@ -60,7 +60,7 @@ fn build(path: &Path, synthetic: Option<&Path>) -> Duration {
 
 /// (p50, p99, max) of `iterations` explanations.
 fn measure(index: Arc<Index>, iterations: usize) -> (Duration, Duration, Duration) {
-    let lexicon = Lexicon::load_file(repo("knowledge/pill-sorting/lexicon.krf")).expect("lexicon");
+    let lexicon = Lexicon::load_knowledge_dir(repo("knowledge/pill-sorting")).expect("lexicon");
     let explainer = Explainer::new(index, lexicon).expect("bundled rules");
     let kb = state8();
     let query = term("(onDate Levodopa Wednesday)");

@@ -1,0 +1,223 @@
+//! Learning from one example: one correction about Levodopa before physical
+//! therapy, and the next week's new medication before a dance class.
+
+use std::sync::Arc;
+
+use candor_kb::{read_term, Context, Symbol, Term};
+use candor_prefs::{
+    Activity, Episode, EpisodeKind, Medication, MemoryStore, PrefsKnowledge, Reasoner, Situation,
+    INFERRED_BY_ANALOGY,
+};
+
+const DOMAIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
+/// Wednesday 10 December 2025, 13:00 UTC.
+const WEEK1: f64 = 1_765_371_600.0;
+const WEEK: f64 = 7.0 * 86_400.0;
+
+fn term(text: &str) -> Term {
+    read_term(text, "<test>").unwrap()
+}
+
+fn domain() -> Arc<Context> {
+    let mut kb = Context::new();
+    for file in candor_prefs::DOMAIN_FILES {
+        kb.load_file(format!("{DOMAIN}/{file}")).unwrap();
+    }
+    Arc::new(kb)
+}
+
+fn week(domain: &Arc<Context>, facts: &str) -> Arc<Context> {
+    let mut kb = Context::child(domain);
+    kb.load_str(facts, "<week>").unwrap();
+    Arc::new(kb)
+}
+
+fn levodopa_correction(person: &str) -> Episode {
+    Episode {
+        name: format!("{person}-week1-correction"),
+        person: person.into(),
+        kind: EpisodeKind::Correction,
+        at: WEEK1,
+        medication: Medication {
+            name: Symbol::new("Levodopa"),
+            constraints: vec![Symbol::new("takenBeforeActivity")],
+        },
+        activity: Activity {
+            name: Symbol::new("appt"),
+            kind: Symbol::new("PhysicalTherapy"),
+            day: Symbol::new("Wednesday"),
+            slot: Symbol::new("noon"),
+        },
+        slots_before: 0,
+        refused_slots_before: Some(1),
+        preference: term("(prefers user (medicationBeforeActivityBy Levodopa 0))"),
+    }
+}
+
+const WEEK2: &str = r#"
+    (isa user Patient)
+    (isa Ropinirole Medication) (takenBeforeActivity Ropinirole)
+    (isa VitaminD Vitamin) (takenAt VitaminD morning)
+    (isa dance DanceClass) (onDay dance Friday) (atTime dance "6pm")
+"#;
+
+#[test]
+fn one_correction_is_inferred_for_a_new_medication_and_activity() {
+    let domain = domain();
+    let knowledge = PrefsKnowledge::from_context(domain.clone()).unwrap();
+    let mut reasoner = Reasoner::new(knowledge, MemoryStore::new());
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+
+    let week2 = week(&domain, WEEK2);
+    let situation = Situation::from_context(&week2).unwrap();
+    assert_eq!(situation.medications.len(), 1, "{situation:?}");
+    assert_eq!(situation.activities[0].slot.as_str(), "evening");
+
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    let wanted = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
+    let h = hypotheses
+        .iter()
+        .find(|h| h.preference == wanted)
+        .unwrap_or_else(|| panic!("not inferred: {hypotheses:?}"));
+    assert!(h.used, "{h:?}");
+    assert_eq!(h.case.as_deref(), Some("ann-week1-correction"));
+
+    let context = reasoner.context("ann", &week2).unwrap();
+    let labels: Vec<String> = context
+        .supports(&wanted)
+        .iter()
+        .map(|s| s.label().to_string())
+        .collect();
+    assert_eq!(labels, [INFERRED_BY_ANALOGY]);
+
+    let why = reasoner.explain("ann", &wanted, WEEK1 + WEEK).unwrap();
+    assert_eq!(
+        why.text,
+        "Last week you moved it closer to your physical therapy, so I thought you prefer to take Ropinirole immediately before activity."
+    );
+    assert_eq!(why.case.as_deref(), Some("ann-week1-correction"));
+}
+
+fn reasoner(domain: &Arc<Context>) -> Reasoner<MemoryStore> {
+    Reasoner::new(
+        PrefsKnowledge::from_context(domain.clone()).unwrap(),
+        MemoryStore::new(),
+    )
+}
+
+#[test]
+fn pools_and_cases_come_back_from_the_store() {
+    let domain = domain();
+    let mut first = reasoner(&domain);
+    first.learn(&levodopa_correction("ann")).unwrap();
+    let store = first.into_store();
+    // A new session over the same store: the pools are read back from their .krf text.
+    let mut second = Reasoner::new(PrefsKnowledge::from_context(domain.clone()).unwrap(), store);
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let hypotheses = second.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    assert!(
+        hypotheses.iter().any(|h| h.used
+            && h.preference == term("(prefers user (medicationBeforeActivityBy Ropinirole 0))")),
+        "{hypotheses:?}"
+    );
+}
+
+#[test]
+fn another_persons_case_counts_less_but_still_counts() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("bob")).unwrap();
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    let h = &hypotheses[0];
+    // The population pool's weight (0.8 in preferences.krf) scales a full match.
+    assert!((h.confidence - 0.8).abs() < 1e-9, "{h:?}");
+    assert!(h.used);
+    assert_eq!(h.case.as_deref(), Some("bob-week1-correction"));
+}
+
+#[test]
+fn episodes_that_disagree_lead_to_a_confirmation_question() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let mut later = levodopa_correction("ann");
+    later.name = "ann-week2-placement".into();
+    later.kind = EpisodeKind::Placement;
+    later.at = WEEK1 + WEEK;
+    later.medication.name = Symbol::new("Pramipexole");
+    later.slots_before = 1;
+    later.refused_slots_before = None;
+    later.preference = term("(prefers user (medicationBeforeActivityBy Pramipexole 1))");
+    reasoner.learn(&later).unwrap();
+
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + 2.0 * WEEK).unwrap();
+    assert!(hypotheses.len() >= 2, "{hypotheses:?}");
+    for h in &hypotheses {
+        assert!(!h.used, "{h:?}");
+        assert!(h.confidence < reasoner.knowledge().confidence_threshold);
+    }
+    let texts: Vec<&str> = hypotheses
+        .iter()
+        .filter_map(|h| h.question.as_ref().map(|q| q.text.as_str()))
+        .collect();
+    assert!(texts.contains(&"So you prefer to take Ropinirole immediately before activity?"));
+    assert!(texts.contains(&"So you prefer to take Ropinirole a few hours before activity?"));
+    assert!(reasoner.preferences("ann").unwrap().iter().all(|r| !r
+        .term
+        .to_string()
+        .contains("Ropinirole")));
+}
+
+#[test]
+fn a_stated_preference_overrides_an_inferred_one() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
+    let stated = term("(prefers user (medicationBeforeActivityBy Ropinirole 1))");
+    let outcome = reasoner
+        .state("ann", stated.clone(), "a few hours before dance", WEEK1 + WEEK + 60.0)
+        .unwrap();
+    assert_eq!(
+        outcome,
+        candor_prefs::Statement::Recorded {
+            overrode: vec![inferred.clone()]
+        }
+    );
+    let held: Vec<Term> = reasoner
+        .preferences("ann")
+        .unwrap()
+        .into_iter()
+        .map(|r| r.term)
+        .collect();
+    assert!(held.contains(&stated) && !held.contains(&inferred), "{held:?}");
+    // Inferring again does not override what the person said.
+    let again = reasoner.infer("ann", &situation, WEEK1 + WEEK + 120.0).unwrap();
+    assert!(again.iter().all(|h| !h.used && h.question.is_none()), "{again:?}");
+}
+
+#[test]
+fn forgetting_a_preference_withdraws_what_rested_on_it() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let week1 = week(
+        &domain,
+        r#"(isa Levodopa Medication) (takenBeforeActivity Levodopa)
+           (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")"#,
+    );
+    let preference = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
+    let forgetting = reasoner.forget("ann", &preference, &week1, WEEK1 + 60.0).unwrap();
+    let replan: Vec<String> = forgetting.replan.iter().map(Term::to_string).collect();
+    assert_eq!(replan, ["(beforeActivity Levodopa Wednesday noon appt)"]);
+    assert!(forgetting
+        .withdrawn
+        .contains(&term("(medicationBeforeActivityBy Levodopa 0)")));
+    assert!(reasoner.preferences("ann").unwrap().is_empty());
+    let again = reasoner.forget("ann", &preference, &week1, WEEK1 + 120.0);
+    assert!(again.unwrap_err().to_string().contains("holds no such preference"));
+}
