@@ -269,8 +269,24 @@ impl Explainer {
             }
         }
         let grounds = chain.grounds();
+        // candor-dialogue speaks what it has words for and leaves the rest:
+        // the grounds, then what rules concluded of predicates no ground has
+        // (`(takenAt Metformin evening)`), so nothing is said twice in other
+        // words (`(isa appt PhysicalActivity)` beside `(isa appt PhysicalTherapy)`).
+        let mut spoken = grounds.clone();
+        spoken.extend(
+            chain
+                .lines
+                .iter()
+                .filter(|l| {
+                    l.kind == LineKind::Derived
+                        && l.fact != *query
+                        && !grounds.iter().any(|g| g.functor() == l.fact.functor())
+                })
+                .map(|l| l.fact.clone()),
+        );
         let source = chain.root().map(|r| r.label);
-        let english = self.english(&grounds, &leaves, query, conclusion.as_ref(), source)?;
+        let english = self.english(&spoken, &leaves, query, conclusion.as_ref(), source)?;
         Ok(Explanation {
             query: query.clone(),
             triples: leaves,

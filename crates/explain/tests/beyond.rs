@@ -404,3 +404,39 @@ fn json_follows_the_explain_action_of_the_event_protocol() {
         .any(|t| t == "(atTime appt \"1pm\")"));
     assert_eq!(json["text"], answers[0].english.as_str());
 }
+
+#[test]
+fn a_medication_taken_with_food_is_explained_through_the_cases_own_rule() {
+    let kb = case("scenarios/food/metformin-with-meals.krf");
+    let answers = explainer()
+        .explain(
+            &kb,
+            &term("(inSlot Metformin Monday evening)"),
+            &PlanContext::new(),
+            1,
+        )
+        .unwrap();
+    let explanation = best(&answers[0].outcome);
+    assert!(explanation
+        .trace
+        .contains("(takenWithFood Metformin)", "Given"));
+    assert!(explanation
+        .trace
+        .contains("(takenAt Metformin evening)", "Rule fired"));
+    assert_eq!(
+        answers[0].english,
+        "Metformin is taken in the evening, so you should take it in the evening."
+    );
+    let verdict = explainer()
+        .judge_placement(
+            &kb,
+            &term("(pillAt Metformin Monday morning)"),
+            &PlanContext::new(),
+        )
+        .unwrap();
+    assert!(!verdict.reasonable);
+    assert_eq!(
+        verdict.right_instead,
+        [term("(inSlot Metformin Monday evening)")]
+    );
+}

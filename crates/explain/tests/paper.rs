@@ -55,3 +55,40 @@ fn the_papers_trace_justification_and_triples() {
     assert_eq!(triples, expected);
     println!("{}", best.english);
 }
+
+#[test]
+fn the_intro_dialogue_for_preference_one() {
+    // "Try placing a Levodopa pill in the morning on Wednesday." "Why?"
+    let answers = explainer()
+        .explain(
+            &case("scenarios/paper/intro-before1.krf"),
+            &term("(inSlot Levodopa Wednesday morning)"),
+            &candor_explain::PlanContext::new(),
+            1,
+        )
+        .unwrap();
+    assert_eq!(
+        answers[0].english,
+        "Levodopa needs to be taken before any physical activity, and you have a physical therapy \
+         appointment at 1pm on Wednesday. Since you prefer to take it a few hours before activity, \
+         you should take it in the morning."
+    );
+}
+
+#[test]
+fn the_intro_dialogue_for_preference_zero() {
+    let answers = explainer()
+        .explain(
+            &case("scenarios/paper/intro-before0.krf"),
+            &term("(inSlot Levodopa Wednesday noon)"),
+            &candor_explain::PlanContext::new(),
+            1,
+        )
+        .unwrap();
+    assert_eq!(
+        answers[0].english,
+        "Levodopa needs to be taken before any physical activity, and you have a physical therapy \
+         appointment at 1pm on Wednesday. Since you prefer to take it immediately before activity, \
+         you should take it in the afternoon."
+    );
+}
