@@ -52,7 +52,7 @@ pub struct ExplainArgs {
     /// Answer "why did you help me?" from this need, such as '(needLevel user 4)'.
     #[arg(long)]
     pub why_help: Option<String>,
-    /// A cue behind --why-help, such as '(hesitated user 8)'; repeat for several.
+    /// A cue behind --why-help, such as '(needCue user hesitated 2)'; repeat for several.
     #[arg(long)]
     pub cue: Vec<String>,
     /// The domain knowledge folder or file (default: the bundled knowledge/pill-sorting).
@@ -61,9 +61,6 @@ pub struct ExplainArgs {
     /// A commonsense index built by `candor commonsense import` (default: the bundled subset).
     #[arg(long)]
     pub index: Option<PathBuf>,
-    /// The lexicon (default: the domain folder's lexicon.krf).
-    #[arg(long)]
-    pub lexicon: Option<PathBuf>,
     /// The explanation rules (default: the bundled explanation-rules.krf).
     #[arg(long)]
     pub rules: Option<PathBuf>,
@@ -89,12 +86,13 @@ pub fn run(args: ExplainArgs) -> Result<(), Box<dyn Error>> {
     kb.load_file(&args.case)?;
     let kb = Arc::new(kb);
 
-    let lexicon_path = match &args.lexicon {
-        Some(path) => path.clone(),
-        None if domain.is_dir() => domain.join("lexicon.krf"),
-        None => bundled_dir(None).join("pill-sorting/lexicon.krf"),
+    // The lexicon is read from the domain folder (its lexicon and vocabulary).
+    let lexicon_dir = if domain.is_dir() {
+        domain.clone()
+    } else {
+        bundled_dir(None).join("pill-sorting")
     };
-    let lexicon = Lexicon::load_file(&lexicon_path)?;
+    let lexicon = Lexicon::load_knowledge_dir(&lexicon_dir)?;
     let rules = match &args.rules {
         Some(path) => ExplanationRules::load_file(path)?,
         None => ExplanationRules::bundled()?,

@@ -16,7 +16,7 @@ fn repo(path: &str) -> PathBuf {
 }
 
 fn bench_index(c: &mut Criterion, name: &str, index: Arc<Index>) {
-    let lexicon = Lexicon::load_file(repo("knowledge/pill-sorting/lexicon.krf")).unwrap();
+    let lexicon = Lexicon::load_knowledge_dir(repo("knowledge/pill-sorting")).unwrap();
     let explainer = Explainer::new(index, lexicon).unwrap();
     let mut kb = Context::new();
     for file in [

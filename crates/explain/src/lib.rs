@@ -48,8 +48,8 @@
 //! # import_bundled(&mut builder).unwrap();
 //! # builder.write(&path).unwrap();
 //! let index = Arc::new(Index::open(&path).unwrap());
-//! let lexicon = candor_dialogue::Lexicon::load_file(
-//!     format!("{root}knowledge/pill-sorting/lexicon.krf")).unwrap();
+//! let lexicon = candor_dialogue::Lexicon::load_knowledge_dir(
+//!     format!("{root}knowledge/pill-sorting")).unwrap();
 //! let explainer = Explainer::new(index, lexicon).unwrap();
 //! let mut kb = candor_kb::Context::new();
 //! for file in ["knowledge/pill-sorting/vocabulary.krf",
@@ -62,6 +62,8 @@
 //! assert!(explanations[0].trace.contains("(atTime appt afternoon)", "Rule fired"));
 //! assert!(answers[0].english.ends_with("you should take it in the morning."));
 //! ```
+#![warn(missing_docs)]
+
 mod aggregate;
 mod chain;
 mod contrast;

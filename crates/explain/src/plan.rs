@@ -35,7 +35,7 @@ pub struct Alternative {
 pub struct HelpJustification {
     /// The need, such as `(needLevel user 4)`.
     pub need: Term,
-    /// The cues behind it, such as `(hesitated user 8)` or `(misplaced Levodopa 3 1)`.
+    /// The cues behind it, as candor-assist gives them: `(needCue user hesitated 2)`.
     pub cues: Vec<Term>,
     /// The level of the hint given, such as `directive`.
     pub hint_level: Option<Symbol>,

@@ -49,8 +49,10 @@ pub struct ExplanationRules {
     pub(crate) unsaid: FxHashSet<Symbol>,
     /// Sentences by name.
     pub(crate) sentences: FxHashMap<Symbol, Template>,
-    /// Phrases for the Hint Engine's cues, by the cue's predicate.
+    /// Phrases for the Hint Engine's cues, by the cue's name.
     pub(crate) cue_phrases: FxHashMap<Symbol, Template>,
+    /// For cue predicates such as `needCue`, which argument (from 1) names the cue.
+    pub(crate) cue_name_at: FxHashMap<Symbol, usize>,
 }
 
 /// How far step 1 reaches into the case and the commonsense index.
@@ -112,6 +114,7 @@ impl ExplanationRules {
             unsaid: FxHashSet::default(),
             sentences: FxHashMap::default(),
             cue_phrases: FxHashMap::default(),
+            cue_name_at: FxHashMap::default(),
         };
         let mut seen = FxHashSet::default();
         for item in items {
@@ -215,6 +218,12 @@ impl ExplanationRules {
             }
             ("weightedSource", [Term::Str(label)]) => {
                 self.weighted.insert(Symbol::new(label));
+            }
+            ("cueNameAt", [Term::Sym(pred), n]) => {
+                let Some(n) = count(Some(n)).filter(|n| *n > 0) else {
+                    return Err(self.bad(item, fact, "the argument position counts from 1"));
+                };
+                self.cue_name_at.insert(*pred, n);
             }
             ("unsaidPredicate", [Term::Sym(pred)]) => {
                 self.unsaid.insert(*pred);

@@ -35,7 +35,7 @@ pub fn index() -> Arc<Index> {
 
 /// The explainer with the bundled rules and the pill-sorting lexicon.
 pub fn explainer() -> Explainer {
-    let lexicon = Lexicon::load_file(repo("knowledge/pill-sorting/lexicon.krf")).unwrap();
+    let lexicon = Lexicon::load_knowledge_dir(repo("knowledge/pill-sorting")).unwrap();
     Explainer::new(index(), lexicon).unwrap()
 }
 
