@@ -4,14 +4,15 @@
 //! not part of this build answers with [`AgentError::Unavailable`], never
 //! with a made-up answer.
 
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Duration;
 
 use candor_assist::{AssistState, Assistance, Cues, HintEngine};
-use candor_htn::pill::{load_pill_domain, plan_with_alternatives};
+use candor_htn::pill::{load_pill_domain, plan_pills, plan_with_alternatives, PillPlan};
 use candor_htn::{Domain, Options};
-use candor_kb::{Context, Term};
+use candor_kb::{Context, Pred, Symbol, Term};
 
 use crate::error::AgentError;
 
@@ -37,8 +38,12 @@ impl PlanOutcome {
 /// Plans the pill-sorting task from a knowledge base holding the domain,
 /// the case, the person's preferences and the grid.
 pub trait Planner {
-    /// The plan from the current state, or why there is none.
+    /// The plan from the current state under the person's preferences, or
+    /// why there is none; its `alternatives` may be left empty.
     fn plan(&self, kb: &Context) -> Result<PlanOutcome, AgentError>;
+    /// The plan with the plans under the other values of the deciding
+    /// preference, which explanations need and hints do not.
+    fn plan_with_alternatives(&self, kb: &Context) -> Result<PlanOutcome, AgentError>;
 }
 
 /// The HTN planner (candor-htn) with the pill-sorting domain of `sorting.shop`.
@@ -67,15 +72,74 @@ impl HtnPlanner {
     }
 }
 
+fn planner_error(e: candor_htn::HtnError) -> AgentError {
+    AgentError::Hook {
+        hook: "planner",
+        why: e.to_string(),
+    }
+}
+
+/// Every visible `pred` fact of `arity` arguments.
+fn facts_of(kb: &Context, pred: &str, arity: usize) -> Vec<Term> {
+    let mut out = Vec::new();
+    let _ = kb.for_each_fact(
+        Pred {
+            name: Symbol::new(pred),
+            arity,
+        },
+        &[],
+        &mut |_, fact| {
+            out.push(fact.clone());
+            ControlFlow::Continue(())
+        },
+    );
+    out
+}
+
+/// The deciding preference in force, as the plan names it: the label of its
+/// `(decidingPreference F LABEL)` fact and the value of the person's
+/// `(prefers user (F ... VALUE))`.
+fn deciding_preference(kb: &Context) -> Option<(Symbol, Term)> {
+    let preferences = facts_of(kb, "prefers", 2);
+    facts_of(kb, "decidingPreference", 2)
+        .iter()
+        .find_map(|deciding| {
+            let [Term::Sym(kind), Term::Sym(label)] = deciding.args() else {
+                return None;
+            };
+            preferences.iter().find_map(|p| {
+                let inner = p.args().get(1)?;
+                if inner.functor() != Some(*kind) {
+                    return None;
+                }
+                Some((*label, inner.args().last()?.clone()))
+            })
+        })
+}
+
 impl Planner for HtnPlanner {
     fn plan(&self, kb: &Context) -> Result<PlanOutcome, AgentError> {
+        let plan = plan_pills(&self.domain, kb, &self.options).map_err(planner_error)?;
+        let case = facts_of(kb, "caseName", 1)
+            .first()
+            .and_then(|f| f.args().first().map(Term::to_string))
+            .unwrap_or_else(|| "case".into());
+        let main = PillPlan {
+            case,
+            preference: deciding_preference(kb),
+            plan,
+        };
+        Ok(PlanOutcome {
+            plan: main.to_term("planFor"),
+            alternatives: Vec::new(),
+            actions: main.steps(),
+        })
+    }
+
+    fn plan_with_alternatives(&self, kb: &Context) -> Result<PlanOutcome, AgentError> {
         let view = Arc::new(kb.clone());
-        let plans = plan_with_alternatives(&self.domain, &view, &self.options).map_err(|e| {
-            AgentError::Hook {
-                hook: "planner",
-                why: e.to_string(),
-            }
-        })?;
+        let plans =
+            plan_with_alternatives(&self.domain, &view, &self.options).map_err(planner_error)?;
         Ok(PlanOutcome {
             plan: plans.main.to_term("planFor"),
             alternatives: plans
@@ -190,6 +254,9 @@ impl NotAvailable {
 
 impl Planner for NotAvailable {
     fn plan(&self, _kb: &Context) -> Result<PlanOutcome, AgentError> {
+        Err(self.error())
+    }
+    fn plan_with_alternatives(&self, _kb: &Context) -> Result<PlanOutcome, AgentError> {
         Err(self.error())
     }
 }

@@ -87,6 +87,8 @@ pub struct Session {
     last_explanation: Option<ExplanationOut>,
     reported_unavailable: Vec<&'static str>,
     said_done: bool,
+    /// What opening the session had to report, said with the first event's actions.
+    at_open: Vec<Action>,
 }
 
 /// Loads every `.krf` file of `dir`, in name order, into one context.
@@ -161,9 +163,20 @@ impl Session {
             last_explanation: None,
             reported_unavailable: Vec::new(),
             said_done: false,
+            at_open: Vec::new(),
         };
         session.load_stored_preferences()?;
         session.sync_dialogue_grid();
+        // The robot plans as soon as it sees the organizer, so the first
+        // event is judged against a plan and answered without waiting for one.
+        let mut at_open = Vec::new();
+        if let Err(error) = session.ensure_plan(&mut at_open) {
+            at_open.push(Action::Error {
+                line: None,
+                message: error.to_string(),
+            });
+        }
+        session.at_open = at_open;
         Ok(session)
     }
 
@@ -227,7 +240,8 @@ impl Session {
             Ok(event) => self.handle(&event),
             Err(error) => {
                 self.log(LogKind::Event, None, text);
-                let mut actions = vec![error.to_action()];
+                let mut actions = std::mem::take(&mut self.at_open);
+                actions.push(error.to_action());
                 self.log_actions(&mut actions);
                 actions
             }
@@ -239,7 +253,7 @@ impl Session {
         self.cues.at(event.t);
         let json = serde_json::to_string(event).unwrap_or_default();
         self.log(LogKind::Event, Some(event.t), &json);
-        let mut out = Vec::new();
+        let mut out = std::mem::take(&mut self.at_open);
         let result = match &event.kind {
             EventKind::Placed { med, day, slot } => {
                 self.on_grid_change(med, day, slot, true, &mut out)
@@ -598,11 +612,17 @@ impl Session {
         contrast: bool,
         out: &mut Vec<Action>,
     ) -> Result<(), AgentError> {
+        // Alternative plans are made only now: hints do not need them.
+        let plan = match self.hooks.planner.plan_with_alternatives(&self.kb) {
+            Ok(plan) => Some(plan),
+            Err(AgentError::Unavailable { .. }) => None,
+            Err(other) => return Err(other),
+        };
         let request = ExplainRequest {
             query: query.clone(),
             contrast,
             hint: self.last_hint.as_ref().map(|(focus, _)| focus.clone()),
-            plan: self.plan.clone(),
+            plan,
         };
         let explanation = self.hooks.explainer.explain(&self.kb, &request)?;
         out.push(Action::Explain {

@@ -211,9 +211,10 @@ impl UserStore {
                 Some(format!("journal mode is {mode}, not WAL")),
             ));
         }
-        // FULL: a committed update is on disk, not only in the OS, before we return.
+        // NORMAL in WAL mode: a commit survives the process being killed;
+        // preference commits switch to FULL so they also survive power loss.
         self.conn
-            .execute_batch("PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON; BEGIN IMMEDIATE;")?;
+            .execute_batch("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON; BEGIN IMMEDIATE;")?;
         let created = self.conn.execute_batch(SCHEMA);
         match created {
             Ok(()) => self.conn.execute_batch("COMMIT"),
@@ -590,6 +591,22 @@ mod tests {
             .query_row("PRAGMA journal_mode", [], |r| r.get(0))
             .unwrap();
         assert_eq!(mode, "wal");
+        // The log is written at NORMAL (durable when the process dies);
+        // preference commits raise it to FULL and put it back.
+        let sync = |store: &UserStore| -> i64 {
+            store
+                .conn
+                .query_row("PRAGMA synchronous", [], |r| r.get(0))
+                .unwrap()
+        };
+        assert_eq!(sync(&store), 1);
+        let mut store = store;
+        let user = store.person("user").unwrap();
+        let term = read_term("(prefers user (sortOrder byDay))", "<t>").unwrap();
+        store
+            .commit_preference(user, &term, &Provenance::Stated, true)
+            .unwrap();
+        assert_eq!(sync(&store), 1);
     }
 
     #[test]

@@ -281,3 +281,21 @@ fn every_event_and_action_is_logged() {
         .1
         .contains("Try removing a Levodopa from Wednesday."));
 }
+
+#[test]
+fn the_planner_gives_the_papers_plan_and_alternative() {
+    let session = common::session("paper/state8.krf", None);
+    let hooks = Hooks::available(&common::knowledge()).unwrap();
+    let main = hooks.planner.plan(session.kb()).unwrap();
+    assert_eq!(
+        main.plan.to_string(),
+        "(planFor state8 ((preference beforeActivity 1)) ((removePill Levodopa 3 1) (addPill Levodopa 3 0) (addPill Levodopa 5 2)))"
+    );
+    let full = hooks.planner.plan_with_alternatives(session.kb()).unwrap();
+    assert_eq!(full.plan, main.plan);
+    let alternatives: Vec<String> = full.alternatives.iter().map(|a| a.to_string()).collect();
+    assert_eq!(
+        alternatives,
+        ["(alternativePlanFor state8 ((preference beforeActivity 0)) ((addPill Levodopa 5 3)))"]
+    );
+}
