@@ -7,10 +7,12 @@ mod chat;
 mod commonsense;
 mod demo;
 mod dialogue;
+mod explain;
 mod kb;
 mod knowledge;
 mod plan;
 mod run;
+mod prefs;
 
 use std::process::ExitCode;
 
@@ -58,6 +60,11 @@ enum Command {
     Chat(chat::ChatArgs),
     /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
     Plan(plan::PlanArgs),
+    /// Explain why a query holds: ranked chains of reasons with their sources, and English.
+    Explain(explain::ExplainArgs),
+    /// A person's preferences: list them with their sources, forget one.
+    #[command(subcommand)]
+    Prefs(prefs::PrefsCommand),
 }
 
 fn main() -> ExitCode {
@@ -79,6 +86,8 @@ fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Chat(args) => chat::run(args),
         Command::Plan(args) => plan::run(args),
+        Command::Explain(args) => explain::run(args),
+        Command::Prefs(cmd) => prefs::run(cmd),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
