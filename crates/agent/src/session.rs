@@ -123,7 +123,7 @@ impl Session {
     /// of the case's.
     pub fn open(config: &SessionConfig, hooks: Hooks) -> Result<Session, AgentError> {
         let domain = Arc::new(load_domain(&config.knowledge_dir)?);
-        let lexicon = Lexicon::load_file(config.knowledge_dir.join("lexicon.krf"))?;
+        let lexicon = Lexicon::load_knowledge_dir(&config.knowledge_dir)?;
         let phrases = Phrases::from_kb(&domain)?;
         let mut case = Context::child(&domain);
         case.load_file(&config.case)?;
