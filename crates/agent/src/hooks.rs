@@ -22,8 +22,12 @@ use crate::error::AgentError;
 pub struct PlanOutcome {
     /// `(planFor CASE ((preference ...)) (ACTION ...))`.
     pub plan: Term,
-    /// `(alternativePlanFor CASE ((preference ...)) (ACTION ...))`, one per other value.
-    pub alternatives: Vec<Term>,
+    /// The person's preference that decided it, such as
+    /// `(prefers user (medicationBeforeActivityBy Levodopa 1))`.
+    pub deciding: Option<Term>,
+    /// `(alternativePlanFor CASE ((preference ...)) (ACTION ...))`, one per
+    /// other value, with the preference it was made under.
+    pub alternatives: Vec<(Term, Term)>,
     /// The plan's actions in order, such as `(removePill Levodopa 3 1)`.
     pub actions: Vec<Term>,
 }
@@ -96,10 +100,9 @@ fn facts_of(kb: &Context, pred: &str, arity: usize) -> Vec<Term> {
     out
 }
 
-/// The deciding preference in force, as the plan names it: the label of its
-/// `(decidingPreference F LABEL)` fact and the value of the person's
-/// `(prefers user (F ... VALUE))`.
-fn deciding_preference(kb: &Context) -> Option<(Symbol, Term)> {
+/// The deciding preference in force: the person's `(prefers user (F ...
+/// VALUE))` for a `(decidingPreference F LABEL)`, with LABEL.
+fn deciding_preference(kb: &Context) -> Option<(Term, Symbol)> {
     let preferences = facts_of(kb, "prefers", 2);
     facts_of(kb, "decidingPreference", 2)
         .iter()
@@ -109,10 +112,7 @@ fn deciding_preference(kb: &Context) -> Option<(Symbol, Term)> {
             };
             preferences.iter().find_map(|p| {
                 let inner = p.args().get(1)?;
-                if inner.functor() != Some(*kind) {
-                    return None;
-                }
-                Some((*label, inner.args().last()?.clone()))
+                (inner.functor() == Some(*kind)).then(|| (p.clone(), *label))
             })
         })
 }
@@ -124,13 +124,17 @@ impl Planner for HtnPlanner {
             .first()
             .and_then(|f| f.args().first().map(Term::to_string))
             .unwrap_or_else(|| "case".into());
+        let deciding = deciding_preference(kb);
         let main = PillPlan {
             case,
-            preference: deciding_preference(kb),
+            preference: deciding.as_ref().and_then(|(fact, label)| {
+                Some((*label, fact.args().get(1)?.args().last()?.clone()))
+            }),
             plan,
         };
         Ok(PlanOutcome {
             plan: main.to_term("planFor"),
+            deciding: deciding.map(|(fact, _)| fact),
             alternatives: Vec::new(),
             actions: main.steps(),
         })
@@ -140,13 +144,29 @@ impl Planner for HtnPlanner {
         let view = Arc::new(kb.clone());
         let plans =
             plan_with_alternatives(&self.domain, &view, &self.options).map_err(planner_error)?;
+        let deciding = deciding_preference(kb).map(|(fact, _)| fact);
+        // Each alternative was made with the deciding preference's value replaced.
+        let under = |value: &Term| -> Option<Term> {
+            let fact = deciding.as_ref()?;
+            let inner = fact.args().get(1)?;
+            let mut items = inner.items()?.to_vec();
+            *items.last_mut()? = value.clone();
+            Some(Term::app(
+                "prefers",
+                [fact.args()[0].clone(), Term::list(items)],
+            ))
+        };
         Ok(PlanOutcome {
             plan: plans.main.to_term("planFor"),
             alternatives: plans
                 .alternatives
                 .iter()
-                .map(|a| a.to_term("alternativePlanFor"))
+                .filter_map(|a| {
+                    let preference = under(&a.preference.as_ref()?.1)?;
+                    Some((a.to_term("alternativePlanFor"), preference))
+                })
                 .collect(),
+            deciding,
             actions: plans.main.steps(),
         })
     }
@@ -224,6 +244,145 @@ pub trait Explainer {
         -> Result<ExplanationOut, AgentError>;
 }
 
+/// The Explanation Synthesizer (candor-explain) with the bundled commonsense
+/// subset and explanation rules.
+pub struct Synthesizer {
+    explainer: candor_explain::Explainer,
+}
+
+/// How many ranked explanations are asked for; the best one is spoken.
+const EXPLANATIONS: usize = 3;
+
+fn explainer_error(e: impl std::fmt::Display) -> AgentError {
+    AgentError::Hook {
+        hook: "explainer",
+        why: e.to_string(),
+    }
+}
+
+impl Synthesizer {
+    /// Builds the bundled commonsense index and loads the lexicon of the
+    /// domain folder `knowledge_dir`.
+    pub fn load(knowledge_dir: &Path) -> Result<Synthesizer, AgentError> {
+        let lexicon = candor_dialogue::Lexicon::load_knowledge_dir(knowledge_dir)?;
+        let mut builder = candor_commonsense::IndexBuilder::new();
+        candor_commonsense::import_bundled(&mut builder).map_err(explainer_error)?;
+        // The index is read through a memory map, so the file can go as soon
+        // as it is open: nothing is left behind.
+        let stamp = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0);
+        let path = std::env::temp_dir().join(format!(
+            "candor-commonsense-{}-{stamp}.idx",
+            std::process::id()
+        ));
+        builder.write(&path).map_err(explainer_error)?;
+        let opened = candor_commonsense::Index::open(&path);
+        let _ = std::fs::remove_file(&path);
+        let index = Arc::new(opened.map_err(explainer_error)?);
+        let explainer = candor_explain::Explainer::new(index, lexicon).map_err(explainer_error)?;
+        Ok(Synthesizer { explainer })
+    }
+}
+
+fn plan_context(plan: Option<&PlanOutcome>) -> Result<candor_explain::PlanContext, AgentError> {
+    let mut context = candor_explain::PlanContext::new();
+    let Some(plan) = plan else {
+        return Ok(context);
+    };
+    context = context
+        .with_plan(plan.plan.clone())
+        .map_err(explainer_error)?;
+    if let Some(deciding) = &plan.deciding {
+        context = context
+            .with_deciding(deciding.clone())
+            .map_err(explainer_error)?;
+    }
+    for (alternative, preference) in &plan.alternatives {
+        context = context
+            .with_alternative(alternative.clone(), preference.clone())
+            .map_err(explainer_error)?;
+    }
+    Ok(context)
+}
+
+impl Explainer for Synthesizer {
+    fn explain(
+        &self,
+        kb: &Context,
+        request: &ExplainRequest,
+    ) -> Result<ExplanationOut, AgentError> {
+        let view = Arc::new(kb.clone());
+        let plan = plan_context(request.plan.as_ref())?;
+        if request.contrast {
+            let answer = self
+                .explainer
+                .explain_why_not(&view, &request.query, &plan)
+                .map_err(explainer_error)?;
+            return Ok(ExplanationOut {
+                text: answer.english,
+                triples: answer.ruled_out_by,
+                trace: Vec::new(),
+            });
+        }
+        // A placement, (inSlot MED DAY SLOT), is explained as the day's
+        // explanation when that one concludes the same slot, and is judged
+        // as a placement otherwise.
+        let placement = match (
+            request.query.functor().map(|f| f.as_str()),
+            request.query.args(),
+        ) {
+            (Some("inSlot"), [med, day, _]) => {
+                Some(Term::app("onDate", [med.clone(), day.clone()]))
+            }
+            _ => None,
+        };
+        let asked = placement.as_ref().unwrap_or(&request.query);
+        let answers = self
+            .explainer
+            .explain(&view, asked, &plan, EXPLANATIONS)
+            .map_err(explainer_error)?;
+        let Some(answer) = answers.into_iter().next() else {
+            return Err(explainer_error(format!("no answer for {}", request.query)));
+        };
+        let best = match &answer.outcome {
+            candor_explain::Outcome::Justified(explanations) => explanations
+                .iter()
+                .find(|e| placement.is_none() || e.conclusion.as_ref() == Some(&request.query)),
+            _ => None,
+        };
+        if let Some(best) = best {
+            return Ok(ExplanationOut {
+                text: best.english.clone(),
+                triples: best.triples.clone(),
+                trace: best
+                    .trace
+                    .lines
+                    .iter()
+                    .map(|(fact, label)| (fact.clone(), label.as_str().to_owned()))
+                    .collect(),
+            });
+        }
+        if placement.is_some() {
+            let verdict = self
+                .explainer
+                .judge_placement(&view, &request.query, &plan)
+                .map_err(explainer_error)?;
+            return Ok(ExplanationOut {
+                text: verdict.english,
+                triples: verdict.facts_for,
+                trace: Vec::new(),
+            });
+        }
+        Ok(ExplanationOut {
+            text: answer.english,
+            triples: Vec::new(),
+            trace: Vec::new(),
+        })
+    }
+}
+
 /// The three components a session calls.
 pub struct Hooks {
     /// The domain model's planner.
@@ -272,14 +431,9 @@ impl Explainer for NotAvailable {
 }
 
 impl Hooks {
-    /// The components this build has, loaded from the domain folder
-    /// `knowledge_dir`: the HTN planner and the Hint Engine. The explainer
-    /// (candor-explain) is not yet part of it, so it says it is not available.
+    /// The components, loaded from the domain folder `knowledge_dir`: the
+    /// HTN planner, the Hint Engine and the Explanation Synthesizer.
     pub fn available(knowledge_dir: &Path) -> Result<Hooks, AgentError> {
-        let missing = |hook, krate: &str| NotAvailable {
-            hook,
-            why: format!("{krate} is not part of this build yet"),
-        };
         let engine = HintEngine::load(knowledge_dir).map_err(|e| AgentError::Hook {
             hook: "hint engine",
             why: e.to_string(),
@@ -287,7 +441,7 @@ impl Hooks {
         Ok(Hooks {
             planner: Box::new(HtnPlanner::load(knowledge_dir)?),
             advisor: Box::new(engine),
-            explainer: Box::new(missing("explainer", "candor-explain")),
+            explainer: Box::new(Synthesizer::load(knowledge_dir)?),
         })
     }
 }

@@ -5,18 +5,12 @@
 //! fields with the same value (fields it leaves out are not checked); an
 //! expected `traceLabels` list must all appear among the action's trace
 //! labels.
-//!
-//! A component this build lacks is checked as such: without candor-explain
-//! an expected `explain` must come out as the error saying the explainer is
-//! not available.
 
 mod common;
 
 use std::path::{Path, PathBuf};
 
-use candor_agent::hooks::ExplainRequest;
-use candor_agent::{AgentError, Hooks, Session, SessionConfig};
-use candor_kb::{Context, Term};
+use candor_agent::{Hooks, Session, SessionConfig};
 use serde_json::Value;
 
 fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -30,35 +24,10 @@ fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-fn hooks() -> (Hooks, bool) {
-    let hooks = Hooks::available(&common::knowledge()).unwrap();
-    let request = ExplainRequest {
-        query: Term::sym("probe"),
-        contrast: false,
-        hint: None,
-        plan: None,
-    };
-    let explainer = !matches!(
-        hooks.explainer.explain(&Context::new(), &request),
-        Err(AgentError::Unavailable { .. })
-    );
-    (hooks, explainer)
-}
-
-fn matches(expected: &Value, actual: &Value, explainer: bool) -> Result<(), String> {
+fn matches(expected: &Value, actual: &Value) -> Result<(), String> {
     let (Value::Object(want), Value::Object(got)) = (expected, actual) else {
         return Err("not an object".into());
     };
-    if want.get("action").and_then(Value::as_str) == Some("explain") && !explainer {
-        let message = got.get("message").and_then(Value::as_str).unwrap_or("");
-        return if got.get("action").and_then(Value::as_str) == Some("error")
-            && message.starts_with("explainer not available")
-        {
-            Ok(())
-        } else {
-            Err("an explain action, or the explainer-not-available error".into())
-        };
-    }
     for (key, value) in want {
         if key == "traceLabels" {
             let labels: Vec<&str> = got
@@ -102,7 +71,7 @@ fn play(events: &Path) -> Result<(), String> {
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
     let dir = tempfile::tempdir().unwrap();
-    let (hooks, explainer) = hooks();
+    let hooks = Hooks::available(&common::knowledge()).unwrap();
     let config = SessionConfig {
         knowledge_dir: common::knowledge(),
         case,
@@ -129,7 +98,7 @@ fn play(events: &Path) -> Result<(), String> {
         ));
     }
     for (i, (want, got)) in expected.iter().zip(&actual).enumerate() {
-        matches(want, got, explainer)
+        matches(want, got)
             .map_err(|why| format!("{name}: action {} should have {why}; got\n{shown}", i + 1))?;
     }
     Ok(())

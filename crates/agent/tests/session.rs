@@ -219,7 +219,7 @@ fn words_for_medications_days_and_slots_are_understood_in_events() {
 }
 
 #[test]
-fn without_a_planner_the_session_says_so_once_and_goes_on() {
+fn a_missing_component_is_reported_and_the_session_goes_on() {
     let config = SessionConfig {
         knowledge_dir: common::knowledge(),
         case: common::scenario("paper/state8.krf"),
@@ -230,6 +230,10 @@ fn without_a_planner_the_session_says_so_once_and_goes_on() {
     hooks.planner = Box::new(NotAvailable {
         hook: "planner",
         why: "no planner in this test".into(),
+    });
+    hooks.explainer = Box::new(NotAvailable {
+        hook: "explainer",
+        why: "no explainer in this test".into(),
     });
     let mut session = Session::open(&config, hooks).unwrap();
     let first = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
@@ -293,9 +297,21 @@ fn the_planner_gives_the_papers_plan_and_alternative() {
     );
     let full = hooks.planner.plan_with_alternatives(session.kb()).unwrap();
     assert_eq!(full.plan, main.plan);
-    let alternatives: Vec<String> = full.alternatives.iter().map(|a| a.to_string()).collect();
+    let alternatives: Vec<(String, String)> = full
+        .alternatives
+        .iter()
+        .map(|(plan, preference)| (plan.to_string(), preference.to_string()))
+        .collect();
     assert_eq!(
         alternatives,
-        ["(alternativePlanFor state8 ((preference beforeActivity 0)) ((addPill Levodopa 5 3)))"]
+        [(
+            "(alternativePlanFor state8 ((preference beforeActivity 0)) ((addPill Levodopa 5 3)))"
+                .to_string(),
+            "(prefers user (medicationBeforeActivityBy Levodopa 0))".to_string()
+        )]
+    );
+    assert_eq!(
+        full.deciding.map(|d| d.to_string()).as_deref(),
+        Some("(prefers user (medicationBeforeActivityBy Levodopa 1))")
     );
 }
