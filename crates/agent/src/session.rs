@@ -529,18 +529,51 @@ impl Session {
             &plan.actions,
             self.now(),
         )?;
+        if help.is_none() {
+            return Ok(());
+        }
+        // The hint is about the first step the safety guard lets through: a
+        // step that would break a prescription is never suggested.
+        let grid = Arc::new(self.kb.clone());
+        let mut refused = None;
+        let mut safe_from = None;
+        for (i, step) in plan.actions.iter().enumerate() {
+            match self.hooks.advisor.check_safe(&grid, step) {
+                Ok(()) => {
+                    safe_from = Some(i);
+                    break;
+                }
+                Err(why) => {
+                    refused.get_or_insert(why);
+                }
+            }
+        }
+        let help = match safe_from {
+            Some(0) => help,
+            Some(i) => {
+                self.hooks
+                    .advisor
+                    .advise(
+                        &cues,
+                        self.cues.assist_state(),
+                        &plan.actions[i..],
+                        self.now(),
+                    )?
+                    .1
+            }
+            None => {
+                let why = refused.map(|e| e.to_string()).unwrap_or_default();
+                out.push(Action::Error {
+                    line: None,
+                    message: format!("hint withheld: {why}"),
+                });
+                return Ok(());
+            }
+        };
         let Some(help) = help else {
             return Ok(());
         };
         if !asked && self.last_hint.as_ref() == Some(&(help.focus.clone(), help.level)) {
-            return Ok(());
-        }
-        let grid = Arc::new(self.kb.clone());
-        if let Err(unsafe_hint) = self.hooks.advisor.check_safe(&grid, &help.focus) {
-            out.push(Action::Error {
-                line: None,
-                message: format!("hint withheld: {unsafe_hint}"),
-            });
             return Ok(());
         }
         // The realizer has no words of its own for a demonstration: the robot
