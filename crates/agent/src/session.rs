@@ -87,6 +87,8 @@ pub struct Session {
     last_explanation: Option<ExplanationOut>,
     reported_unavailable: Vec<&'static str>,
     said_done: bool,
+    /// What opening the session had to report, said with the first event's actions.
+    at_open: Vec<Action>,
 }
 
 /// Loads every `.krf` file of `dir`, in name order, into one context.
@@ -121,7 +123,7 @@ impl Session {
     /// of the case's.
     pub fn open(config: &SessionConfig, hooks: Hooks) -> Result<Session, AgentError> {
         let domain = Arc::new(load_domain(&config.knowledge_dir)?);
-        let lexicon = Lexicon::load_file(config.knowledge_dir.join("lexicon.krf"))?;
+        let lexicon = Lexicon::load_knowledge_dir(&config.knowledge_dir)?;
         let phrases = Phrases::from_kb(&domain)?;
         let mut case = Context::child(&domain);
         case.load_file(&config.case)?;
@@ -161,9 +163,20 @@ impl Session {
             last_explanation: None,
             reported_unavailable: Vec::new(),
             said_done: false,
+            at_open: Vec::new(),
         };
         session.load_stored_preferences()?;
         session.sync_dialogue_grid();
+        // The robot plans as soon as it sees the organizer, so the first
+        // event is judged against a plan and answered without waiting for one.
+        let mut at_open = Vec::new();
+        if let Err(error) = session.ensure_plan(&mut at_open) {
+            at_open.push(Action::Error {
+                line: None,
+                message: error.to_string(),
+            });
+        }
+        session.at_open = at_open;
         Ok(session)
     }
 
@@ -227,7 +240,8 @@ impl Session {
             Ok(event) => self.handle(&event),
             Err(error) => {
                 self.log(LogKind::Event, None, text);
-                let mut actions = vec![error.to_action()];
+                let mut actions = std::mem::take(&mut self.at_open);
+                actions.push(error.to_action());
                 self.log_actions(&mut actions);
                 actions
             }
@@ -239,7 +253,7 @@ impl Session {
         self.cues.at(event.t);
         let json = serde_json::to_string(event).unwrap_or_default();
         self.log(LogKind::Event, Some(event.t), &json);
-        let mut out = Vec::new();
+        let mut out = std::mem::take(&mut self.at_open);
         let result = match &event.kind {
             EventKind::Placed { med, day, slot } => {
                 self.on_grid_change(med, day, slot, true, &mut out)
@@ -515,18 +529,51 @@ impl Session {
             &plan.actions,
             self.now(),
         )?;
+        if help.is_none() {
+            return Ok(());
+        }
+        // The hint is about the first step the safety guard lets through: a
+        // step that would break a prescription is never suggested.
+        let grid = Arc::new(self.kb.clone());
+        let mut refused = None;
+        let mut safe_from = None;
+        for (i, step) in plan.actions.iter().enumerate() {
+            match self.hooks.advisor.check_safe(&grid, step) {
+                Ok(()) => {
+                    safe_from = Some(i);
+                    break;
+                }
+                Err(why) => {
+                    refused.get_or_insert(why);
+                }
+            }
+        }
+        let help = match safe_from {
+            Some(0) => help,
+            Some(i) => {
+                self.hooks
+                    .advisor
+                    .advise(
+                        &cues,
+                        self.cues.assist_state(),
+                        &plan.actions[i..],
+                        self.now(),
+                    )?
+                    .1
+            }
+            None => {
+                let why = refused.map(|e| e.to_string()).unwrap_or_default();
+                out.push(Action::Error {
+                    line: None,
+                    message: format!("hint withheld: {why}"),
+                });
+                return Ok(());
+            }
+        };
         let Some(help) = help else {
             return Ok(());
         };
         if !asked && self.last_hint.as_ref() == Some(&(help.focus.clone(), help.level)) {
-            return Ok(());
-        }
-        let grid = Arc::new(self.kb.clone());
-        if let Err(unsafe_hint) = self.hooks.advisor.check_safe(&grid, &help.focus) {
-            out.push(Action::Error {
-                line: None,
-                message: format!("hint withheld: {unsafe_hint}"),
-            });
             return Ok(());
         }
         // The realizer has no words of its own for a demonstration: the robot
@@ -598,11 +645,17 @@ impl Session {
         contrast: bool,
         out: &mut Vec<Action>,
     ) -> Result<(), AgentError> {
+        // Alternative plans are made only now: hints do not need them.
+        let plan = match self.hooks.planner.plan_with_alternatives(&self.kb) {
+            Ok(plan) => Some(plan),
+            Err(AgentError::Unavailable { .. }) => None,
+            Err(other) => return Err(other),
+        };
         let request = ExplainRequest {
             query: query.clone(),
             contrast,
             hint: self.last_hint.as_ref().map(|(focus, _)| focus.clone()),
-            plan: self.plan.clone(),
+            plan,
         };
         let explanation = self.hooks.explainer.explain(&self.kb, &request)?;
         out.push(Action::Explain {
