@@ -87,11 +87,50 @@ pub struct Reasoner<S: PreferenceStore> {
     sage: SageParams,
     macfac: MacFacParams,
     pools: FxHashMap<String, OwnerPools>,
-    episodes: OnceCell<Vec<Episode>>,
+    episodes: OnceCell<EpisodeIndex>,
 }
 
+/// The stored episodes, with the newest of each person and label found at once.
+#[derive(Default)]
+struct EpisodeIndex {
+    episodes: Vec<Episode>,
+    by_name: FxHashMap<String, usize>,
+    newest: FxHashMap<(String, Term), usize>,
+    newest_anyone: FxHashMap<Term, usize>,
+}
+
+impl EpisodeIndex {
+    fn push(&mut self, episode: Episode) {
+        let at = self.episodes.len();
+        let label = episode.generic_label();
+        let newer = |slot: &mut usize, episodes: &[Episode]| {
+            if episodes[*slot].at <= episode.at {
+                *slot = at;
+            }
+        };
+        self.by_name.insert(episode.name.clone(), at);
+        let key = (episode.person.clone(), label.clone());
+        match self.newest.get_mut(&key) {
+            Some(slot) => newer(slot, &self.episodes),
+            None => {
+                self.newest.insert(key, at);
+            }
+        }
+        match self.newest_anyone.get_mut(&label) {
+            Some(slot) => newer(slot, &self.episodes),
+            None => {
+                self.newest_anyone.insert(label, at);
+            }
+        }
+        self.episodes.push(episode);
+    }
+}
+
+/// The pools of a person (or of [`POPULATION`]) are stored under this prefix and the name.
+const POOL_PREFIX: &str = "prefs-";
+
 fn person_pool(person: &str) -> String {
-    format!("prefs-{person}")
+    format!("{POOL_PREFIX}{person}")
 }
 
 impl<S: PreferenceStore> Reasoner<S> {
@@ -256,8 +295,8 @@ impl<S: PreferenceStore> Reasoner<S> {
             name: episode.name.clone(),
             krf: episode.to_krf(),
         })?;
-        if let Some(episodes) = self.episodes.get_mut() {
-            episodes.push(episode.clone());
+        if let Some(index) = self.episodes.get_mut() {
+            index.push(episode.clone());
         }
         for owner in [person_pool(&episode.person), person_pool(POPULATION)] {
             self.load_pools(&owner)?;
@@ -436,31 +475,34 @@ impl<S: PreferenceStore> Reasoner<S> {
     /// The episode to cite for a pool member: itself, or the newest case of
     /// the owner that showed the member's label.
     fn cite(&self, owner: &str, member: &str, label: &Term) -> Result<Option<String>, PrefsError> {
-        let episodes = self.episodes()?;
-        if episodes.iter().any(|e| e.name == member) {
+        let index = self.episode_index()?;
+        if index.by_name.contains_key(member) {
             return Ok(Some(member.to_owned()));
         }
-        let mine = |e: &&Episode| owner == person_pool(POPULATION) || owner == person_pool(&e.person);
-        Ok(episodes
-            .iter()
-            .filter(mine)
-            .filter(|e| &e.generic_label() == label)
-            .max_by(|a, b| a.at.total_cmp(&b.at))
-            .map(|e| e.name.clone()))
+        let newest = if owner == person_pool(POPULATION) {
+            index.newest_anyone.get(label)
+        } else {
+            owner
+                .strip_prefix(POOL_PREFIX)
+                .and_then(|person| index.newest.get(&(person.to_owned(), label.clone())))
+        };
+        Ok(newest.map(|&at| index.episodes[at].name.clone()))
+    }
+
+    fn episode_index(&self) -> Result<&EpisodeIndex, PrefsError> {
+        if let Some(index) = self.episodes.get() {
+            return Ok(index);
+        }
+        let mut index = EpisodeIndex::default();
+        for case in self.store.cases()? {
+            index.push(Episode::parse_krf(&case.krf, &case.name)?);
+        }
+        Ok(self.episodes.get_or_init(|| index))
     }
 
     /// Every stored episode, read from the store once.
     pub fn episodes(&self) -> Result<&[Episode], PrefsError> {
-        if let Some(episodes) = self.episodes.get() {
-            return Ok(episodes);
-        }
-        let episodes = self
-            .store
-            .cases()?
-            .iter()
-            .map(|c| Episode::parse_krf(&c.krf, &c.name))
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(self.episodes.get_or_init(|| episodes))
+        Ok(&self.episode_index()?.episodes)
     }
 
     /// Reads the sorting order off the person's first placements; when they
