@@ -221,3 +221,32 @@ fn forgetting_a_preference_withdraws_what_rested_on_it() {
     let again = reasoner.forget("ann", &preference, &week1, WEEK1 + 120.0);
     assert!(again.unwrap_err().to_string().contains("holds no such preference"));
 }
+
+#[test]
+fn a_generalization_cites_its_newest_case() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let mut again = levodopa_correction("ann");
+    again.name = "ann-week2-correction".into();
+    again.at = WEEK1 + WEEK;
+    again.medication.name = Symbol::new("Pramipexole");
+    again.activity.kind = Symbol::new("Yoga");
+    again.preference = term("(prefers user (medicationBeforeActivityBy Pramipexole 0))");
+    reasoner.learn(&again).unwrap();
+
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + 2.0 * WEEK).unwrap();
+    let h = &hypotheses[0];
+    assert!(h.used, "{h:?}");
+    // SAGE merged the two corrections; the newest one is cited.
+    assert!(h.member.contains("gen"), "{h:?}");
+    assert_eq!(h.case.as_deref(), Some("ann-week2-correction"));
+    let why = reasoner
+        .explain("ann", &h.preference, WEEK1 + 2.0 * WEEK)
+        .unwrap();
+    assert_eq!(
+        why.text,
+        "Last week you moved it closer to your yoga class, so I thought you prefer to take Ropinirole immediately before activity."
+    );
+}
