@@ -102,8 +102,16 @@ pub fn run(cmd: PrefsCommand) -> Result<(), Box<dyn std::error::Error>> {
                     }
                     p => p.kind().to_owned(),
                 };
-                let state = if record.is_current() { "" } else { " (retired)" };
-                println!("{} [{}] {detail}{state}", record.term, record.source_label());
+                let state = if record.is_current() {
+                    ""
+                } else {
+                    " (retired)"
+                };
+                println!(
+                    "{} [{}] {detail}{state}",
+                    record.term,
+                    record.source_label()
+                );
                 if record.is_current() {
                     println!("  {}", reasoner.explain(&user, &record.term, now)?.text);
                 }

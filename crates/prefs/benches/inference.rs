@@ -21,14 +21,38 @@ const DOMAIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-
 const CASES: usize = 10_000;
 
 const MEDS: [&str; 8] = [
-    "Levodopa", "Ropinirole", "Pramipexole", "Metformin", "Lisinopril", "Amlodipine",
-    "Omeprazole", "Rasagiline",
+    "Levodopa",
+    "Ropinirole",
+    "Pramipexole",
+    "Metformin",
+    "Lisinopril",
+    "Amlodipine",
+    "Omeprazole",
+    "Rasagiline",
 ];
 const CONSTRAINTS: [&str; 4] = [
-    "takenBeforeActivity", "takenWithFood", "takenOnEmptyStomach", "avoidsGrapefruit",
+    "takenBeforeActivity",
+    "takenWithFood",
+    "takenOnEmptyStomach",
+    "avoidsGrapefruit",
 ];
-const KINDS: [&str; 6] = ["PhysicalTherapy", "DanceClass", "Exercise", "Yoga", "Walk", "TaiChi"];
-const DAYS: [&str; 7] = ["Sunday", "Monday", "Tuesday", "Wednesday", "Thursday", "Friday", "Saturday"];
+const KINDS: [&str; 6] = [
+    "PhysicalTherapy",
+    "DanceClass",
+    "Exercise",
+    "Yoga",
+    "Walk",
+    "TaiChi",
+];
+const DAYS: [&str; 7] = [
+    "Sunday",
+    "Monday",
+    "Tuesday",
+    "Wednesday",
+    "Thursday",
+    "Friday",
+    "Saturday",
+];
 const SLOTS: [&str; 4] = ["morning", "noon", "evening", "bedtime"];
 
 /// A small deterministic generator, so every run builds the same pools.
@@ -36,7 +60,10 @@ struct Lcg(u64);
 
 impl Lcg {
     fn next(&mut self, n: usize) -> usize {
-        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
         ((self.0 >> 33) as usize) % n
     }
 }
@@ -59,7 +86,10 @@ fn episode(person: &str, i: usize, rng: &mut Lcg) -> Episode {
         "prefers",
         [
             Term::sym("user"),
-            Term::app("medicationBeforeActivityBy", [Term::Sym(med), Term::Int(slots_before)]),
+            Term::app(
+                "medicationBeforeActivityBy",
+                [Term::Sym(med), Term::Int(slots_before)],
+            ),
         ],
     );
     Episode {
@@ -84,7 +114,13 @@ fn episode(person: &str, i: usize, rng: &mut Lcg) -> Episode {
 }
 
 /// Pools of `CASES` episodes of `person`, merged by SAGE or all kept as examples.
-fn pools(person: &str, owner: &str, merged: bool, store: &mut MemoryStore, seed: u64) -> OwnerPools {
+fn pools(
+    person: &str,
+    owner: &str,
+    merged: bool,
+    store: &mut MemoryStore,
+    seed: u64,
+) -> OwnerPools {
     let knowledge = PrefsKnowledge::load_dir(DOMAIN).unwrap();
     let sage = SageParams {
         assimilation_threshold: knowledge.assimilation_threshold,
@@ -124,7 +160,9 @@ fn pools(person: &str, owner: &str, merged: bool, store: &mut MemoryStore, seed:
                 let _ = writeln!(krf, "{fact}");
             }
         }
-        pools.add_examples_krf(label.clone(), &krf, &sage, &vocabulary).unwrap();
+        pools
+            .add_examples_krf(label.clone(), &krf, &sage, &vocabulary)
+            .unwrap();
     }
     pools
 }
@@ -147,7 +185,10 @@ fn reasoner(merged: bool) -> (Reasoner<MemoryStore>, Situation) {
     let situation = Situation {
         medications: vec![Medication {
             name: Symbol::new("Safinamide"),
-            constraints: vec![Symbol::new("takenBeforeActivity"), Symbol::new("takenWithFood")],
+            constraints: vec![
+                Symbol::new("takenBeforeActivity"),
+                Symbol::new("takenWithFood"),
+            ],
         }],
         activities: vec![Activity {
             name: Symbol::new("danceFriday"),

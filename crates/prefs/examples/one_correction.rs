@@ -20,7 +20,9 @@ const DOMAIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-
 const WEEK: f64 = 7.0 * 86_400.0;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = std::env::args().nth(1).ok_or("usage: one_correction STORE.krf")?;
+    let path = std::env::args()
+        .nth(1)
+        .ok_or("usage: one_correction STORE.krf")?;
     let mut kb = Context::new();
     for file in DOMAIN_FILES {
         kb.load_file(format!("{DOMAIN}/{file}"))?;
@@ -29,7 +31,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let now = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)?
         .as_secs_f64();
-    let mut reasoner = Reasoner::new(PrefsKnowledge::from_context(kb.clone())?, FileStore::open(&path)?);
+    let mut reasoner = Reasoner::new(
+        PrefsKnowledge::from_context(kb.clone())?,
+        FileStore::open(&path)?,
+    );
     reasoner.learn(&Episode {
         name: "ann-last-week-correction".into(),
         person: "ann".into(),
@@ -47,7 +52,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         slots_before: 0,
         refused_slots_before: Some(1),
-        preference: read_term("(prefers user (medicationBeforeActivityBy Levodopa 0))", "<example>")?,
+        preference: read_term(
+            "(prefers user (medicationBeforeActivityBy Levodopa 0))",
+            "<example>",
+        )?,
     })?;
     let mut week = Context::child(&kb);
     week.load_str(
@@ -56,7 +64,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "<this week>",
     )?;
     for h in reasoner.infer("ann", &Situation::from_context(&week)?, now)? {
-        println!("{} confidence {:.2} from {} used {}", h.preference, h.confidence, h.member, h.used);
+        println!(
+            "{} confidence {:.2} from {} used {}",
+            h.preference, h.confidence, h.member, h.used
+        );
     }
     Ok(())
 }

@@ -188,8 +188,12 @@ impl Episode {
         let pill = Term::sym(CASE_PILL);
         let activity = Term::sym(CASE_ACTIVITY);
         let mut facts = context_facts(&pill, &self.medication, &activity, self.activity.kind);
-        let placed =
-            |n: i64| Term::app("placedSlotsBefore", [pill.clone(), activity.clone(), Term::Int(n)]);
+        let placed = |n: i64| {
+            Term::app(
+                "placedSlotsBefore",
+                [pill.clone(), activity.clone(), Term::Int(n)],
+            )
+        };
         match self.kind {
             EpisodeKind::Placement => facts.push(placed(self.slots_before)),
             EpisodeKind::Correction => {
@@ -199,10 +203,9 @@ impl Episode {
                     [placed(refused), placed(self.slots_before)],
                 ));
             }
-            EpisodeKind::Statement => facts.push(Term::app(
-                "said",
-                [Term::sym("user"), self.generic_label()],
-            )),
+            EpisodeKind::Statement => {
+                facts.push(Term::app("said", [Term::sym("user"), self.generic_label()]))
+            }
         }
         facts.push(self.generic_label());
         facts
@@ -210,7 +213,11 @@ impl Episode {
 
     /// The episode as a case for SME and SAGE.
     pub fn case(&self, vocabulary: &Vocabulary) -> Result<Case, PrefsError> {
-        Ok(Case::from_facts(&self.name, &self.case_facts(), vocabulary)?)
+        Ok(Case::from_facts(
+            &self.name,
+            &self.case_facts(),
+            vocabulary,
+        )?)
     }
 
     /// The episode as `.krf` text that [`Episode::parse_krf`] reads back.
@@ -278,7 +285,8 @@ impl Episode {
                 .filter(|a| a.len() == n)
                 .ok_or_else(|| bad(&format!("no ({key} ...) fact with {n} arguments")))
         };
-        let sym = |t: &Term, what: &str| t.as_sym().ok_or_else(|| bad(&format!("{what} is a name")));
+        let sym =
+            |t: &Term, what: &str| t.as_sym().ok_or_else(|| bad(&format!("{what} is a name")));
         let string = |t: &Term, what: &str| match t {
             Term::Str(s) => Ok(s.to_string()),
             _ => Err(bad(&format!("{what} is a string"))),
@@ -286,7 +294,9 @@ impl Episode {
         let head = get("episode", 4)?;
         let kind = sym(&head[1], "the kind")
             .and_then(|k| EpisodeKind::from_name(k.as_str()).ok_or_else(|| bad("unknown kind")))?;
-        let at = head[2].as_number().ok_or_else(|| bad("the time is a number"))?;
+        let at = head[2]
+            .as_number()
+            .ok_or_else(|| bad("the time is a number"))?;
         let med = get("episodeMedication", 3)?;
         let constraints = med[2]
             .items()
@@ -343,8 +353,14 @@ fn context_facts(pill: &Term, medication: &Medication, activity: &Term, kind: Sy
         "isa",
         [activity.clone(), Term::sym("PhysicalActivity")],
     ));
-    facts.push(Term::app("activityKind", [activity.clone(), Term::Sym(kind)]));
-    facts.push(Term::app("scheduledAround", [pill.clone(), activity.clone()]));
+    facts.push(Term::app(
+        "activityKind",
+        [activity.clone(), Term::Sym(kind)],
+    ));
+    facts.push(Term::app(
+        "scheduledAround",
+        [pill.clone(), activity.clone()],
+    ));
     facts
 }
 
@@ -373,7 +389,12 @@ pub(crate) fn substitute(term: &Term, map: &FxHashMap<Term, Term>) -> Term {
         return to.clone();
     }
     match term {
-        Term::List(items) => Term::List(items.iter().map(|t| substitute(t, map)).collect::<Arc<[Term]>>()),
+        Term::List(items) => Term::List(
+            items
+                .iter()
+                .map(|t| substitute(t, map))
+                .collect::<Arc<[Term]>>(),
+        ),
         other => other.clone(),
     }
 }
@@ -400,8 +421,11 @@ mod tests {
             },
             slots_before: 0,
             refused_slots_before: Some(1),
-            preference: read_term("(prefers user (medicationBeforeActivityBy Levodopa 0))", "t")
-                .unwrap(),
+            preference: read_term(
+                "(prefers user (medicationBeforeActivityBy Levodopa 0))",
+                "t",
+            )
+            .unwrap(),
         }
     }
 

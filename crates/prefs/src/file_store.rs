@@ -47,7 +47,8 @@ impl FileStore {
             let args = fact.args();
             match (fact.functor().map(Symbol::as_str), args) {
                 (Some("preferenceRecord"), [Term::Str(person), ..]) => {
-                    let record = record_of(&args[1..]).ok_or_else(|| bad("malformed preference record"))?;
+                    let record =
+                        record_of(&args[1..]).ok_or_else(|| bad("malformed preference record"))?;
                     store.remember_person(person);
                     store.memory.commit(person, &record)?;
                 }
@@ -252,10 +253,19 @@ mod tests {
         let mut store = FileStore::open(&path).unwrap();
         let term = read_term("(prefers user (sortOrder byDay))", "t").unwrap();
         let records = [
-            PreferenceRecord::new(term.clone(), Provenance::Stated { said: "one \"day\" at a time".into() }, 10.0),
             PreferenceRecord::new(
                 term.clone(),
-                Provenance::Analogy { case: "ann-1".into(), score: 0.75 },
+                Provenance::Stated {
+                    said: "one \"day\" at a time".into(),
+                },
+                10.0,
+            ),
+            PreferenceRecord::new(
+                term.clone(),
+                Provenance::Analogy {
+                    case: "ann-1".into(),
+                    score: 0.75,
+                },
                 11.5,
             ),
         ];
@@ -264,14 +274,27 @@ mod tests {
         }
         store.retire("ann", &term, 12.0).unwrap();
         store
-            .add_case(&StoredCase { person: "ann".into(), name: "ann-1".into(), krf: "(a \"b\")".into() })
+            .add_case(&StoredCase {
+                person: "ann".into(),
+                name: "ann-1".into(),
+                krf: "(a \"b\")".into(),
+            })
             .unwrap();
-        store.save_pool("prefs-ann", "(casePartition \"x\" y)").unwrap();
+        store
+            .save_pool("prefs-ann", "(casePartition \"x\" y)")
+            .unwrap();
         let back = FileStore::open(&path).unwrap();
         assert_eq!(back.history("ann").unwrap(), store.history("ann").unwrap());
-        assert!(back.history("ann").unwrap().iter().all(|r| r.retired_at == Some(12.0)));
+        assert!(back
+            .history("ann")
+            .unwrap()
+            .iter()
+            .all(|r| r.retired_at == Some(12.0)));
         assert_eq!(back.cases().unwrap(), store.cases().unwrap());
-        assert_eq!(back.pool("prefs-ann").unwrap().as_deref(), Some("(casePartition \"x\" y)"));
+        assert_eq!(
+            back.pool("prefs-ann").unwrap().as_deref(),
+            Some("(casePartition \"x\" y)")
+        );
         assert_eq!(back.people(), ["ann"]);
     }
 
@@ -281,7 +304,10 @@ mod tests {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(&path, "(preferenceRecord \"ann\" oops)\n").unwrap();
         let err = FileStore::open(&path).unwrap_err().to_string();
-        assert!(err.contains("prefs.krf") && err.contains("malformed"), "{err}");
+        assert!(
+            err.contains("prefs.krf") && err.contains("malformed"),
+            "{err}"
+        );
         std::fs::write(&path, "(preferenceRecord \"ann\"").unwrap();
         assert!(FileStore::open(&path).is_err());
     }

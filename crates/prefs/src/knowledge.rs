@@ -73,17 +73,21 @@ impl PrefsKnowledge {
         let evidence = number("sortOrderEvidence")?;
         if evidence < 1.0 || evidence.fract() != 0.0 {
             return Err(PrefsError::Knowledge {
-                what: format!("(sortOrderEvidence {evidence}) must be a whole number of placements"),
+                what: format!(
+                    "(sortOrderEvidence {evidence}) must be a whole number of placements"
+                ),
             });
         }
         let mut sort_order_signs = Vec::new();
         for args in first_args(&kb, "sortOrderShownBy", 3) {
             match (args[0].as_sym(), args[1].as_sym(), args[2].as_sym()) {
-                (Some(order), Some(same), Some(different)) => sort_order_signs.push(SortOrderSign {
-                    order,
-                    same,
-                    different,
-                }),
+                (Some(order), Some(same), Some(different)) => {
+                    sort_order_signs.push(SortOrderSign {
+                        order,
+                        same,
+                        different,
+                    })
+                }
                 _ => {
                     return Err(PrefsError::Knowledge {
                         what: "(sortOrderShownBy ORDER SAME DIFFERENT) takes three symbols".into(),
@@ -242,7 +246,10 @@ mod tests {
     #[test]
     fn a_missing_threshold_is_named() {
         let err = knowledge("(sortOrderEvidence 3)").unwrap_err();
-        assert!(err.to_string().contains("analogyConfidenceThreshold"), "{err}");
+        assert!(
+            err.to_string().contains("analogyConfidenceThreshold"),
+            "{err}"
+        );
         let err = knowledge(&BASE.replace("(sortOrderEvidence 3)", "(sortOrderEvidence 2.5)"))
             .unwrap_err();
         assert!(err.to_string().contains("whole number"), "{err}");

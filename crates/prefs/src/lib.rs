@@ -46,7 +46,10 @@ mod sort_order;
 mod speech;
 mod store;
 
-pub use episode::{probe_case, Activity, Episode, EpisodeKind, Medication, Situation, CASE_ACTIVITY, CASE_PILL, EVIDENCE_PREDICATES};
+pub use episode::{
+    probe_case, Activity, Episode, EpisodeKind, Medication, Situation, CASE_ACTIVITY, CASE_PILL,
+    EVIDENCE_PREDICATES,
+};
 pub use error::PrefsError;
 pub use file_store::FileStore;
 pub use knowledge::{PrefsKnowledge, SortOrderSign, DOMAIN_FILES};

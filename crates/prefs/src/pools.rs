@@ -13,8 +13,8 @@ use std::fmt::Write as _;
 use candor_analogy::{Case, Library, MacFacParams, Pool, SageParams, Vocabulary, SKOLEM};
 use candor_kb::{read_knowledge, Statement, Symbol, Term};
 
-use crate::error::PrefsError;
 use crate::episode::Episode;
+use crate::error::PrefsError;
 use crate::store::PreferenceStore;
 
 /// One SAGE pool: the cases that showed one preference.
@@ -68,7 +68,11 @@ impl OwnerPools {
             .iter()
             .map(|p| {
                 p.pool.examples().len()
-                    + p.pool.generalizations().iter().map(|g| g.size()).sum::<usize>()
+                    + p.pool
+                        .generalizations()
+                        .iter()
+                        .map(|g| g.size())
+                        .sum::<usize>()
             })
             .sum()
     }
@@ -126,7 +130,12 @@ impl OwnerPools {
         params: &SageParams,
         vocabulary: &Vocabulary,
     ) -> Result<(), PrefsError> {
-        let mut pool = Pool::parse_krf(pool_krf, &self.owner, params.sme.clone(), vocabulary.clone())?;
+        let mut pool = Pool::parse_krf(
+            pool_krf,
+            &self.owner,
+            params.sme.clone(),
+            vocabulary.clone(),
+        )?;
         pool.set_params(params.clone());
         self.partitions.push(Partition { label, pool });
         self.retrieval = None;

@@ -9,7 +9,7 @@ use candor_analogy::{MacFacParams, SageParams, Vocabulary};
 use candor_kb::{Context, Proof, QueryOptions, Source, Symbol, Term};
 use rustc_hash::{FxHashMap, FxHashSet};
 
-use crate::episode::{probe_case, EVIDENCE_PREDICATES, Episode, EpisodeKind, Situation};
+use crate::episode::{probe_case, Episode, EpisodeKind, Situation, EVIDENCE_PREDICATES};
 use crate::error::PrefsError;
 use crate::knowledge::PrefsKnowledge;
 use crate::pools::OwnerPools;
@@ -429,9 +429,9 @@ impl<S: PreferenceStore> Reasoner<S> {
         at: f64,
     ) -> Result<Hypothesis, PrefsError> {
         let current = self.preferences(person)?;
-        let given = current
-            .iter()
-            .any(|r| r.is_given() && (r.term == preference || self.contradicts(&r.term, &preference)));
+        let given = current.iter().any(|r| {
+            r.is_given() && (r.term == preference || self.contradicts(&r.term, &preference))
+        });
         let used = !given && confidence >= self.knowledge.confidence_threshold;
         let question = if used || given {
             None
@@ -518,13 +518,15 @@ impl<S: PreferenceStore> Reasoner<S> {
         };
         let preference = Term::app(
             "prefers",
-            [Term::sym("user"), Term::app("sortOrder", [Term::Sym(order)])],
+            [
+                Term::sym("user"),
+                Term::app("sortOrder", [Term::Sym(order)]),
+            ],
         );
         let current = self.preferences(person)?;
-        if current
-            .iter()
-            .any(|r| r.term == preference || (r.is_given() && self.contradicts(&r.term, &preference)))
-        {
+        if current.iter().any(|r| {
+            r.term == preference || (r.is_given() && self.contradicts(&r.term, &preference))
+        }) {
             return Ok(None);
         }
         let evidence = placements[..self.knowledge.sort_order_evidence]
@@ -579,7 +581,12 @@ impl<S: PreferenceStore> Reasoner<S> {
             (Provenance::Stated { .. }, None) => (given("stated", record.at)?, None),
             (Provenance::Corrected { .. }, None) => (given("corrected", record.at)?, None),
             (Provenance::Observed { .. }, None) => (
-                fill(k, "sourceTemplate", "observed", &[("preference", phrase.clone())])?,
+                fill(
+                    k,
+                    "sourceTemplate",
+                    "observed",
+                    &[("preference", phrase.clone())],
+                )?,
                 None,
             ),
             (Provenance::Analogy { case, .. }, None) => {
@@ -636,7 +643,11 @@ impl<S: PreferenceStore> Reasoner<S> {
         week: &Arc<Context>,
         at: f64,
     ) -> Result<Forgetting, PrefsError> {
-        if !self.preferences(person)?.iter().any(|r| &r.term == preference) {
+        if !self
+            .preferences(person)?
+            .iter()
+            .any(|r| &r.term == preference)
+        {
             return Err(not_held(person, preference));
         }
         let mut context = self.context(person, week)?;

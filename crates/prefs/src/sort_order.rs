@@ -22,7 +22,11 @@ impl Placement {
     pub fn term(&self) -> Term {
         Term::app(
             "placed",
-            [Term::Sym(self.med), Term::Sym(self.day), Term::Sym(self.slot)],
+            [
+                Term::Sym(self.med),
+                Term::Sym(self.day),
+                Term::Sym(self.slot),
+            ],
         )
     }
 
@@ -83,7 +87,10 @@ mod tests {
             placed("Levodopa", "Tuesday"),
             placed("VitaminD", "Tuesday"),
         ];
-        assert_eq!(sort_order_shown(&k, &first).map(Symbol::as_str), Some("byMedication"));
+        assert_eq!(
+            sort_order_shown(&k, &first).map(Symbol::as_str),
+            Some("byMedication")
+        );
     }
 
     #[test]
@@ -94,7 +101,10 @@ mod tests {
             placed("VitaminD", "Sunday"),
             placed("Metformin", "Sunday"),
         ];
-        assert_eq!(sort_order_shown(&k, &first).map(Symbol::as_str), Some("byDay"));
+        assert_eq!(
+            sort_order_shown(&k, &first).map(Symbol::as_str),
+            Some("byDay")
+        );
     }
 
     #[test]

@@ -26,7 +26,8 @@ pub fn fill(
         .ok_or_else(|| PrefsError::Knowledge {
             what: format!("no {what} template"),
         })?;
-    let template = Template::parse(&text, &what).map_err(|why| PrefsError::Knowledge { what: why })?;
+    let template =
+        Template::parse(&text, &what).map_err(|why| PrefsError::Knowledge { what: why })?;
     template
         .fill(&|name| {
             values
@@ -51,7 +52,10 @@ pub fn spoken(knowledge: &PrefsKnowledge, term: &Term) -> String {
 }
 
 /// A preference as it reads after "you prefer to", such as "take Levodopa immediately before activity".
-pub fn preference_phrase(knowledge: &PrefsKnowledge, preference: &Term) -> Result<String, PrefsError> {
+pub fn preference_phrase(
+    knowledge: &PrefsKnowledge,
+    preference: &Term,
+) -> Result<String, PrefsError> {
     let parts = preference_parts(preference)?;
     let pred = Term::Sym(parts.pred);
     let text = knowledge
@@ -65,7 +69,10 @@ pub fn preference_phrase(knowledge: &PrefsKnowledge, preference: &Term) -> Resul
         let position: usize = name.parse().ok()?;
         let value = parts.args.get(position.checked_sub(1)?)?;
         let table = knowledge
-            .values("argumentPhrase", &[pred.clone(), Term::Int(position as i64)])
+            .values(
+                "argumentPhrase",
+                &[pred.clone(), Term::Int(position as i64)],
+            )
             .into_iter()
             .find_map(|t| t.as_sym());
         table

@@ -152,7 +152,9 @@ fn episodes_that_disagree_lead_to_a_confirmation_question() {
     reasoner.learn(&later).unwrap();
 
     let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
-    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + 2.0 * WEEK).unwrap();
+    let hypotheses = reasoner
+        .infer("ann", &situation, WEEK1 + 2.0 * WEEK)
+        .unwrap();
     assert!(hypotheses.len() >= 2, "{hypotheses:?}");
     for h in &hypotheses {
         assert!(!h.used, "{h:?}");
@@ -164,10 +166,11 @@ fn episodes_that_disagree_lead_to_a_confirmation_question() {
         .collect();
     assert!(texts.contains(&"So you prefer to take Ropinirole immediately before activity?"));
     assert!(texts.contains(&"So you prefer to take Ropinirole a few hours before activity?"));
-    assert!(reasoner.preferences("ann").unwrap().iter().all(|r| !r
-        .term
-        .to_string()
-        .contains("Ropinirole")));
+    assert!(reasoner
+        .preferences("ann")
+        .unwrap()
+        .iter()
+        .all(|r| !r.term.to_string().contains("Ropinirole")));
 }
 
 #[test]
@@ -180,7 +183,12 @@ fn a_stated_preference_overrides_an_inferred_one() {
     let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
     let stated = term("(prefers user (medicationBeforeActivityBy Ropinirole 1))");
     let outcome = reasoner
-        .state("ann", stated.clone(), "a few hours before dance", WEEK1 + WEEK + 60.0)
+        .state(
+            "ann",
+            stated.clone(),
+            "a few hours before dance",
+            WEEK1 + WEEK + 60.0,
+        )
         .unwrap();
     assert_eq!(
         outcome,
@@ -194,10 +202,18 @@ fn a_stated_preference_overrides_an_inferred_one() {
         .into_iter()
         .map(|r| r.term)
         .collect();
-    assert!(held.contains(&stated) && !held.contains(&inferred), "{held:?}");
+    assert!(
+        held.contains(&stated) && !held.contains(&inferred),
+        "{held:?}"
+    );
     // Inferring again does not override what the person said.
-    let again = reasoner.infer("ann", &situation, WEEK1 + WEEK + 120.0).unwrap();
-    assert!(again.iter().all(|h| !h.used && h.question.is_none()), "{again:?}");
+    let again = reasoner
+        .infer("ann", &situation, WEEK1 + WEEK + 120.0)
+        .unwrap();
+    assert!(
+        again.iter().all(|h| !h.used && h.question.is_none()),
+        "{again:?}"
+    );
 }
 
 #[test]
@@ -211,7 +227,9 @@ fn forgetting_a_preference_withdraws_what_rested_on_it() {
            (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")"#,
     );
     let preference = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
-    let forgetting = reasoner.forget("ann", &preference, &week1, WEEK1 + 60.0).unwrap();
+    let forgetting = reasoner
+        .forget("ann", &preference, &week1, WEEK1 + 60.0)
+        .unwrap();
     let replan: Vec<String> = forgetting.replan.iter().map(Term::to_string).collect();
     assert_eq!(replan, ["(beforeActivity Levodopa Wednesday noon appt)"]);
     assert!(forgetting
@@ -219,7 +237,10 @@ fn forgetting_a_preference_withdraws_what_rested_on_it() {
         .contains(&term("(medicationBeforeActivityBy Levodopa 0)")));
     assert!(reasoner.preferences("ann").unwrap().is_empty());
     let again = reasoner.forget("ann", &preference, &week1, WEEK1 + 120.0);
-    assert!(again.unwrap_err().to_string().contains("holds no such preference"));
+    assert!(again
+        .unwrap_err()
+        .to_string()
+        .contains("holds no such preference"));
 }
 
 #[test]
@@ -236,7 +257,9 @@ fn a_generalization_cites_its_newest_case() {
     reasoner.learn(&again).unwrap();
 
     let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
-    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + 2.0 * WEEK).unwrap();
+    let hypotheses = reasoner
+        .infer("ann", &situation, WEEK1 + 2.0 * WEEK)
+        .unwrap();
     let h = &hypotheses[0];
     assert!(h.used, "{h:?}");
     // SAGE merged the two corrections; the newest one is cited.

@@ -111,5 +111,9 @@ fn the_planner_sorts_in_the_order_the_first_placements_show() {
     // One day at a time: both of Sunday's pills (day 0) before Monday's first.
     let day = |step: &str| step.split(' ').nth(2).map(str::to_owned);
     let days: Vec<_> = plan.iter().take(3).map(|s| day(s)).collect();
-    assert_eq!(days, [Some("0".into()), Some("0".into()), Some("1".into())], "{plan:?}");
+    assert_eq!(
+        days,
+        [Some("0".into()), Some("0".into()), Some("1".into())],
+        "{plan:?}"
+    );
 }
