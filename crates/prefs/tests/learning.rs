@@ -273,3 +273,28 @@ fn a_generalization_cites_its_newest_case() {
         "Last week you moved it closer to your yoga class, so I thought you prefer to take Ropinirole immediately before activity."
     );
 }
+
+#[test]
+fn the_confidence_threshold_is_read_from_knowledge() {
+    let mut kb = Context::new();
+    for file in candor_prefs::DOMAIN_FILES {
+        let text = std::fs::read_to_string(format!("{DOMAIN}/{file}")).unwrap();
+        let text = text.replace(
+            "(analogyConfidenceThreshold 0.6)",
+            "(analogyConfidenceThreshold 0.9)",
+        );
+        kb.load_str(&text, file).unwrap();
+    }
+    let domain = Arc::new(kb);
+    let mut reasoner = reasoner(&domain);
+    assert_eq!(reasoner.knowledge().confidence_threshold, 0.9);
+    // Another person's case: 0.8 confident, now below the threshold.
+    reasoner.learn(&levodopa_correction("bob")).unwrap();
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let h = &reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap()[0];
+    assert!(!h.used, "{h:?}");
+    assert_eq!(
+        h.question.as_ref().map(|q| q.text.as_str()),
+        Some("So you prefer to take Ropinirole immediately before activity?")
+    );
+}
