@@ -16,6 +16,7 @@ use candor_kb::{read_knowledge, read_term, Context, Statement, Symbol, Term};
 use rustc_hash::FxHashMap;
 
 use crate::error::PrefsError;
+use crate::knowledge::PrefsKnowledge;
 
 /// The generic entity a case gives the episode's medication.
 pub const CASE_PILL: &str = "pill1";
@@ -170,6 +171,87 @@ pub struct Episode {
 }
 
 impl Episode {
+    /// The episode a correction heard by candor-dialogue shows, such as
+    /// `(correction (pillAt Levodopa Wednesday morning) (pillAt Levodopa Wednesday noon))`:
+    /// the wanted place measured in slots (by the `slotIndex` facts) before
+    /// the first activity of that day at or after it. `None` when the
+    /// medication is not in the situation or no activity follows the place.
+    pub fn from_correction(
+        knowledge: &PrefsKnowledge,
+        situation: &Situation,
+        correction: &Term,
+        (name, person, at): (&str, &str, f64),
+    ) -> Result<Option<Episode>, PrefsError> {
+        let bad = || PrefsError::NotAPreference {
+            term: correction.to_string(),
+            why: "a correction is (correction (pillAt MED DAY SLOT) (pillAt MED DAY SLOT))".into(),
+        };
+        let place = |t: &Term| -> Option<(Symbol, Symbol, i64)> {
+            let [med, day, slot] = t.args() else {
+                return None;
+            };
+            if t.functor()?.as_str() != "pillAt" {
+                return None;
+            }
+            let index = knowledge
+                .values("slotIndex", std::slice::from_ref(slot))
+                .first()?
+                .as_number()?;
+            Some((med.as_sym()?, day.as_sym()?, index as i64))
+        };
+        if correction.functor().map(Symbol::as_str) != Some("correction") {
+            return Err(bad());
+        }
+        let [refused, wanted] = correction.args() else {
+            return Err(bad());
+        };
+        let (Some(refused), Some((med, day, wanted))) = (place(refused), place(wanted)) else {
+            return Err(bad());
+        };
+        let Some(medication) = situation.medication(med) else {
+            return Ok(None);
+        };
+        let slot_of = |a: &Activity| {
+            knowledge
+                .values("slotIndex", &[Term::Sym(a.slot)])
+                .first()
+                .and_then(Term::as_number)
+                .map(|n| n as i64)
+        };
+        let Some((activity, activity_slot)) = situation
+            .activities
+            .iter()
+            .filter(|a| a.day == day)
+            .filter_map(|a| Some((a, slot_of(a)?)))
+            .filter(|(_, s)| *s >= wanted)
+            .min_by_key(|(_, s)| *s)
+        else {
+            return Ok(None);
+        };
+        let slots_before = activity_slot - wanted;
+        Ok(Some(Episode {
+            name: name.to_owned(),
+            person: person.to_owned(),
+            kind: EpisodeKind::Correction,
+            at,
+            medication: medication.clone(),
+            activity: activity.clone(),
+            slots_before,
+            refused_slots_before: (refused.0 == med && refused.1 == day)
+                .then_some(activity_slot - refused.2),
+            preference: Term::app(
+                "prefers",
+                [
+                    Term::sym("user"),
+                    Term::app(
+                        "medicationBeforeActivityBy",
+                        [Term::Sym(med), Term::Int(slots_before)],
+                    ),
+                ],
+            ),
+        }))
+    }
+
     /// The substitution from real names to the case's generic entities.
     fn generic(&self) -> FxHashMap<Term, Term> {
         let mut map = FxHashMap::default();

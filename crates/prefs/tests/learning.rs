@@ -298,3 +298,39 @@ fn the_confidence_threshold_is_read_from_knowledge() {
         Some("So you prefer to take Ropinirole immediately before activity?")
     );
 }
+
+#[test]
+fn a_heard_correction_becomes_an_episode_measured_from_the_activity() {
+    let domain = domain();
+    let knowledge = PrefsKnowledge::from_context(domain.clone()).unwrap();
+    let week1 = week(
+        &domain,
+        r#"(isa Levodopa Medication) (takenBeforeActivity Levodopa)
+           (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")"#,
+    );
+    let situation = Situation::from_context(&week1).unwrap();
+    let correction =
+        term("(correction (pillAt Levodopa Wednesday morning) (pillAt Levodopa Wednesday noon))");
+    let episode = Episode::from_correction(
+        &knowledge,
+        &situation,
+        &correction,
+        ("ann-week1-correction", "ann", WEEK1),
+    )
+    .unwrap()
+    .unwrap();
+    assert_eq!(episode, levodopa_correction("ann"));
+    let monday =
+        term("(correction (pillAt Levodopa Monday morning) (pillAt Levodopa Monday noon))");
+    assert_eq!(
+        Episode::from_correction(&knowledge, &situation, &monday, ("x", "ann", WEEK1)).unwrap(),
+        None
+    );
+    assert!(Episode::from_correction(
+        &knowledge,
+        &situation,
+        &term("(correction a)"),
+        ("x", "ann", 0.0)
+    )
+    .is_err());
+}
