@@ -16,6 +16,7 @@ use candor_kb::{read_knowledge, read_term, Context, Statement, Symbol, Term};
 use rustc_hash::FxHashMap;
 
 use crate::error::PrefsError;
+use crate::knowledge::PrefsKnowledge;
 
 /// The generic entity a case gives the episode's medication.
 pub const CASE_PILL: &str = "pill1";
@@ -170,6 +171,87 @@ pub struct Episode {
 }
 
 impl Episode {
+    /// The episode a correction heard by candor-dialogue shows, such as
+    /// `(correction (pillAt Levodopa Wednesday morning) (pillAt Levodopa Wednesday noon))`:
+    /// the wanted place measured in slots (by the `slotIndex` facts) before
+    /// the first activity of that day at or after it. `None` when the
+    /// medication is not in the situation or no activity follows the place.
+    pub fn from_correction(
+        knowledge: &PrefsKnowledge,
+        situation: &Situation,
+        correction: &Term,
+        (name, person, at): (&str, &str, f64),
+    ) -> Result<Option<Episode>, PrefsError> {
+        let bad = || PrefsError::NotAPreference {
+            term: correction.to_string(),
+            why: "a correction is (correction (pillAt MED DAY SLOT) (pillAt MED DAY SLOT))".into(),
+        };
+        let place = |t: &Term| -> Option<(Symbol, Symbol, i64)> {
+            let [med, day, slot] = t.args() else {
+                return None;
+            };
+            if t.functor()?.as_str() != "pillAt" {
+                return None;
+            }
+            let index = knowledge
+                .values("slotIndex", std::slice::from_ref(slot))
+                .first()?
+                .as_number()?;
+            Some((med.as_sym()?, day.as_sym()?, index as i64))
+        };
+        if correction.functor().map(Symbol::as_str) != Some("correction") {
+            return Err(bad());
+        }
+        let [refused, wanted] = correction.args() else {
+            return Err(bad());
+        };
+        let (Some(refused), Some((med, day, wanted))) = (place(refused), place(wanted)) else {
+            return Err(bad());
+        };
+        let Some(medication) = situation.medication(med) else {
+            return Ok(None);
+        };
+        let slot_of = |a: &Activity| {
+            knowledge
+                .values("slotIndex", &[Term::Sym(a.slot)])
+                .first()
+                .and_then(Term::as_number)
+                .map(|n| n as i64)
+        };
+        let Some((activity, activity_slot)) = situation
+            .activities
+            .iter()
+            .filter(|a| a.day == day)
+            .filter_map(|a| Some((a, slot_of(a)?)))
+            .filter(|(_, s)| *s >= wanted)
+            .min_by_key(|(_, s)| *s)
+        else {
+            return Ok(None);
+        };
+        let slots_before = activity_slot - wanted;
+        Ok(Some(Episode {
+            name: name.to_owned(),
+            person: person.to_owned(),
+            kind: EpisodeKind::Correction,
+            at,
+            medication: medication.clone(),
+            activity: activity.clone(),
+            slots_before,
+            refused_slots_before: (refused.0 == med && refused.1 == day)
+                .then_some(activity_slot - refused.2),
+            preference: Term::app(
+                "prefers",
+                [
+                    Term::sym("user"),
+                    Term::app(
+                        "medicationBeforeActivityBy",
+                        [Term::Sym(med), Term::Int(slots_before)],
+                    ),
+                ],
+            ),
+        }))
+    }
+
     /// The substitution from real names to the case's generic entities.
     fn generic(&self) -> FxHashMap<Term, Term> {
         let mut map = FxHashMap::default();
@@ -188,8 +270,12 @@ impl Episode {
         let pill = Term::sym(CASE_PILL);
         let activity = Term::sym(CASE_ACTIVITY);
         let mut facts = context_facts(&pill, &self.medication, &activity, self.activity.kind);
-        let placed =
-            |n: i64| Term::app("placedSlotsBefore", [pill.clone(), activity.clone(), Term::Int(n)]);
+        let placed = |n: i64| {
+            Term::app(
+                "placedSlotsBefore",
+                [pill.clone(), activity.clone(), Term::Int(n)],
+            )
+        };
         match self.kind {
             EpisodeKind::Placement => facts.push(placed(self.slots_before)),
             EpisodeKind::Correction => {
@@ -199,10 +285,9 @@ impl Episode {
                     [placed(refused), placed(self.slots_before)],
                 ));
             }
-            EpisodeKind::Statement => facts.push(Term::app(
-                "said",
-                [Term::sym("user"), self.generic_label()],
-            )),
+            EpisodeKind::Statement => {
+                facts.push(Term::app("said", [Term::sym("user"), self.generic_label()]))
+            }
         }
         facts.push(self.generic_label());
         facts
@@ -210,7 +295,11 @@ impl Episode {
 
     /// The episode as a case for SME and SAGE.
     pub fn case(&self, vocabulary: &Vocabulary) -> Result<Case, PrefsError> {
-        Ok(Case::from_facts(&self.name, &self.case_facts(), vocabulary)?)
+        Ok(Case::from_facts(
+            &self.name,
+            &self.case_facts(),
+            vocabulary,
+        )?)
     }
 
     /// The episode as `.krf` text that [`Episode::parse_krf`] reads back.
@@ -278,7 +367,8 @@ impl Episode {
                 .filter(|a| a.len() == n)
                 .ok_or_else(|| bad(&format!("no ({key} ...) fact with {n} arguments")))
         };
-        let sym = |t: &Term, what: &str| t.as_sym().ok_or_else(|| bad(&format!("{what} is a name")));
+        let sym =
+            |t: &Term, what: &str| t.as_sym().ok_or_else(|| bad(&format!("{what} is a name")));
         let string = |t: &Term, what: &str| match t {
             Term::Str(s) => Ok(s.to_string()),
             _ => Err(bad(&format!("{what} is a string"))),
@@ -286,7 +376,9 @@ impl Episode {
         let head = get("episode", 4)?;
         let kind = sym(&head[1], "the kind")
             .and_then(|k| EpisodeKind::from_name(k.as_str()).ok_or_else(|| bad("unknown kind")))?;
-        let at = head[2].as_number().ok_or_else(|| bad("the time is a number"))?;
+        let at = head[2]
+            .as_number()
+            .ok_or_else(|| bad("the time is a number"))?;
         let med = get("episodeMedication", 3)?;
         let constraints = med[2]
             .items()
@@ -343,8 +435,14 @@ fn context_facts(pill: &Term, medication: &Medication, activity: &Term, kind: Sy
         "isa",
         [activity.clone(), Term::sym("PhysicalActivity")],
     ));
-    facts.push(Term::app("activityKind", [activity.clone(), Term::Sym(kind)]));
-    facts.push(Term::app("scheduledAround", [pill.clone(), activity.clone()]));
+    facts.push(Term::app(
+        "activityKind",
+        [activity.clone(), Term::Sym(kind)],
+    ));
+    facts.push(Term::app(
+        "scheduledAround",
+        [pill.clone(), activity.clone()],
+    ));
     facts
 }
 
@@ -373,7 +471,12 @@ pub(crate) fn substitute(term: &Term, map: &FxHashMap<Term, Term>) -> Term {
         return to.clone();
     }
     match term {
-        Term::List(items) => Term::List(items.iter().map(|t| substitute(t, map)).collect::<Arc<[Term]>>()),
+        Term::List(items) => Term::List(
+            items
+                .iter()
+                .map(|t| substitute(t, map))
+                .collect::<Arc<[Term]>>(),
+        ),
         other => other.clone(),
     }
 }
@@ -400,8 +503,11 @@ mod tests {
             },
             slots_before: 0,
             refused_slots_before: Some(1),
-            preference: read_term("(prefers user (medicationBeforeActivityBy Levodopa 0))", "t")
-                .unwrap(),
+            preference: read_term(
+                "(prefers user (medicationBeforeActivityBy Levodopa 0))",
+                "t",
+            )
+            .unwrap(),
         }
     }
 

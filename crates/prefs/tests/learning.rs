@@ -152,7 +152,9 @@ fn episodes_that_disagree_lead_to_a_confirmation_question() {
     reasoner.learn(&later).unwrap();
 
     let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
-    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + 2.0 * WEEK).unwrap();
+    let hypotheses = reasoner
+        .infer("ann", &situation, WEEK1 + 2.0 * WEEK)
+        .unwrap();
     assert!(hypotheses.len() >= 2, "{hypotheses:?}");
     for h in &hypotheses {
         assert!(!h.used, "{h:?}");
@@ -164,10 +166,11 @@ fn episodes_that_disagree_lead_to_a_confirmation_question() {
         .collect();
     assert!(texts.contains(&"So you prefer to take Ropinirole immediately before activity?"));
     assert!(texts.contains(&"So you prefer to take Ropinirole a few hours before activity?"));
-    assert!(reasoner.preferences("ann").unwrap().iter().all(|r| !r
-        .term
-        .to_string()
-        .contains("Ropinirole")));
+    assert!(reasoner
+        .preferences("ann")
+        .unwrap()
+        .iter()
+        .all(|r| !r.term.to_string().contains("Ropinirole")));
 }
 
 #[test]
@@ -180,7 +183,12 @@ fn a_stated_preference_overrides_an_inferred_one() {
     let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
     let stated = term("(prefers user (medicationBeforeActivityBy Ropinirole 1))");
     let outcome = reasoner
-        .state("ann", stated.clone(), "a few hours before dance", WEEK1 + WEEK + 60.0)
+        .state(
+            "ann",
+            stated.clone(),
+            "a few hours before dance",
+            WEEK1 + WEEK + 60.0,
+        )
         .unwrap();
     assert_eq!(
         outcome,
@@ -194,10 +202,18 @@ fn a_stated_preference_overrides_an_inferred_one() {
         .into_iter()
         .map(|r| r.term)
         .collect();
-    assert!(held.contains(&stated) && !held.contains(&inferred), "{held:?}");
+    assert!(
+        held.contains(&stated) && !held.contains(&inferred),
+        "{held:?}"
+    );
     // Inferring again does not override what the person said.
-    let again = reasoner.infer("ann", &situation, WEEK1 + WEEK + 120.0).unwrap();
-    assert!(again.iter().all(|h| !h.used && h.question.is_none()), "{again:?}");
+    let again = reasoner
+        .infer("ann", &situation, WEEK1 + WEEK + 120.0)
+        .unwrap();
+    assert!(
+        again.iter().all(|h| !h.used && h.question.is_none()),
+        "{again:?}"
+    );
 }
 
 #[test]
@@ -211,7 +227,9 @@ fn forgetting_a_preference_withdraws_what_rested_on_it() {
            (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")"#,
     );
     let preference = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
-    let forgetting = reasoner.forget("ann", &preference, &week1, WEEK1 + 60.0).unwrap();
+    let forgetting = reasoner
+        .forget("ann", &preference, &week1, WEEK1 + 60.0)
+        .unwrap();
     let replan: Vec<String> = forgetting.replan.iter().map(Term::to_string).collect();
     assert_eq!(replan, ["(beforeActivity Levodopa Wednesday noon appt)"]);
     assert!(forgetting
@@ -219,5 +237,100 @@ fn forgetting_a_preference_withdraws_what_rested_on_it() {
         .contains(&term("(medicationBeforeActivityBy Levodopa 0)")));
     assert!(reasoner.preferences("ann").unwrap().is_empty());
     let again = reasoner.forget("ann", &preference, &week1, WEEK1 + 120.0);
-    assert!(again.unwrap_err().to_string().contains("holds no such preference"));
+    assert!(again
+        .unwrap_err()
+        .to_string()
+        .contains("holds no such preference"));
+}
+
+#[test]
+fn a_generalization_cites_its_newest_case() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let mut again = levodopa_correction("ann");
+    again.name = "ann-week2-correction".into();
+    again.at = WEEK1 + WEEK;
+    again.medication.name = Symbol::new("Pramipexole");
+    again.activity.kind = Symbol::new("Yoga");
+    again.preference = term("(prefers user (medicationBeforeActivityBy Pramipexole 0))");
+    reasoner.learn(&again).unwrap();
+
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let hypotheses = reasoner
+        .infer("ann", &situation, WEEK1 + 2.0 * WEEK)
+        .unwrap();
+    let h = &hypotheses[0];
+    assert!(h.used, "{h:?}");
+    // SAGE merged the two corrections; the newest one is cited.
+    assert!(h.member.contains("gen"), "{h:?}");
+    assert_eq!(h.case.as_deref(), Some("ann-week2-correction"));
+    let why = reasoner
+        .explain("ann", &h.preference, WEEK1 + 2.0 * WEEK)
+        .unwrap();
+    assert_eq!(
+        why.text,
+        "Last week you moved it closer to your yoga class, so I thought you prefer to take Ropinirole immediately before activity."
+    );
+}
+
+#[test]
+fn the_confidence_threshold_is_read_from_knowledge() {
+    let mut kb = Context::new();
+    for file in candor_prefs::DOMAIN_FILES {
+        let text = std::fs::read_to_string(format!("{DOMAIN}/{file}")).unwrap();
+        let text = text.replace(
+            "(analogyConfidenceThreshold 0.6)",
+            "(analogyConfidenceThreshold 0.9)",
+        );
+        kb.load_str(&text, file).unwrap();
+    }
+    let domain = Arc::new(kb);
+    let mut reasoner = reasoner(&domain);
+    assert_eq!(reasoner.knowledge().confidence_threshold, 0.9);
+    // Another person's case: 0.8 confident, now below the threshold.
+    reasoner.learn(&levodopa_correction("bob")).unwrap();
+    let situation = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let h = &reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap()[0];
+    assert!(!h.used, "{h:?}");
+    assert_eq!(
+        h.question.as_ref().map(|q| q.text.as_str()),
+        Some("So you prefer to take Ropinirole immediately before activity?")
+    );
+}
+
+#[test]
+fn a_heard_correction_becomes_an_episode_measured_from_the_activity() {
+    let domain = domain();
+    let knowledge = PrefsKnowledge::from_context(domain.clone()).unwrap();
+    let week1 = week(
+        &domain,
+        r#"(isa Levodopa Medication) (takenBeforeActivity Levodopa)
+           (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")"#,
+    );
+    let situation = Situation::from_context(&week1).unwrap();
+    let correction =
+        term("(correction (pillAt Levodopa Wednesday morning) (pillAt Levodopa Wednesday noon))");
+    let episode = Episode::from_correction(
+        &knowledge,
+        &situation,
+        &correction,
+        ("ann-week1-correction", "ann", WEEK1),
+    )
+    .unwrap()
+    .unwrap();
+    assert_eq!(episode, levodopa_correction("ann"));
+    let monday =
+        term("(correction (pillAt Levodopa Monday morning) (pillAt Levodopa Monday noon))");
+    assert_eq!(
+        Episode::from_correction(&knowledge, &situation, &monday, ("x", "ann", WEEK1)).unwrap(),
+        None
+    );
+    assert!(Episode::from_correction(
+        &knowledge,
+        &situation,
+        &term("(correction a)"),
+        ("x", "ann", 0.0)
+    )
+    .is_err());
 }
