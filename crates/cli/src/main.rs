@@ -11,8 +11,8 @@ mod explain;
 mod kb;
 mod knowledge;
 mod plan;
-mod run;
 mod prefs;
+mod run;
 
 use std::process::ExitCode;
 

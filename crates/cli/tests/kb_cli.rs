@@ -21,27 +21,30 @@ fn candor(args: &[&str]) -> (bool, String, String) {
 }
 
 #[test]
-fn demo_answers_the_papers_query_with_proofs() {
+fn demo_replays_the_paper() {
     let (ok, out, err) = candor(&["demo"]);
     assert!(ok, "{err}");
-    assert!(
-        out.contains("?day = Wednesday, ?slot = morning, ?activity = appt"),
-        "{out}"
-    );
-    assert!(
-        out.contains("?day = Friday, ?slot = evening, ?activity = class"),
-        "{out}"
-    );
-    assert!(
-        out.contains("[(onDay appt Wednesday), 'calendar']"),
-        "{out}"
-    );
-    assert!(
-        out.contains(
-            "[(prefers user (medicationBeforeActivityBy Levodopa 1)), 'Given preference']"
-        ),
-        "{out}"
-    );
+    for expected in [
+        // The proof of concept's plan and alternative plan, exactly as the paper prints them.
+        "(planFor state8 ((preference beforeActivity 1)) ((removePill Levodopa 3 1) (addPill Levodopa 3 0) (addPill Levodopa 5 2)))",
+        "(alternativePlanFor state8 ((preference beforeActivity 0)) ((addPill Levodopa 5 3)))",
+        // The hints of the introduction and of the proof of concept.
+        "Robot: Try placing a Levodopa pill in the morning on Wednesday.",
+        "Robot: Try removing a Levodopa from Wednesday.",
+        // The explanations, for both preferences.
+        "Since you prefer to take it a few hours before activity, you should take it in the morning.",
+        "Since you prefer to take it immediately before activity, you should take it in the afternoon.",
+        // The trace, with its sources.
+        "[(IsA Levodopa pill), 'Given']",
+        "[(IsA Wednesday weekday), 'ConceptNet']",
+        "[(prefers user (before pill activity)), 'Given preference']",
+        "[(IsA appt activity), 'Given knowledge']",
+        "[(atTime appt \"1pm\"), 'calendar']",
+        "[(onDay appt Wednesday), 'calendar']",
+        "[(atTime appt afternoon), 'Rule fired']",
+    ] {
+        assert!(out.contains(expected), "missing {expected}\n{out}");
+    }
 }
 
 #[test]

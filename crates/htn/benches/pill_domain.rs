@@ -16,13 +16,27 @@ use criterion::Criterion;
 const SLOTS: [&str; 4] = ["morning", "noon", "evening", "bedtime"];
 
 fn day(d: usize) -> String {
-    const WEEK: [&str; 7] = ["Sunday", "Monday", "Tuesday", "Wednesday", "Thursday", "Friday", "Saturday"];
-    if d < 7 { WEEK[d].to_string() } else { format!("Day{d}") }
+    const WEEK: [&str; 7] = [
+        "Sunday",
+        "Monday",
+        "Tuesday",
+        "Wednesday",
+        "Thursday",
+        "Friday",
+        "Saturday",
+    ];
+    if d < 7 {
+        WEEK[d].to_string()
+    } else {
+        format!("Day{d}")
+    }
 }
 
 /// Ten medications: six taken at fixed times, four before activities.
 fn case(days: usize) -> String {
-    let mut out = String::from("(caseName bench) (isa user Patient) (prefers user (sortOrder byMedication))\n");
+    let mut out = String::from(
+        "(caseName bench) (isa user Patient) (prefers user (sortOrder byMedication))\n",
+    );
     for d in 7..days {
         out += &format!("(isa {} Day) (dayIndex {} {d})\n", day(d), day(d));
     }
@@ -35,7 +49,10 @@ fn case(days: usize) -> String {
         }
     }
     for d in (1..days).step_by(3) {
-        out += &format!("(isa act{d} PhysicalTherapy) (onDay act{d} {}) (atTime act{d} \"1pm\")\n", day(d));
+        out += &format!(
+            "(isa act{d} PhysicalTherapy) (onDay act{d} {}) (atTime act{d} \"1pm\")\n",
+            day(d)
+        );
     }
     // About half the pills are in, a few in the wrong slot.
     for m in 0..6 {
@@ -53,7 +70,11 @@ fn setup(days: usize) -> (PillDomain, Context) {
     let mut ctx = Context::child(&Arc::new(pill.knowledge.clone()));
     if days != 7 {
         ctx.retract(&candor_kb::read_term("(organizerDays 7)", "bench").unwrap());
-        ctx.assert(Term::app("organizerDays", [Term::Int(days as i64)]), candor_kb::Source::labelled("Given")).unwrap();
+        ctx.assert(
+            Term::app("organizerDays", [Term::Int(days as i64)]),
+            candor_kb::Source::labelled("Given"),
+        )
+        .unwrap();
     }
     ctx.load_str(&case(days), "<bench>").unwrap();
     (pill, ctx)
@@ -63,10 +84,20 @@ fn main() {
     let mut c = Criterion::default().configure_from_args();
     for days in [7, 28] {
         let (pill, ctx) = setup(days);
-        let steps = plan_pills(&pill.domain, &ctx, &Options::default()).unwrap().actions().len();
+        let steps = plan_pills(&pill.domain, &ctx, &Options::default())
+            .unwrap()
+            .actions()
+            .len();
         eprintln!("{days}x4 grid, 10 medications: {steps} steps");
         c.bench_function(&format!("plan pills {days}x4, 10 medications"), |b| {
-            b.iter(|| plan_pills(black_box(&pill.domain), black_box(&ctx), &Options::default()).unwrap())
+            b.iter(|| {
+                plan_pills(
+                    black_box(&pill.domain),
+                    black_box(&ctx),
+                    &Options::default(),
+                )
+                .unwrap()
+            })
         });
     }
     let (pill, ctx) = setup(7);
@@ -78,6 +109,9 @@ fn main() {
         })
         .collect();
     times.sort_by(f64::total_cmp);
-    eprintln!("7x4 plan: p50 {:.3} ms, p99 {:.3} ms (target p99 <= 1 ms)", times[500], times[990]);
+    eprintln!(
+        "7x4 plan: p50 {:.3} ms, p99 {:.3} ms (target p99 <= 1 ms)",
+        times[500], times[990]
+    );
     c.final_summary();
 }

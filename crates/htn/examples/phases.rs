@@ -13,7 +13,8 @@ fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let pill = load_pill_domain(&root.join("knowledge/pill-sorting")).unwrap();
     let mut ctx = Context::child(&Arc::new(pill.knowledge.clone()));
-    ctx.load_file(root.join("scenarios/paper/state8.krf")).unwrap();
+    ctx.load_file(root.join("scenarios/paper/state8.krf"))
+        .unwrap();
     let n = 200;
     let time = |name: &str, f: &mut dyn FnMut()| {
         let t = Instant::now();
@@ -23,8 +24,22 @@ fn main() {
         println!("{name}: {:?}", t.elapsed() / n);
     };
     let relevant = relevant_preds(&pill.domain, &ctx);
-    time("relevant predicates", &mut || drop(std::hint::black_box(relevant_preds(&pill.domain, &ctx))));
-    time("domain with rules", &mut || drop(std::hint::black_box(with_rules(&pill.domain, &ctx, &relevant))));
-    time("state", &mut || drop(std::hint::black_box(state_of(&ctx, &relevant))));
-    time("whole plan", &mut || drop(std::hint::black_box(plan_pills(&pill.domain, &ctx, &Options::default()).unwrap())));
+    time("relevant predicates", &mut || {
+        drop(std::hint::black_box(relevant_preds(&pill.domain, &ctx)))
+    });
+    time("domain with rules", &mut || {
+        drop(std::hint::black_box(with_rules(
+            &pill.domain,
+            &ctx,
+            &relevant,
+        )))
+    });
+    time("state", &mut || {
+        drop(std::hint::black_box(state_of(&ctx, &relevant)))
+    });
+    time("whole plan", &mut || {
+        drop(std::hint::black_box(
+            plan_pills(&pill.domain, &ctx, &Options::default()).unwrap(),
+        ))
+    });
 }

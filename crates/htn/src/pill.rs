@@ -161,7 +161,9 @@ pub fn relevant_preds(domain: &Domain, ctx: &Context) -> FxHashSet<Pred> {
         if out.insert(p) {
             for rule in rules.iter().filter(|r| r.pred() == p) {
                 let mut c = Compiler::new(&defined);
-                rule.body.iter().for_each(|g| mentions(&c.goal(g), &mut asked));
+                rule.body
+                    .iter()
+                    .for_each(|g| mentions(&c.goal(g), &mut asked));
             }
         }
     }
@@ -174,7 +176,10 @@ fn effect_preds(effects: &[crate::domain::Effect], out: &mut Vec<Pred>) {
         match e {
             Effect::Add(p) | Effect::Del(p) => {
                 if let Some(name) = p.functor() {
-                    out.push(Pred { name, arity: p.arity() });
+                    out.push(Pred {
+                        name,
+                        arity: p.arity(),
+                    });
                 }
             }
             Effect::Forall(c, inner) | Effect::When(c, inner) => {
@@ -209,7 +214,11 @@ pub fn with_rules(domain: &Domain, ctx: &Context, relevant: &FxHashSet<Pred>) ->
 /// with their source labels.
 pub fn state_of(ctx: &Context, relevant: &FxHashSet<Pred>) -> State {
     let given = Symbol::new("Given");
-    let mut preds: Vec<Pred> = ctx.preds().into_iter().filter(|p| relevant.contains(p)).collect();
+    let mut preds: Vec<Pred> = ctx
+        .preds()
+        .into_iter()
+        .filter(|p| relevant.contains(p))
+        .collect();
     preds.sort();
     let mut facts = Vec::new();
     for pred in preds {

@@ -11,7 +11,9 @@ use candor_kb::{Symbol, Term};
 use rustc_hash::FxHashSet;
 
 use crate::domain::{Cond, Domain, Effect, Operator, Problem, TaskTree};
-use crate::network::{force_immediate, group, hash_network, replace, sequence, tops, Item, Seq, TaskNode};
+use crate::network::{
+    force_immediate, group, hash_network, replace, sequence, tops, Item, Seq, TaskNode,
+};
 use crate::pattern::{Env, VarTable};
 use crate::plan::{NodeKind, Plan, Step, TreeNode};
 use crate::prover::{Prover, Support};
@@ -222,8 +224,21 @@ fn cell_tail(cell: &crate::network::Cons) -> &Seq {
 
 /// A task tree with the frame's bindings filled in, as a network; `ids`
 /// collects the new tasks' identities in order.
-fn instantiate(tree: &TaskTree, env: &Env, base: u32, next: &mut u32, ids: &mut Vec<u32>) -> Option<Seq> {
-    fn items(tree: &TaskTree, env: &Env, base: u32, next: &mut u32, ids: &mut Vec<u32>, out: &mut Vec<Item>) -> Option<()> {
+fn instantiate(
+    tree: &TaskTree,
+    env: &Env,
+    base: u32,
+    next: &mut u32,
+    ids: &mut Vec<u32>,
+) -> Option<Seq> {
+    fn items(
+        tree: &TaskTree,
+        env: &Env,
+        base: u32,
+        next: &mut u32,
+        ids: &mut Vec<u32>,
+        out: &mut Vec<Item>,
+    ) -> Option<()> {
         match tree {
             TaskTree::Task { pat, immediate, .. } => {
                 let term = env.ground(pat, base)?;
@@ -375,16 +390,16 @@ impl Search<'_> {
                 } => {
                     reductions.push(task.id);
                     nodes.push(TreeNode {
-                    id: task.id,
-                    task: task.term.clone(),
-                    kind: NodeKind::Compound {
-                        method: *method,
-                        branch: *branch,
-                        children: children.clone(),
-                        support: support.clone(),
-                        at_step: *at,
-                    },
-                })
+                        id: task.id,
+                        task: task.term.clone(),
+                        kind: NodeKind::Compound {
+                            method: *method,
+                            branch: *branch,
+                            children: children.clone(),
+                            support: support.clone(),
+                            at_step: *at,
+                        },
+                    })
                 }
                 Event::Apply { task } => {
                     nodes.push(TreeNode {
@@ -406,7 +421,13 @@ impl Search<'_> {
         }
     }
 
-    fn next_tops(top: &[Arc<TaskNode>], done: u32, net: &Seq, added_first: bool, reduction: &Seq) -> Vec<Arc<TaskNode>> {
+    fn next_tops(
+        top: &[Arc<TaskNode>],
+        done: u32,
+        net: &Seq,
+        added_first: bool,
+        reduction: &Seq,
+    ) -> Vec<Arc<TaskNode>> {
         let mut out: Vec<Arc<TaskNode>> = top.iter().filter(|t| t.id != done).cloned().collect();
         let mut fresh = Vec::new();
         if added_first {
@@ -426,7 +447,13 @@ impl Search<'_> {
         out
     }
 
-    fn expand(&mut self, net: &Seq, top: &[Arc<TaskNode>], task: &Arc<TaskNode>, cost: f64) -> Flow {
+    fn expand(
+        &mut self,
+        net: &Seq,
+        top: &[Arc<TaskNode>],
+        task: &Arc<TaskNode>,
+        cost: f64,
+    ) -> Flow {
         let Some(name) = task.term.functor() else {
             self.fail(|| Failure::NotATask(task.term.clone()));
             return Flow::Continue(());
@@ -471,7 +498,8 @@ impl Search<'_> {
                                 (Cond::And(cs), Some(i)) if i < cs.len() => &cs[i],
                                 _ => &branch.pre,
                             };
-                            let shown = crate::plan::show_cond(conjunct, &p.env, base, &method.vars);
+                            let shown =
+                                crate::plan::show_cond(conjunct, &p.env, base, &method.vars);
                             self.failure = Some((
                                 depth,
                                 Failure::Branch {
@@ -491,7 +519,9 @@ impl Search<'_> {
                         p.env.restore(&a.bindings);
                         let mut ids = Vec::new();
                         let start = next;
-                        if let Some(seq) = instantiate(&branch.tasks, &p.env, base, &mut next, &mut ids) {
+                        if let Some(seq) =
+                            instantiate(&branch.tasks, &p.env, base, &mut next, &mut ids)
+                        {
                             let mut terms = Vec::new();
                             let mut top_terms = Vec::new();
                             crate::network::terms(&seq, &mut terms);
@@ -539,9 +569,22 @@ impl Search<'_> {
         result
     }
 
-    fn apply(&mut self, op: &Operator, net: &Seq, top: &[Arc<TaskNode>], task: &Arc<TaskNode>, cost: f64) -> Flow {
+    fn apply(
+        &mut self,
+        op: &Operator,
+        net: &Seq,
+        top: &[Arc<TaskNode>],
+        task: &Arc<TaskNode>,
+        cost: f64,
+    ) -> Flow {
         let mark = self.state.mark();
-        let Some((action, step_cost, support)) = apply_operator_with(self.domain, &mut self.state, op, &task.term, Some(&self.tables)) else {
+        let Some((action, step_cost, support)) = apply_operator_with(
+            self.domain,
+            &mut self.state,
+            op,
+            &task.term,
+            Some(&self.tables),
+        ) else {
             self.fail(|| Failure::Operator(task.term.clone()));
             return Flow::Continue(());
         };
@@ -574,11 +617,22 @@ impl Search<'_> {
 /// Applies an operator to a ground task: checks its precondition, applies
 /// its effects and protections. Returns the ground action, its cost and the
 /// facts that licensed it; `None` (state unchanged) when it does not apply.
-pub fn apply_operator(domain: &Domain, state: &mut State, op: &Operator, task: &Term) -> Option<(Term, f64, Vec<Support>)> {
+pub fn apply_operator(
+    domain: &Domain,
+    state: &mut State,
+    op: &Operator,
+    task: &Term,
+) -> Option<(Term, f64, Vec<Support>)> {
     apply_operator_with(domain, state, op, task, None)
 }
 
-fn apply_operator_with(domain: &Domain, state: &mut State, op: &Operator, task: &Term, tables: Option<&Tables>) -> Option<(Term, f64, Vec<Support>)> {
+fn apply_operator_with(
+    domain: &Domain,
+    state: &mut State,
+    op: &Operator,
+    task: &Term,
+    tables: Option<&Tables>,
+) -> Option<(Term, f64, Vec<Support>)> {
     let (action, cost, support, dels, adds, unprotect, protect) = {
         let mut p = match tables {
             Some(t) => Prover::with_tables(domain, state, t),
@@ -626,7 +680,12 @@ fn apply_operator_with(domain: &Domain, state: &mut State, op: &Operator, task: 
     Some((action, cost, support))
 }
 
-fn collect_effects(p: &mut Prover, effects: &[Effect], base: u32, lists: &mut [Vec<Term>; 4]) -> Option<()> {
+fn collect_effects(
+    p: &mut Prover,
+    effects: &[Effect],
+    base: u32,
+    lists: &mut [Vec<Term>; 4],
+) -> Option<()> {
     for e in effects {
         match e {
             Effect::Del(pat) => lists[0].push(p.env.ground(pat, base)?),

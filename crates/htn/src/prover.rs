@@ -117,7 +117,14 @@ impl<'a> Prover<'a> {
         (out, blocked)
     }
 
-    fn chain(&mut self, cs: &[Cond], i: usize, base: u32, reached: &mut usize, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+    fn chain(
+        &mut self,
+        cs: &[Cond],
+        i: usize,
+        base: u32,
+        reached: &mut usize,
+        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
+    ) -> Flow {
         *reached = (*reached).max(i);
         match cs.get(i) {
             None => k(self),
@@ -140,7 +147,12 @@ impl<'a> Prover<'a> {
     }
 
     /// Calls `k` with each answer of `cond`, its bindings in place.
-    pub fn prove(&mut self, cond: &Cond, base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+    pub fn prove(
+        &mut self,
+        cond: &Cond,
+        base: u32,
+        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
+    ) -> Flow {
         self.steps += 1;
         match cond {
             Cond::True => k(self),
@@ -258,7 +270,13 @@ impl<'a> Prover<'a> {
         }
     }
 
-    fn bind_then(&mut self, pat: &Pat, base: u32, value: &Term, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+    fn bind_then(
+        &mut self,
+        pat: &Pat,
+        base: u32,
+        value: &Term,
+        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
+    ) -> Flow {
         let mark = self.env.mark();
         let r = if self.env.unify_term(pat, base, value) {
             k(self)
@@ -269,9 +287,16 @@ impl<'a> Prover<'a> {
         r
     }
 
-    fn atom(&mut self, pred: Pred, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+    fn atom(
+        &mut self,
+        pred: Pred,
+        args: &[Pat],
+        base: u32,
+        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
+    ) -> Flow {
         if let Some(tables) = self.tables.filter(|t| t.is_static(pred)) {
-            let pattern: Vec<Option<Term>> = args.iter().map(|a| self.env.ground(a, base)).collect();
+            let pattern: Vec<Option<Term>> =
+                args.iter().map(|a| self.env.ground(a, base)).collect();
             let answers = match tables.get(pred, &pattern) {
                 Some(a) => a,
                 None => {
@@ -279,7 +304,11 @@ impl<'a> Prover<'a> {
                     let mut complete = true;
                     let sup = self.support.len();
                     let _ = self.atom_untabled(pred, args, base, &mut |p| {
-                        match args.iter().map(|a| p.env.ground(a, base)).collect::<Option<Vec<_>>>() {
+                        match args
+                            .iter()
+                            .map(|a| p.env.ground(a, base))
+                            .collect::<Option<Vec<_>>>()
+                        {
                             Some(ground) => {
                                 if !found.iter().any(|(g, _)| *g == ground) {
                                     found.push((ground, p.support[sup..].to_vec()));
@@ -315,7 +344,13 @@ impl<'a> Prover<'a> {
         self.atom_untabled(pred, args, base, k)
     }
 
-    fn atom_untabled(&mut self, pred: Pred, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+    fn atom_untabled(
+        &mut self,
+        pred: Pred,
+        args: &[Pat],
+        base: u32,
+        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
+    ) -> Flow {
         let state = self.state;
         let first = args.first().and_then(|a| self.env.ground(a, base));
         for fact in state.candidates(pred, first.as_ref()) {
@@ -323,7 +358,9 @@ impl<'a> Prover<'a> {
             if self.env.unify_args(args, base, fact.args()) {
                 self.support.push(Support {
                     fact: fact.clone(),
-                    label: state.label(fact).unwrap_or_else(|| Symbol::new("Plan step")),
+                    label: state
+                        .label(fact)
+                        .unwrap_or_else(|| Symbol::new("Plan step")),
                 });
                 let r = k(self);
                 self.support.pop();
@@ -348,7 +385,14 @@ impl<'a> Prover<'a> {
         Flow::Continue(())
     }
 
-    fn axiom(&mut self, pred: Pred, axiom: &Axiom, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+    fn axiom(
+        &mut self,
+        pred: Pred,
+        axiom: &Axiom,
+        args: &[Pat],
+        base: u32,
+        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
+    ) -> Flow {
         let frame = self.env.alloc(axiom.vars.len());
         let mark = self.env.mark();
         let mut result = Flow::Continue(());
@@ -394,7 +438,13 @@ impl<'a> Prover<'a> {
         result
     }
 
-    fn builtin(&mut self, b: Builtin, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
+    fn builtin(
+        &mut self,
+        b: Builtin,
+        args: &[Pat],
+        base: u32,
+        k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
+    ) -> Flow {
         let g = |p: &Prover, i: usize| args.get(i).and_then(|a| p.env.ground(a, base));
         match b {
             Builtin::Equal => {
@@ -419,7 +469,10 @@ impl<'a> Prover<'a> {
                     Flow::Continue(())
                 }
             }
-            Builtin::Compare(how) => match (g(self, 0).and_then(|t| num(&t)), g(self, 1).and_then(|t| num(&t))) {
+            Builtin::Compare(how) => match (
+                g(self, 0).and_then(|t| num(&t)),
+                g(self, 1).and_then(|t| num(&t)),
+            ) {
                 (Some(a), Some(b)) if compare(a, b, how) => k(self),
                 _ => Flow::Continue(()),
             },
@@ -465,11 +518,20 @@ impl<'a> Prover<'a> {
 
     /// `(isa x class)`: an `isa` fact or rule, closed upward through `genls`.
     fn isa(&mut self, args: &[Pat], base: u32, k: &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow {
-        let isa = Pred { name: Symbol::new("isa"), arity: 2 };
-        let genls = Pred { name: Symbol::new("genls"), arity: 2 };
+        let isa = Pred {
+            name: Symbol::new("isa"),
+            arity: 2,
+        };
+        let genls = Pred {
+            name: Symbol::new("genls"),
+            arity: 2,
+        };
         // A class asked about with its members unknown: walk down from the
         // class, which visits far fewer facts than walking up from each member.
-        if let (None, Some(class)) = (self.env.ground(&args[0], base), self.env.ground(&args[1], base)) {
+        if let (None, Some(class)) = (
+            self.env.ground(&args[0], base),
+            self.env.ground(&args[1], base),
+        ) {
             if !self.domain.axioms.contains_key(&isa) && !self.domain.axioms.contains_key(&genls) {
                 let state = self.state;
                 let mut classes = vec![class];
@@ -484,14 +546,18 @@ impl<'a> Prover<'a> {
                 }
                 let mut members: Vec<(&Term, &Term)> = Vec::new();
                 for f in state.candidates(isa, None) {
-                    if classes.contains(&f.args()[1]) && !members.iter().any(|(m, _)| *m == &f.args()[0]) {
+                    if classes.contains(&f.args()[1])
+                        && !members.iter().any(|(m, _)| *m == &f.args()[0])
+                    {
                         members.push((&f.args()[0], f));
                     }
                 }
                 for (member, fact) in members {
                     self.support.push(Support {
                         fact: fact.clone(),
-                        label: state.label(fact).unwrap_or_else(|| Symbol::new("Plan step")),
+                        label: state
+                            .label(fact)
+                            .unwrap_or_else(|| Symbol::new("Plan step")),
                     });
                     let r = self.bind_then(&args[0], base, member, k);
                     self.support.pop();
@@ -503,13 +569,23 @@ impl<'a> Prover<'a> {
         let frame = self.env.alloc(1);
         let direct = [args[0].clone(), Pat::Var(frame - base)];
         // The fresh variable lives in its own frame: address it from `base`.
-        let found = self.answers(&Cond::Atom { pred: isa, args: direct.into() }, base, usize::MAX);
+        let found = self.answers(
+            &Cond::Atom {
+                pred: isa,
+                args: direct.into(),
+            },
+            base,
+            usize::MAX,
+        );
         let mut result = Flow::Continue(());
         let mut seen: Vec<(Term, Term)> = Vec::new();
         'outer: for answer in found {
             let m = self.env.mark();
             self.env.restore(&answer.bindings);
-            let (Some(x), Some(class)) = (self.env.ground(&args[0], base), self.env.value(0, frame).cloned()) else {
+            let (Some(x), Some(class)) = (
+                self.env.ground(&args[0], base),
+                self.env.value(0, frame).cloned(),
+            ) else {
                 self.env.undo(m);
                 continue;
             };
@@ -551,12 +627,21 @@ impl<'a> Prover<'a> {
         match expr {
             Expr::Pat(p) => self.env.ground(p, base),
             Expr::Call(f, args) => {
-                let vals: Vec<Term> = args.iter().map(|a| self.eval(a, base)).collect::<Option<_>>()?;
+                let vals: Vec<Term> = args
+                    .iter()
+                    .map(|a| self.eval(a, base))
+                    .collect::<Option<_>>()?;
                 let nums = || vals.iter().map(num).collect::<Option<Vec<Num>>>();
                 let truth = |b: bool| if b { Term::sym("t") } else { Term::list([]) };
                 Some(match f {
-                    Fun::Add => nums()?.into_iter().try_fold(Num::I(0), |a, b| a.add(b))?.term(),
-                    Fun::Mul => nums()?.into_iter().try_fold(Num::I(1), |a, b| a.mul(b))?.term(),
+                    Fun::Add => nums()?
+                        .into_iter()
+                        .try_fold(Num::I(0), |a, b| a.add(b))?
+                        .term(),
+                    Fun::Mul => nums()?
+                        .into_iter()
+                        .try_fold(Num::I(1), |a, b| a.mul(b))?
+                        .term(),
                     Fun::Sub => {
                         let ns = nums()?;
                         match ns.split_first()? {
@@ -582,7 +667,12 @@ impl<'a> Prover<'a> {
                     }
                     Fun::Abs => {
                         let n = *nums()?.first()?;
-                        if compare(n, Num::I(0), Comparison::Less) { Num::I(0).sub(n)? } else { n }.term()
+                        if compare(n, Num::I(0), Comparison::Less) {
+                            Num::I(0).sub(n)?
+                        } else {
+                            n
+                        }
+                        .term()
                     }
                     Fun::Lt | Fun::Le | Fun::Gt | Fun::Ge => {
                         let how = match f {
@@ -614,7 +704,9 @@ fn is_nil(t: &Term) -> bool {
 
 fn same_value(a: &Term, b: &Term) -> bool {
     match (num(a), num(b)) {
-        (Some(x), Some(y)) => compare(x, y, Comparison::LessOrEqual) && compare(y, x, Comparison::LessOrEqual),
+        (Some(x), Some(y)) => {
+            compare(x, y, Comparison::LessOrEqual) && compare(y, x, Comparison::LessOrEqual)
+        }
         _ => a == b,
     }
 }
@@ -676,7 +768,9 @@ impl Num {
     fn term(self) -> Term {
         match self {
             Num::I(i) => Term::Int(i),
-            Num::F(f) => candor_kb::Decimal::new(f).map(Term::Dec).unwrap_or(Term::Int(0)),
+            Num::F(f) => candor_kb::Decimal::new(f)
+                .map(Term::Dec)
+                .unwrap_or(Term::Int(0)),
         }
     }
     fn add(self, o: Num) -> Option<Num> {

@@ -29,8 +29,14 @@ pub fn mentions(c: &Cond, out: &mut Vec<Pred>) {
         Cond::True | Cond::Assign(..) | Cond::Test(_) => {}
         Cond::Atom { pred, .. } => out.push(*pred),
         Cond::Builtin(Builtin::Isa, _) => {
-            out.push(Pred { name: Symbol::new("isa"), arity: 2 });
-            out.push(Pred { name: Symbol::new("genls"), arity: 2 });
+            out.push(Pred {
+                name: Symbol::new("isa"),
+                arity: 2,
+            });
+            out.push(Pred {
+                name: Symbol::new("genls"),
+                arity: 2,
+            });
         }
         Cond::Builtin(..) => {}
         Cond::And(cs) | Cond::Or(cs) => cs.iter().for_each(|c| mentions(c, out)),
@@ -49,7 +55,10 @@ fn changed(effects: &[Effect], out: &mut FxHashSet<Pred>) -> Option<()> {
         match e {
             Effect::Add(p) | Effect::Del(p) => {
                 let name = p.functor()?;
-                out.insert(Pred { name, arity: p.arity() });
+                out.insert(Pred {
+                    name,
+                    arity: p.arity(),
+                });
             }
             Effect::Protect(_) | Effect::Unprotect(_) => {}
             Effect::AddAll(_) | Effect::DelAll(_) => return None,
@@ -91,7 +100,11 @@ impl Tables {
             }
         }
         Tables {
-            static_preds: uses.iter().map(|(p, _)| *p).filter(|p| !dynamic.contains(p)).collect(),
+            static_preds: uses
+                .iter()
+                .map(|(p, _)| *p)
+                .filter(|p| !dynamic.contains(p))
+                .collect(),
             answers: RefCell::default(),
         }
     }
@@ -103,7 +116,10 @@ impl Tables {
 
     /// The answers stored for a call pattern.
     pub fn get(&self, pred: Pred, pattern: &[Option<Term>]) -> Option<Answers> {
-        self.answers.borrow().get(&(pred, pattern.to_vec())).cloned()
+        self.answers
+            .borrow()
+            .get(&(pred, pattern.to_vec()))
+            .cloned()
     }
 
     /// Stores the answers of a call pattern.

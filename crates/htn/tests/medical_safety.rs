@@ -12,7 +12,15 @@ use candor_htn::Options;
 use candor_kb::{Context, Term};
 use proptest::prelude::*;
 
-const DAYS: [&str; 7] = ["Sunday", "Monday", "Tuesday", "Wednesday", "Thursday", "Friday", "Saturday"];
+const DAYS: [&str; 7] = [
+    "Sunday",
+    "Monday",
+    "Tuesday",
+    "Wednesday",
+    "Thursday",
+    "Friday",
+    "Saturday",
+];
 const SLOTS: [&str; 4] = ["morning", "noon", "evening", "bedtime"];
 /// Clock times and the slots they fall in.
 const TIMES: [(&str, usize); 4] = [("9am", 0), ("1pm", 1), ("6pm", 2), ("8pm", 3)];
@@ -54,7 +62,11 @@ fn week() -> impl Strategy<Value = Week> {
     )
         .prop_map(|(meds, activities, grid)| {
             let n = meds.len();
-            Week { meds, activities, grid: grid.into_iter().filter(|(m, _, _)| *m < n).collect() }
+            Week {
+                meds,
+                activities,
+                grid: grid.into_iter().filter(|(m, _, _)| *m < n).collect(),
+            }
         })
 }
 
@@ -68,7 +80,9 @@ fn max_per_day(kind: &Kind, extra: usize) -> usize {
 /// Where each medication must be, worked out independently of the planner.
 fn targets(w: &Week, m: usize) -> BTreeSet<(usize, usize)> {
     match &w.meds[m].0 {
-        Kind::Timed(slots) => (0..7).flat_map(|d| slots.iter().map(move |&s| (d, s))).collect(),
+        Kind::Timed(slots) => (0..7)
+            .flat_map(|d| slots.iter().map(move |&s| (d, s)))
+            .collect(),
         Kind::BeforeActivity(by) => w
             .activities
             .iter()
@@ -79,9 +93,14 @@ fn targets(w: &Week, m: usize) -> BTreeSet<(usize, usize)> {
 }
 
 fn case_text(w: &Week) -> String {
-    let mut out = String::from("(caseName random) (isa user Patient) (prefers user (sortOrder byMedication))\n");
+    let mut out = String::from(
+        "(caseName random) (isa user Patient) (prefers user (sortOrder byMedication))\n",
+    );
     for (m, (kind, extra)) in w.meds.iter().enumerate() {
-        out += &format!("(isa Med{m} Medication) (maxPerDay Med{m} {})\n", max_per_day(kind, *extra));
+        out += &format!(
+            "(isa Med{m} Medication) (maxPerDay Med{m} {})\n",
+            max_per_day(kind, *extra)
+        );
         match kind {
             Kind::Timed(slots) => {
                 out += &format!("(dosesPerDay Med{m} {})\n", slots.len());
@@ -95,7 +114,10 @@ fn case_text(w: &Week) -> String {
         }
     }
     for (i, (d, t)) in w.activities.iter().enumerate() {
-        out += &format!("(isa act{i} PhysicalTherapy) (onDay act{i} {}) (atTime act{i} \"{}\")\n", DAYS[*d], TIMES[*t].0);
+        out += &format!(
+            "(isa act{i} PhysicalTherapy) (onDay act{i} {}) (atTime act{i} \"{}\")\n",
+            DAYS[*d], TIMES[*t].0
+        );
     }
     for (m, d, s) in &w.grid {
         out += &format!("(pillAt Med{m} {} {})\n", DAYS[*d], SLOTS[*s]);

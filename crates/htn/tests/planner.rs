@@ -13,7 +13,12 @@ use candor_htn::{plan, Domain, Mode, Options, Outcome, Problem, State};
 use candor_kb::Symbol;
 
 fn data(rel: &str) -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(rel)).unwrap()
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data")
+            .join(rel),
+    )
+    .unwrap()
 }
 
 fn shop(rel: &str) -> (Domain, Vec<Problem>) {
@@ -22,13 +27,21 @@ fn shop(rel: &str) -> (Domain, Vec<Problem>) {
 }
 
 fn run(domain: &Domain, problem: &Problem, options: &Options) -> Outcome {
-    let state = State::new(problem.facts.iter().map(|f| (f.clone(), Symbol::new("Given"))));
+    let state = State::new(
+        problem
+            .facts
+            .iter()
+            .map(|f| (f.clone(), Symbol::new("Given"))),
+    );
     plan(domain, problem, state, options)
 }
 
 fn first(domain: &Domain, problem: &Problem) -> Vec<String> {
     let out = run(domain, problem, &Options::default());
-    let p = out.plans.first().unwrap_or_else(|| panic!("{:?}", out.failure_message()));
+    let p = out
+        .plans
+        .first()
+        .unwrap_or_else(|| panic!("{:?}", out.failure_message()));
     check_plan(domain, problem, p).unwrap();
     p.actions().iter().map(|a| a.to_string()).collect()
 }
@@ -38,7 +51,14 @@ fn blocks_world_builds_the_tower() {
     let (d, ps) = shop("own/blocks.shop");
     assert_eq!(
         first(&d, &ps[0]),
-        ["(!unstack a b)", "(!putdown a)", "(!pickup b)", "(!stack b c)", "(!pickup a)", "(!stack a b)"]
+        [
+            "(!unstack a b)",
+            "(!putdown a)",
+            "(!pickup b)",
+            "(!stack b c)",
+            "(!pickup a)",
+            "(!stack a b)"
+        ]
     );
 }
 
@@ -48,8 +68,14 @@ fn small_logistics_delivers_both_packages() {
     assert_eq!(
         first(&d, &ps[0]),
         [
-            "(!drive t a b)", "(!load p1 t b)", "(!drive t b c)", "(!unload p1 t c)",
-            "(!drive t c b)", "(!load p2 t b)", "(!drive t b c)", "(!unload p2 t c)"
+            "(!drive t a b)",
+            "(!load p1 t b)",
+            "(!drive t b c)",
+            "(!unload p1 t c)",
+            "(!drive t c b)",
+            "(!load p2 t b)",
+            "(!drive t b c)",
+            "(!unload p2 t c)"
         ]
     );
 }
@@ -57,10 +83,24 @@ fn small_logistics_delivers_both_packages() {
 #[test]
 fn all_and_cheapest_modes() {
     let (d, ps) = shop("own/choices.shop");
-    let all = run(&d, &ps[0], &Options { mode: Mode::All(10), ..Options::default() });
+    let all = run(
+        &d,
+        &ps[0],
+        &Options {
+            mode: Mode::All(10),
+            ..Options::default()
+        },
+    );
     let plans: Vec<String> = all.plans.iter().map(|p| p.to_shop()).collect();
     assert_eq!(plans, ["((!walk town))", "((!bus town))", "((!taxi town))"]);
-    let cheapest = run(&d, &ps[0], &Options { mode: Mode::Cheapest, ..Options::default() });
+    let cheapest = run(
+        &d,
+        &ps[0],
+        &Options {
+            mode: Mode::Cheapest,
+            ..Options::default()
+        },
+    );
     assert_eq!(cheapest.plans.len(), 1);
     assert_eq!(cheapest.plans[0].to_shop(), "((!bus town))");
     assert_eq!(cheapest.plans[0].cost, 2.0);
@@ -73,15 +113,29 @@ fn loops_are_cut_and_hopeless_tasks_end() {
     let out = run(&d, &ps[2], &Options::default());
     assert!(out.plans.is_empty());
     assert!(!out.limit_hit);
-    assert_eq!(out.failure_message().unwrap().split(';').next(), Some("no plan"));
+    assert_eq!(
+        out.failure_message().unwrap().split(';').next(),
+        Some("no plan")
+    );
 }
 
 #[test]
 fn limits_give_no_plan_within_the_limits() {
     let (d, ps) = shop("own/logistics.shop");
-    let out = run(&d, &ps[0], &Options { max_nodes: 3, max_time: Some(Duration::from_secs(5)), ..Options::default() });
+    let out = run(
+        &d,
+        &ps[0],
+        &Options {
+            max_nodes: 3,
+            max_time: Some(Duration::from_secs(5)),
+            ..Options::default()
+        },
+    );
     assert!(out.plans.is_empty());
-    assert!(out.failure_message().unwrap().starts_with("no plan within the limits"));
+    assert!(out
+        .failure_message()
+        .unwrap()
+        .starts_with("no plan within the limits"));
 }
 
 #[test]
@@ -98,7 +152,10 @@ fn plans_print_in_ipc_format() {
     let (d, ps) = shop("own/blocks.shop");
     let out = run(&d, &ps[0], &Options::default());
     let ipc = out.plans[0].to_ipc();
-    assert!(ipc.starts_with("==>\n0 unstack a b\n1 putdown a\n"), "{ipc}");
+    assert!(
+        ipc.starts_with("==>\n0 unstack a b\n1 putdown a\n"),
+        "{ipc}"
+    );
     assert!(ipc.contains("\nroot 6 7 8\n"), "{ipc}");
     assert!(ipc.contains("move b c -> from-table 2 3\n"), "{ipc}");
     assert!(ipc.ends_with("<==\n"));
@@ -107,10 +164,19 @@ fn plans_print_in_ipc_format() {
 #[test]
 fn hand_written_hddl_parses_plans_and_checks() {
     let dom = read_hddl_domain(&data("hddl/domain.hddl"), "domain.hddl").unwrap();
-    let problem = dom.read_problem(&data("hddl/problem.hddl"), "problem.hddl").unwrap();
+    let problem = dom
+        .read_problem(&data("hddl/problem.hddl"), "problem.hddl")
+        .unwrap();
     assert_eq!(
         first(&dom.domain, &problem),
-        ["(drive t1 a b)", "(mark b)", "(pick t1 p1 b)", "(drive t1 b c)", "(mark c)", "(drop t1 p1 c)"]
+        [
+            "(drive t1 a b)",
+            "(mark b)",
+            "(pick t1 p1 b)",
+            "(drive t1 b c)",
+            "(mark c)",
+            "(drop t1 p1 c)"
+        ]
     );
 }
 
@@ -123,36 +189,61 @@ fn the_checker_rejects_a_tampered_plan() {
 }
 
 fn shop_error(text: &str) -> String {
-    read_shop(text, "bad.shop", Case::Fold).unwrap_err().to_string()
+    read_shop(text, "bad.shop", Case::Fold)
+        .unwrap_err()
+        .to_string()
 }
 
 #[test]
 fn bad_shop_input_gets_clear_errors() {
-    assert_eq!(shop_error("(defdomain d\n  ((:operator (!a) () ())"), "bad.shop:2:3: unclosed parenthesis");
+    assert_eq!(
+        shop_error("(defdomain d\n  ((:operator (!a) () ())"),
+        "bad.shop:2:3: unclosed parenthesis"
+    );
     assert_eq!(
         shop_error("(defdomain d\n ((:method (t) () ((nope)))))"),
         "bad.shop:2:20: undefined task `nope`"
     );
     assert_eq!(
-        shop_error("(defdomain d\n ((:operator (!go ?x) () () ())\n  (:method (t) () ((!go a b)))))"),
+        shop_error(
+            "(defdomain d\n ((:operator (!go ?x) () () ())\n  (:method (t) () ((!go a b)))))"
+        ),
         "bad.shop:3:20: `!go` takes 1 arguments, given 2"
     );
     assert_eq!(
         shop_error("(defdomain d\n ((:operator (!go ?x) () () ((at ?y)))))"),
         "bad.shop:2:3: variable ?y in the effects of `!go` is not bound by its head or precondition"
     );
-    assert!(shop_error("(defdomain d ((:method (t) ((setof ?x (p ?x) ?l)) ())))").contains("unsupported SHOP precondition `setof`"));
+    assert!(
+        shop_error("(defdomain d ((:method (t) ((setof ?x (p ?x) ?l)) ())))")
+            .contains("unsupported SHOP precondition `setof`")
+    );
 }
 
 #[test]
 fn unsupported_hddl_is_named() {
     let partial = data("hddl/domain.hddl").replace(":ordering (and (< t1 t2))", "");
-    let err = read_hddl_domain(&partial, "partial.hddl").unwrap_err().to_string();
-    assert!(err.contains("unsupported partially ordered subtasks"), "{err}");
-    let numeric = data("hddl/domain.hddl").replace("(:predicates", "(:functions (fuel ?v - vehicle))\n  (:predicates");
-    let err = read_hddl_domain(&numeric, "numeric.hddl").unwrap_err().to_string();
-    assert!(err.starts_with("numeric.hddl:5:3: unsupported numeric fluents"), "{err}");
+    let err = read_hddl_domain(&partial, "partial.hddl")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("unsupported partially ordered subtasks"),
+        "{err}"
+    );
+    let numeric = data("hddl/domain.hddl").replace(
+        "(:predicates",
+        "(:functions (fuel ?v - vehicle))\n  (:predicates",
+    );
+    let err = read_hddl_domain(&numeric, "numeric.hddl")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("numeric.hddl:5:3: unsupported numeric fluents"),
+        "{err}"
+    );
     let undefined = data("hddl/domain.hddl").replace("(pick ?v ?p ?from)", "(grab ?v ?p ?from)");
-    let err = read_hddl_domain(&undefined, "u.hddl").unwrap_err().to_string();
+    let err = read_hddl_domain(&undefined, "u.hddl")
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("undefined task `grab`"), "{err}");
 }
