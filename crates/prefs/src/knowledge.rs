@@ -12,10 +12,11 @@ use rustc_hash::FxHashMap;
 use crate::error::PrefsError;
 
 /// The files of the pill-sorting domain the reasoner loads, in order.
-pub const DOMAIN_FILES: [&str; 4] = [
+pub const DOMAIN_FILES: [&str; 5] = [
     "vocabulary.krf",
     "lexicon.krf",
     "medication-rules.krf",
+    "htn-rules.krf",
     "preferences.krf",
 ];
 

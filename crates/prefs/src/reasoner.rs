@@ -6,7 +6,7 @@ use std::cell::OnceCell;
 use std::sync::Arc;
 
 use candor_analogy::{MacFacParams, SageParams, Vocabulary};
-use candor_kb::{Context, Proof, QueryOptions, Source, Symbol, Term};
+use candor_kb::{Context, Source, Symbol, Term};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::episode::{probe_case, Episode, EpisodeKind, Situation, EVIDENCE_PREDICATES};
@@ -626,16 +626,12 @@ impl<S: PreferenceStore> Reasoner<S> {
         Ok(SourceExplanation { text, label, case })
     }
 
-    /// Forgets a preference through truth maintenance: in the week's
-    /// context (`week` holds the domain rules and the week's facts) the
-    /// facts of the `replanWhenWithdrawn` predicates are proved, those whose
-    /// proofs rest on the preference noted with every step between, the
-    /// preference is retracted, and whatever can no longer be proved is
-    /// withdrawn. The store retires the preference.
-    ///
-    /// It re-proves rather than forward-chains because the domain's
-    /// `slotOfHour` rule binds its hour only through a comparison, which
-    /// the kb's forward chainer cannot run.
+    /// Forgets a preference through truth maintenance: the week's context
+    /// (`week` holds the domain rules and the week's facts) with the
+    /// person's preferences is forward-chained, the preference is
+    /// retracted, and every fact derived from it that has no other support
+    /// is withdrawn. The withdrawn facts of the `replanWhenWithdrawn`
+    /// predicates are what must be re-planned. The store retires the preference.
     pub fn forget(
         &mut self,
         person: &str,
@@ -651,45 +647,23 @@ impl<S: PreferenceStore> Reasoner<S> {
             return Err(not_held(person, preference));
         }
         let mut context = self.context(person, week)?;
+        context.derive()?;
+        let derived: Vec<Term> = context
+            .derived_facts()
+            .into_iter()
+            .map(|(t, _)| t)
+            .collect();
+        context.retract(preference);
+        let withdrawn: Vec<Term> = derived
+            .into_iter()
+            .filter(|t| !context.contains(t))
+            .collect();
         let replan_preds: FxHashSet<Symbol> = self
             .knowledge
             .values("replanWhenWithdrawn", &[])
             .iter()
             .filter_map(Term::as_sym)
             .collect();
-        let mut goals: Vec<Term> = context
-            .rules()
-            .iter()
-            .filter(|r| r.head.functor().is_some_and(|f| replan_preds.contains(&f)))
-            .map(|r| {
-                let arity = r.head.args().len();
-                Term::list(
-                    std::iter::once(r.head.items().unwrap_or_default()[0].clone())
-                        .chain((0..arity).map(|i| Term::var(&format!("a{i}")))),
-                )
-            })
-            .collect();
-        goals.sort();
-        goals.dedup();
-        let options = QueryOptions {
-            proofs: true,
-            ..QueryOptions::default()
-        };
-        let mut dependents = Vec::new();
-        for goal in &goals {
-            for answer in context.query_with(goal, &options)? {
-                for proof in &answer.proofs {
-                    rests_on(proof, preference, &mut dependents);
-                }
-            }
-        }
-        context.retract(preference);
-        let mut withdrawn = Vec::new();
-        for fact in dependents {
-            if context.query(&fact)?.is_empty() {
-                withdrawn.push(fact);
-            }
-        }
         let replan = withdrawn
             .iter()
             .filter(|t| t.functor().is_some_and(|f| replan_preds.contains(&f)))
@@ -698,21 +672,6 @@ impl<S: PreferenceStore> Reasoner<S> {
         self.store.retire(person, preference, at)?;
         Ok(Forgetting { withdrawn, replan })
     }
-}
-
-/// True when `proof` uses `fact`; every goal on the way to it is added to `out`, deepest first.
-fn rests_on(proof: &Proof, fact: &Term, out: &mut Vec<Term>) -> bool {
-    if &proof.goal == fact {
-        return true;
-    }
-    let mut uses = false;
-    for premise in proof.premises() {
-        uses |= rests_on(premise, fact, out);
-    }
-    if uses && proof.goal.is_ground() && !out.contains(&proof.goal) {
-        out.push(proof.goal.clone());
-    }
-    uses
 }
 
 fn not_held(person: &str, preference: &Term) -> PrefsError {

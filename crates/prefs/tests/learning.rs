@@ -231,10 +231,21 @@ fn forgetting_a_preference_withdraws_what_rested_on_it() {
         .forget("ann", &preference, &week1, WEEK1 + 60.0)
         .unwrap();
     let replan: Vec<String> = forgetting.replan.iter().map(Term::to_string).collect();
-    assert_eq!(replan, ["(beforeActivity Levodopa Wednesday noon appt)"]);
+    assert_eq!(
+        replan,
+        [
+            "(beforeActivity Levodopa Wednesday noon appt)",
+            "(requiredAt Levodopa Wednesday noon)"
+        ]
+    );
     assert!(forgetting
         .withdrawn
         .contains(&term("(medicationBeforeActivityBy Levodopa 0)")));
+    // What does not rest on the preference stays.
+    assert!(!forgetting
+        .withdrawn
+        .iter()
+        .any(|t| t.functor().map(|f| f.as_str()) == Some("activityAt")));
     assert!(reasoner.preferences("ann").unwrap().is_empty());
     let again = reasoner.forget("ann", &preference, &week1, WEEK1 + 120.0);
     assert!(again
