@@ -87,8 +87,14 @@ fn read_description(form: &Datum, vocabulary: &Vocabulary) -> Result<Case, Analo
         }
     };
     let options = &items[2..];
-    let mut expressions = None;
+    let mut expressions: Option<&[Datum]> = None;
     let mut entities: &[Datum] = &[];
+    // The oldest form lists the expressions themselves right after the name.
+    let (options, bare) = match options.first() {
+        Some(first) if first.list().is_some() => (&options[..0], Some(options)),
+        _ => (options, None),
+    };
+    expressions = expressions.or(bare);
     let mut at = 0;
     while at < options.len() {
         let key = options[at].atom().unwrap_or("");
@@ -96,13 +102,13 @@ fn read_description(form: &Datum, vocabulary: &Vocabulary) -> Result<Case, Analo
             return Err(syntax(&options[at].location, format!("{key} has no value")));
         };
         match key.trim_start_matches(':') {
-            "expressions" => expressions = Some(value),
+            "expressions" => expressions = value.list(),
             "entities" => entities = value.list().unwrap_or(&[]),
             _ => {}
         }
         at += 2;
     }
-    let Some(expressions) = expressions.and_then(Datum::list) else {
+    let Some(expressions) = expressions else {
         return Err(syntax(
             &form.location,
             format!("description {name} has no expressions list"),
@@ -208,6 +214,12 @@ impl<'a> Builder<'a> {
                             cycle: cycle.join(" -> "),
                         });
                     }
+                    if self.resolving.len() >= crate::case::MAX_HEIGHT as usize {
+                        return Err(syntax(
+                            &datum.location,
+                            "expression names nest too deeply".into(),
+                        ));
+                    }
                     self.resolving.push((text.as_str(), target));
                     let id = self.expression(target);
                     self.resolving.pop();
@@ -259,6 +271,18 @@ mod tests {
     }
 
     #[test]
+    fn reads_the_bare_form_with_expressions_after_the_name() {
+        let v = Vocabulary::parse_vcb(VOCAB, "v").unwrap();
+        let case = parse_dgr(
+            "(sme::defdescription old\n (greater (pressure b) (pressure v))\n (pressure b))",
+            "d",
+            &v,
+        )
+        .unwrap();
+        assert_eq!(case.fact_count(), 2);
+    }
+
+    #[test]
     fn cyclic_names_are_an_error_with_the_line() {
         let v = Vocabulary::parse_vcb(VOCAB, "v").unwrap();
         let err = parse_dgr(
@@ -273,6 +297,112 @@ mod tests {
             err.to_string().contains("a -> b -> a") || err.to_string().contains("b -> a -> b"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn garbage_is_an_error_never_a_panic() {
+        let tokens = [
+            "(",
+            ")",
+            "defdescription",
+            "sme:defentity",
+            "d",
+            "expressions",
+            ":expressions",
+            "entities",
+            ":name",
+            "n",
+            "m",
+            "greater",
+            "pressure",
+            "\"s\"",
+            "#|",
+            "|#",
+            ";",
+            "\n",
+            "'",
+            "42",
+            "-1.5",
+        ];
+        let mut state = 12345u64;
+        for _ in 0..3000 {
+            let mut text = String::new();
+            for _ in 0..(state % 40) {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                text.push_str(tokens[(state >> 33) as usize % tokens.len()]);
+                text.push(' ');
+            }
+            let v = Vocabulary::parse_vcb(VOCAB, "v").unwrap();
+            let _ = parse_dgr(&text, "g.dgr", &v);
+            let _ = Vocabulary::parse_vcb(&text, "g.vcb");
+        }
+    }
+
+    #[test]
+    fn random_descriptions_read_and_match_without_panics() {
+        let v = Vocabulary::parse_vcb(
+            "(defpredicate greater (a b) relation)\n(defpredicate pressure (a) function)\n\
+             (defpredicate temperature (a) function)\n(defpredicate and (a b) logical :n-ary? t :commutative? t)",
+            "v",
+        )
+        .unwrap();
+        let preds = ["greater", "pressure", "temperature", "and", "cause"];
+        let atoms = ["a", "b", "c", "n0", "n1", "n2", "n3", "n4", "n5"];
+        let mut state = 99u64;
+        let mut next = |n: usize| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as usize % n
+        };
+        let mut cases = Vec::new();
+        for _ in 0..400 {
+            let mut text = String::from("(defdescription d expressions (");
+            for i in 0..(1 + next(6)) {
+                let arity = 1 + next(3);
+                let args: Vec<&str> = (0..arity).map(|_| atoms[next(atoms.len())]).collect();
+                text.push_str(&format!(
+                    "(({} {}) :name n{i})",
+                    preds[next(preds.len())],
+                    args.join(" ")
+                ));
+            }
+            text.push_str("))");
+            if let Ok(case) = parse_dgr(&text, "r.dgr", &v) {
+                cases.push(case);
+            }
+        }
+        assert!(
+            cases.len() > 20,
+            "only {} random descriptions were well-formed",
+            cases.len()
+        );
+        for pair in cases.windows(2) {
+            let m = crate::match_cases(&pair[0], &pair[1], &crate::SmeParams::default());
+            assert!(m.mappings.iter().all(|x| x.score.is_finite()));
+        }
+    }
+
+    #[test]
+    fn long_chains_of_names_are_refused_not_overflowed() {
+        let v = Vocabulary::default();
+        let mut text = String::from("(defdescription d expressions (((p a) :name n0)\n");
+        for i in 1..5000 {
+            text.push_str(&format!("((p n{}) :name n{i})\n", i - 1));
+        }
+        text.push_str("))");
+        let err = parse_dgr(&text, "d.dgr", &v).unwrap_err();
+        assert!(err.to_string().contains("nest more than 400"), "{err}");
+        // Listed last-first, every name is a forward reference.
+        let mut reversed = String::from("(defdescription d expressions (");
+        for i in (1..5000).rev() {
+            reversed.push_str(&format!("((p n{}) :name n{i})\n", i - 1));
+        }
+        reversed.push_str("((p a) :name n0)))");
+        let err = parse_dgr(&reversed, "d.dgr", &v).unwrap_err();
+        assert!(err.to_string().contains("too deeply"), "{err}");
     }
 
     #[test]

@@ -316,7 +316,7 @@ mod tests {
         std::fs::write(dir.join("b.krf"), "(p a)").unwrap();
         std::fs::write(dir.join("a.dgr"), "").unwrap();
         std::fs::write(dir.join("notes.txt"), "").unwrap();
-        let files = case_files(&[dir.clone()]).unwrap();
+        let files = case_files(std::slice::from_ref(&dir)).unwrap();
         assert_eq!(files, [dir.join("a.dgr"), dir.join("b.krf")]);
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -2,23 +2,24 @@
 
 use std::path::{Path, PathBuf};
 
-use candor_dialogue::{say, understand, DialogueContext, Level, Lexicon};
+use candor_dialogue::{confirm, say, understand, DialogueContext, Level, Lexicon};
 use candor_kb::read_term;
 
-/// Where the lexicon is looked for when `--lexicon` is not given.
-const DEFAULT_LEXICON: &str = "knowledge/pill-sorting/lexicon.krf";
+/// Where the lexicon and vocabulary are looked for when `--knowledge` is not given.
+const DEFAULT_KNOWLEDGE: &str = "knowledge/pill-sorting";
 
 /// Options for `candor say`.
 #[derive(clap::Args, Debug)]
 pub struct SayArgs {
-    /// The action term, such as '(addPill Levodopa 3 0)'.
+    /// The action term, such as '(addPill Levodopa 3 0)', or a (prefers user …)
+    /// or (correction …) term to ask back as a confirmation question.
     pub term: String,
     /// The assistance level: supportive, non-directive, directive or gesture.
     #[arg(long, default_value = "directive")]
     pub level: String,
-    /// The lexicon file.
+    /// The knowledge folder holding vocabulary.krf and lexicon.krf.
     #[arg(long)]
-    pub lexicon: Option<PathBuf>,
+    pub knowledge: Option<PathBuf>,
     /// Print a JSON object with the text, level, focus and point.
     #[arg(long)]
     pub json: bool,
@@ -32,34 +33,35 @@ pub struct UnderstandArgs {
     /// A .krf file with (robotSaid "…"), (robotTerm …) and (pillAt MED DAY SLOT) facts.
     #[arg(long)]
     pub context: Option<PathBuf>,
-    /// The lexicon file.
+    /// The knowledge folder holding vocabulary.krf and lexicon.krf.
     #[arg(long)]
-    pub lexicon: Option<PathBuf>,
+    pub knowledge: Option<PathBuf>,
     /// Print a JSON object instead of the act and term.
     #[arg(long)]
     pub json: bool,
 }
 
+/// The lexicon from the given knowledge folder, or the default one.
 fn load_lexicon(path: Option<&Path>) -> Result<Lexicon, Box<dyn std::error::Error>> {
     let path = match path {
         Some(p) => p.to_path_buf(),
         None => {
-            let here = PathBuf::from(DEFAULT_LEXICON);
+            let here = PathBuf::from(DEFAULT_KNOWLEDGE);
             if here.exists() {
                 here
             } else {
                 Path::new(env!("CARGO_MANIFEST_DIR"))
                     .join("../..")
-                    .join(DEFAULT_LEXICON)
+                    .join(DEFAULT_KNOWLEDGE)
             }
         }
     };
-    Ok(Lexicon::load_file(path)?)
+    Ok(Lexicon::load_knowledge_dir(path)?)
 }
 
 /// Runs `candor say`.
 pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let lexicon = load_lexicon(args.lexicon.as_deref())?;
+    let lexicon = load_lexicon(args.knowledge.as_deref())?;
     let level = Level::from_name(&args.level).ok_or_else(|| {
         format!(
             "unknown level {:?}: use supportive, non-directive, directive or gesture",
@@ -67,6 +69,20 @@ pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
         )
     })?;
     let term = read_term(&args.term, "<term>")?;
+    if matches!(
+        term.functor().map(|f| f.as_str()),
+        Some("prefers" | "correction")
+    ) {
+        let text = confirm(&lexicon, &term)?;
+        if args.json {
+            let out =
+                serde_json::json!({"action": "confirm", "text": text, "term": term.to_string()});
+            println!("{out}");
+        } else {
+            println!("{text}");
+        }
+        return Ok(());
+    }
     let said = say(&lexicon, &term, level)?;
     if args.json {
         let mut out = serde_json::json!({
@@ -87,7 +103,7 @@ pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
 
 /// Runs `candor understand`.
 pub fn run_understand(args: UnderstandArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let lexicon = load_lexicon(args.lexicon.as_deref())?;
+    let lexicon = load_lexicon(args.knowledge.as_deref())?;
     let context = match &args.context {
         Some(path) => {
             let text = std::fs::read_to_string(path)

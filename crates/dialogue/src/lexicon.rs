@@ -12,6 +12,9 @@ use crate::error::DialogueError;
 use crate::spelling::SpellingIndex;
 use crate::template::Template;
 
+/// The files of the pill-sorting knowledge folder the lexicon is read from.
+pub const KNOWLEDGE_FILES: [&str; 2] = ["vocabulary.krf", "lexicon.krf"];
+
 /// What a word or phrase of the lexicon means.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Meaning {
@@ -82,22 +85,62 @@ pub struct Lexicon {
     pub(crate) order_phrase: FxHashMap<Symbol, String>,
     pub(crate) hint_templates: FxHashMap<(Symbol, Symbol), Template>,
     pub(crate) explanation_templates: FxHashMap<Symbol, Template>,
+    pub(crate) confirm_templates: FxHashMap<Symbol, Template>,
+    pub(crate) confirm_distance_phrase: BTreeMap<i64, String>,
 }
 
 impl Lexicon {
-    /// Loads the lexicon from a `.krf` file.
+    /// Loads the lexicon from the pill-sorting knowledge folder: its
+    /// [`KNOWLEDGE_FILES`], the vocabulary (days, slots, clock hours) and
+    /// the lexicon proper.
+    pub fn load_knowledge_dir(dir: impl AsRef<Path>) -> Result<Lexicon, DialogueError> {
+        let dir = dir.as_ref();
+        Lexicon::load_files(&KNOWLEDGE_FILES.map(|f| dir.join(f)))
+    }
+
+    /// Loads the lexicon from one `.krf` file. When the file does not give
+    /// the grid's days (`dayIndex`), the `vocabulary.krf` beside it is read
+    /// too, as in the pill-sorting knowledge folder.
     pub fn load_file(path: impl AsRef<Path>) -> Result<Lexicon, DialogueError> {
         let path = path.as_ref();
         let mut kb = Context::new();
         kb.load_file(path)?;
-        Lexicon::from_context(&kb, &path.display().to_string())
+        let mut origin = path.display().to_string();
+        let day_index = Pred {
+            name: Symbol::new("dayIndex"),
+            arity: 2,
+        };
+        let has_days = kb
+            .for_each_fact(day_index, &[], &mut |_, _| ControlFlow::Break(()))
+            .is_break();
+        let vocabulary = path.with_file_name(KNOWLEDGE_FILES[0]);
+        if !has_days && vocabulary != path && vocabulary.exists() {
+            kb.load_file(&vocabulary)?;
+            origin = format!("{} + {origin}", vocabulary.display());
+        }
+        Lexicon::from_context(&kb, &origin)
     }
 
-    /// Loads the lexicon from `.krf` text; `origin` names it in errors.
-    pub fn from_krf(text: &str, origin: &str) -> Result<Lexicon, DialogueError> {
+    /// Loads the lexicon from `.krf` files that together hold its facts.
+    pub fn load_files(paths: &[impl AsRef<Path>]) -> Result<Lexicon, DialogueError> {
         let mut kb = Context::new();
-        kb.load_str(text, origin)?;
-        Lexicon::from_context(&kb, origin)
+        let mut names = Vec::new();
+        for path in paths {
+            let path = path.as_ref();
+            kb.load_file(path)?;
+            names.push(path.display().to_string());
+        }
+        Lexicon::from_context(&kb, &names.join(" + "))
+    }
+
+    /// Loads the lexicon from `.krf` texts, each with the name it has in errors.
+    pub fn from_krf(texts: &[(&str, &str)]) -> Result<Lexicon, DialogueError> {
+        let mut kb = Context::new();
+        for (text, origin) in texts {
+            kb.load_str(text, origin)?;
+        }
+        let names: Vec<&str> = texts.iter().map(|(_, o)| *o).collect();
+        Lexicon::from_context(&kb, &names.join(" + "))
     }
 
     /// Builds the lexicon from the lexicon facts visible in `kb`.
@@ -221,6 +264,21 @@ impl Lexicon {
             Ok(())
         })?;
 
+        let mut confirm_templates = FxHashMap::default();
+        facts.each("confirmTemplate", 2, |fact, args| {
+            let template = facts.template(fact, &args[1])?;
+            confirm_templates.insert(facts.sym(fact, &args[0])?, template);
+            Ok(())
+        })?;
+        let mut confirm_distance_phrase = BTreeMap::new();
+        facts.each("confirmDistancePhrase", 2, |fact, args| {
+            confirm_distance_phrase.insert(
+                facts.int(fact, &args[0])?,
+                facts.string(fact, &args[1])?.to_owned(),
+            );
+            Ok(())
+        })?;
+
         Ok(Lexicon {
             phrases,
             spelling: SpellingIndex::new(single_words.iter().map(String::as_str)),
@@ -241,6 +299,8 @@ impl Lexicon {
             order_phrase,
             hint_templates,
             explanation_templates,
+            confirm_templates,
+            confirm_distance_phrase,
         })
     }
 
@@ -302,12 +362,23 @@ impl Lexicon {
     /// The words for a distance in slots: the phrase of the largest distance
     /// in the lexicon not above it.
     pub fn distance_words(&self, distance: i64) -> Option<&str> {
-        self.distance_phrase
-            .range(..=distance)
-            .next_back()
-            .or_else(|| self.distance_phrase.iter().next())
-            .map(|(_, p)| p.as_str())
+        nearest_below(&self.distance_phrase, distance)
     }
+
+    /// As [`Lexicon::distance_words`], in conversation ("right before").
+    pub fn confirm_distance_words(&self, distance: i64) -> Option<&str> {
+        nearest_below(&self.confirm_distance_phrase, distance)
+            .or_else(|| self.distance_words(distance))
+    }
+}
+
+/// The phrase of the largest key not above `key`, or of the smallest key.
+fn nearest_below(phrases: &BTreeMap<i64, String>, key: i64) -> Option<&str> {
+    phrases
+        .range(..=key)
+        .next_back()
+        .or_else(|| phrases.iter().next())
+        .map(|(_, p)| p.as_str())
 }
 
 /// Reading typed lexicon facts, with errors that name the fact.

@@ -492,7 +492,13 @@ impl<'k, 'v> Solver<'k, 'v> {
             }
             CGoal::Builtin(builtin, args) => self.builtin(*builtin, args, base, next, depth),
             CGoal::Atom(pred, args) => {
-                if let Some(forward) = &self.forward {
+                // Forward chaining matches stored facts, except for predicates
+                // whose rules only run backward.
+                if let Some(forward) = self
+                    .forward
+                    .as_ref()
+                    .filter(|_| !self.graph.backward.contains_key(pred))
+                {
                     let window = match &forward.delta {
                         Some((restricted, range)) if std::ptr::eq(*restricted, goal) => {
                             Some(range.clone())
@@ -601,7 +607,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                         .map(|a| self.env.resolve(a, 0))
                         .collect(),
                 );
-                let mut premises = Vec::with_capacity(rule.compiled.body.len());
+                let mut premises = SmallVec::new();
                 let mut absent = Vec::new();
                 for item in &self.items[*start..] {
                     match item {
@@ -621,7 +627,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                         head,
                         Justification {
                             rule: Arc::clone(rule),
-                            premises: premises.into(),
+                            premises,
                             absent: absent.into(),
                         },
                     ));
@@ -970,6 +976,30 @@ impl<'k, 'v> Solver<'k, 'v> {
         Ok(())
     }
 
+    /// Succeeds when two terms unify, undoing the bindings afterwards.
+    #[allow(clippy::too_many_arguments)]
+    fn succeed_if_unified(
+        &mut self,
+        a: &PTerm,
+        a_base: u32,
+        b: &PTerm,
+        b_base: u32,
+        builtin: Builtin,
+        args: &Arc<[PTerm]>,
+        base: u32,
+        next: &Cont,
+        depth: usize,
+    ) -> Result<Flow, KbError> {
+        let mark = self.env.trail.len();
+        let flow = if self.env.unify(a, a_base, b, b_base) {
+            self.succeed(builtin, args, base, next, depth)
+        } else {
+            Ok(ControlFlow::Continue(()))
+        };
+        self.env.undo_to(mark);
+        flow
+    }
+
     fn succeed(
         &mut self,
         builtin: Builtin,
@@ -999,16 +1029,9 @@ impl<'k, 'v> Solver<'k, 'v> {
         let name = builtin_name(builtin);
         let fail = Ok(ControlFlow::Continue(()));
         match builtin {
-            Builtin::Equal => {
-                let mark = self.env.trail.len();
-                let flow = if self.env.unify(&args[0], base, &args[1], base) {
-                    self.succeed(builtin, args, base, next, depth)
-                } else {
-                    fail
-                };
-                self.env.undo_to(mark);
-                flow
-            }
+            Builtin::Equal => self.succeed_if_unified(
+                &args[0], base, &args[1], base, builtin, args, base, next, depth,
+            ),
             Builtin::Different => {
                 let mut values = Vec::with_capacity(args.len());
                 for arg in args.iter() {
@@ -1077,14 +1100,17 @@ impl<'k, 'v> Solver<'k, 'v> {
                         let Some(value) = value.to_term() else {
                             return fail;
                         };
-                        let mark = self.env.trail.len();
-                        let flow = if self.env.unify(&args[i], base, &PTerm::Ground(value), 0) {
-                            self.succeed(builtin, args, base, next, depth)
-                        } else {
-                            fail
-                        };
-                        self.env.undo_to(mark);
-                        flow
+                        self.succeed_if_unified(
+                            &args[i],
+                            base,
+                            &PTerm::Ground(value),
+                            0,
+                            builtin,
+                            args,
+                            base,
+                            next,
+                            depth,
+                        )
                     }
                 }
             }
@@ -1102,13 +1128,10 @@ impl<'k, 'v> Solver<'k, 'v> {
                     });
                 };
                 for item in items.iter().cloned() {
-                    let mark = self.env.trail.len();
-                    let flow = if self.env.unify(&args[0], base, &PTerm::Ground(item), 0) {
-                        self.succeed(builtin, args, base, next, depth)
-                    } else {
-                        Ok(ControlFlow::Continue(()))
-                    };
-                    self.env.undo_to(mark);
+                    let item = PTerm::Ground(item);
+                    let flow = self.succeed_if_unified(
+                        &args[0], base, &item, 0, builtin, args, base, next, depth,
+                    );
                     if flow?.is_break() {
                         return Ok(ControlFlow::Break(()));
                     }
@@ -1116,17 +1139,24 @@ impl<'k, 'v> Solver<'k, 'v> {
                 fail
             }
             Builtin::ClockHour => {
-                let text = match self.env.ground(&args[0], base) {
-                    Some(Term::Str(s)) => s.to_string(),
-                    Some(Term::Sym(s)) => s.as_str().to_string(),
-                    Some(other) => {
-                        return Err(KbError::BadArgument {
-                            call: self.instance(name, args, base).to_string(),
-                            why: format!(
-                                "clockHour reads a clock time such as \"1pm\", not {other}"
-                            ),
-                        })
-                    }
+                // A string must be a clock time: anything else there is a typo
+                // worth reporting. A symbol such as `afternoon` is simply not a
+                // clock time, so the call fails and other rules may apply.
+                let hour = match self.env.ground(&args[0], base) {
+                    Some(Term::Str(text)) => match clock_hour(&text).and_then(|h| h.to_term()) {
+                        Some(hour) => hour,
+                        None => {
+                            return Err(KbError::BadArgument {
+                                call: self.instance(name, args, base).to_string(),
+                                why: format!("\"{text}\" is not a clock time such as \"1pm\", \"8:30pm\" or \"13:00\""),
+                            })
+                        }
+                    },
+                    Some(Term::Sym(s)) => match clock_hour(s.as_str()).and_then(|h| h.to_term()) {
+                        Some(hour) => hour,
+                        None => return fail,
+                    },
+                    Some(_) => return fail,
                     None => {
                         return Err(KbError::Unbound {
                             call: self.instance(name, args, base).to_string(),
@@ -1134,20 +1164,17 @@ impl<'k, 'v> Solver<'k, 'v> {
                         })
                     }
                 };
-                let Some(hour) = clock_hour(&text).and_then(|h| h.to_term()) else {
-                    return Err(KbError::BadArgument {
-                        call: self.instance(name, args, base).to_string(),
-                        why: format!("\"{text}\" is not a clock time such as \"1pm\", \"8:30pm\" or \"13:00\""),
-                    });
-                };
-                let mark = self.env.trail.len();
-                let flow = if self.env.unify(&args[1], base, &PTerm::Ground(hour), 0) {
-                    self.succeed(builtin, args, base, next, depth)
-                } else {
-                    fail
-                };
-                self.env.undo_to(mark);
-                flow
+                self.succeed_if_unified(
+                    &args[1],
+                    base,
+                    &PTerm::Ground(hour),
+                    0,
+                    builtin,
+                    args,
+                    base,
+                    next,
+                    depth,
+                )
             }
             Builtin::Isa => self.isa(args, base, next, depth),
             Builtin::Count => {
@@ -1165,18 +1192,10 @@ impl<'k, 'v> Solver<'k, 'v> {
                     solutions += 1;
                     ControlFlow::Continue(())
                 })?;
-                let mark = self.env.trail.len();
-                let flow =
-                    if self
-                        .env
-                        .unify(&args[0], base, &PTerm::Ground(Term::Int(solutions)), 0)
-                    {
-                        self.succeed(builtin, args, base, next, depth)
-                    } else {
-                        fail
-                    };
-                self.env.undo_to(mark);
-                flow
+                let solutions = PTerm::Ground(Term::Int(solutions));
+                self.succeed_if_unified(
+                    &args[0], base, &solutions, 0, builtin, args, base, next, depth,
+                )
             }
         }
     }
