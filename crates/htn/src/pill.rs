@@ -15,7 +15,7 @@ use crate::domain::{Axiom, Cond, Domain, Problem, TaskTree};
 use crate::error::{HtnError, Result, Span};
 use crate::pattern::VarTable;
 use crate::plan::Plan;
-use crate::planner::{plan_here, Options};
+use crate::planner::{plan, Options};
 use crate::sexpr::Case;
 use crate::shop::read_shop;
 use crate::state::State;
@@ -277,13 +277,12 @@ pub fn problem_of(ctx: &Context) -> Result<Problem> {
 }
 
 /// Plans the pill domain over a context holding the domain knowledge, the
-/// case and the grid. Plans on the calling thread: a week's decomposition
-/// is a few hundred frames deep.
+/// case and the grid.
 pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<Plan> {
     let relevant = relevant_preds(domain, ctx);
     let full = with_rules(domain, ctx, &relevant);
     let problem = problem_of(ctx)?;
-    let outcome = plan_here(&full, &problem, state_of(ctx, &relevant), options);
+    let outcome = plan(&full, &problem, state_of(ctx, &relevant), options);
     match outcome.plans.into_iter().next() {
         Some(p) => Ok(p),
         None => Err(HtnError::BadPlan(outcome_message(

@@ -146,31 +146,13 @@ enum Event {
     },
 }
 
-/// Plans `problem`'s network from `state`. Runs on a thread with a large
-/// stack, so deep decompositions do not overflow.
+/// Plans `problem`'s network from `state`. The search recurses once per
+/// decomposition step; its stack grows on the heap as deep plans need it.
 pub fn plan(domain: &Domain, problem: &Problem, state: State, options: &Options) -> Outcome {
-    std::thread::scope(|scope| {
-        let worker = std::thread::Builder::new()
-            .stack_size(1 << 30)
-            .spawn_scoped(scope, move || plan_here(domain, problem, state, options));
-        match worker {
-            Ok(handle) => handle.join().unwrap_or_else(|_| Outcome {
-                plans: Vec::new(),
-                nodes: 0,
-                limit_hit: false,
-                deepest_failure: Some("the planner stopped unexpectedly".into()),
-            }),
-            Err(e) => Outcome {
-                plans: Vec::new(),
-                nodes: 0,
-                limit_hit: false,
-                deepest_failure: Some(format!("cannot start the planner thread: {e}")),
-            },
-        }
-    })
+    plan_here(domain, problem, state, options)
 }
 
-/// Plans on the calling thread.
+/// Plans on the calling thread (the same as `plan`).
 pub fn plan_here(domain: &Domain, problem: &Problem, state: State, options: &Options) -> Outcome {
     let mut search = Search {
         domain,
@@ -343,6 +325,12 @@ impl<'a> Search<'a> {
     }
 
     fn seek(&mut self, net: &Seq, top: &[Arc<TaskNode>], cost: f64) -> Flow {
+        // Deep decompositions continue on a fresh stack segment rather than
+        // overflow.
+        stacker::maybe_grow(4 << 20, 64 << 20, || self.seek_here(net, top, cost))
+    }
+
+    fn seek_here(&mut self, net: &Seq, top: &[Arc<TaskNode>], cost: f64) -> Flow {
         if self.out_of_limits() {
             self.limit_hit = true;
             return Flow::Break(());

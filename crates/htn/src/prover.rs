@@ -353,10 +353,23 @@ impl<'a> Prover<'a> {
                     let sup = self.support.len();
                     // The table keeps the facts behind each answer, whoever asks.
                     let recording = std::mem::replace(&mut self.recording, true);
-                    let _ = self.atom_untabled(pred, args, base, &mut |p| {
-                        match args
+                    // Answer the pattern itself, with a fresh variable for each
+                    // argument not ground, so that nothing else about the
+                    // caller's arguments (shared or partly bound variables)
+                    // narrows what the table holds.
+                    let frame = self.env.alloc(pattern.len() as u32);
+                    let call: Vec<Pat> = pattern
+                        .iter()
+                        .enumerate()
+                        .map(|(i, t)| match t {
+                            Some(t) => Pat::Const(t.clone()),
+                            None => Pat::Var(i as u32),
+                        })
+                        .collect();
+                    let _ = self.atom_untabled(pred, &call, frame, &mut |p| {
+                        match call
                             .iter()
-                            .map(|a| p.env.ground(a, base))
+                            .map(|a| p.env.ground(a, frame))
                             .collect::<Option<Vec<_>>>()
                         {
                             Some(ground) => {
@@ -369,6 +382,7 @@ impl<'a> Prover<'a> {
                         Flow::Continue(())
                     });
                     self.recording = recording;
+                    self.env.free(frame);
                     if !complete {
                         return self.atom_untabled(pred, args, base, k);
                     }

@@ -133,7 +133,7 @@ fn index(t: &Term) -> usize {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
     fn plans_meet_every_constraint_and_never_exceed_the_daily_maximum(w in week()) {

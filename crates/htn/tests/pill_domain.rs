@@ -117,11 +117,21 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
     use candor_htn::prover::Prover;
     use std::collections::BTreeSet;
 
-    let (pill, ctx) = case("(pillAt Levodopa Monday bedtime) (takenAt Aspirin evening)");
+    let (pill, ctx) = case(
+        "(pillAt Levodopa Monday bedtime) (takenAt Aspirin evening)
+         (isa Sinemet Medication) (takenBeforeActivity Sinemet)
+         (prefers user (medicationBeforeActivityBy Sinemet 0))",
+    );
     let relevant = relevant_preds(&pill.domain, &ctx);
     let domain = with_rules(&pill.domain, &ctx, &relevant);
     let state = state_of(&ctx, &relevant);
+    // One answer table for every question, as in a search.
+    let tables = candor_htn::tables::Tables::for_domain(&domain);
     for goal in [
+        "(medicationBeforeActivityBy Levodopa ?n)",
+        "(medicationBeforeActivityBy Sinemet ?n)",
+        "(requiredAt Levodopa Wednesday ?s)",
+        "(requiredAt Sinemet Wednesday ?s)",
         "(beforeActivity ?m ?d ?s ?a)",
         "(requiredAt ?m ?d ?s)",
         "(misplacedAt ?m ?d ?s)",
@@ -150,7 +160,7 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
         let mut c = Compiler::new(&defined);
         let cond = c.atom(&term);
         let vars = c.vars;
-        let mut p = Prover::new(&domain, &state);
+        let mut p = Prover::with_tables(&domain, &state, &tables);
         let base = p.env.alloc(vars.len());
         let ours: BTreeSet<String> = p
             .answers(&cond, base, usize::MAX)
