@@ -102,11 +102,29 @@ impl Tables {
                 break;
             }
         }
+        // A recursive predicate is answered directly: its table would be
+        // asked for itself while it is being filled.
+        let graph: FxHashMap<Pred, &Vec<Pred>> = uses.iter().map(|(p, m)| (*p, m)).collect();
+        let recursive = |start: Pred| {
+            let mut seen = FxHashSet::default();
+            let mut work: Vec<Pred> = graph.get(&start).map(|m| m.to_vec()).unwrap_or_default();
+            while let Some(p) = work.pop() {
+                if p == start {
+                    return true;
+                }
+                if seen.insert(p) {
+                    if let Some(m) = graph.get(&p) {
+                        work.extend(m.iter().copied());
+                    }
+                }
+            }
+            false
+        };
         Tables {
             static_preds: uses
                 .iter()
                 .map(|(p, _)| *p)
-                .filter(|p| !dynamic.contains(p))
+                .filter(|p| !dynamic.contains(p) && !recursive(*p))
                 .collect(),
             answers: RefCell::default(),
         }
