@@ -30,11 +30,43 @@ pub enum Item {
 /// An ordered sequence of items; `None` is empty.
 pub type Seq = Option<Arc<Cons>>;
 
-/// A cell of a sequence.
+/// A cell of a sequence, with the hash of the sequence from here on.
 #[derive(Debug)]
 pub struct Cons {
     head: Item,
     tail: Seq,
+    hash: u64,
+}
+
+fn item_hash(item: &Item) -> u64 {
+    match item {
+        Item::Task(t) => {
+            let mut h = FxHasher::default();
+            t.term.hash(&mut h);
+            h.finish()
+        }
+        Item::Unordered(ms) => {
+            let mut h = FxHasher::default();
+            1u8.hash(&mut h);
+            for m in ms.iter() {
+                seq_hash(m).hash(&mut h);
+            }
+            h.finish()
+        }
+    }
+}
+
+fn seq_hash(seq: &Seq) -> u64 {
+    seq.as_ref().map_or(0x51_7cc1_b727_220a, |c| c.hash)
+}
+
+/// A cell: `head` followed by `tail`.
+fn cons(head: Item, tail: Seq) -> Seq {
+    let mut h = FxHasher::default();
+    item_hash(&head).hash(&mut h);
+    seq_hash(&tail).hash(&mut h);
+    let hash = h.finish();
+    Some(Arc::new(Cons { head, tail, hash }))
 }
 
 /// A sequence of `items` followed by `tail`.
@@ -42,7 +74,7 @@ pub fn sequence(items: Vec<Item>, tail: Seq) -> Seq {
     items
         .into_iter()
         .rev()
-        .fold(tail, |tail, head| Some(Arc::new(Cons { head, tail })))
+        .fold(tail, |tail, head| cons(head, tail))
 }
 
 /// An unordered group as an item sequence: nothing, one sequence, or a group.
@@ -51,10 +83,7 @@ pub fn group(members: Vec<Seq>, tail: Seq) -> Seq {
     match members.len() {
         0 => tail,
         1 => concat(&members.pop().flatten(), tail),
-        _ => Some(Arc::new(Cons {
-            head: Item::Unordered(members.into()),
-            tail,
-        })),
+        _ => cons(Item::Unordered(members.into()), tail),
     }
 }
 
@@ -106,14 +135,14 @@ pub fn force_immediate(seq: &Seq) -> Vec<Seq> {
     };
     match &cell.head {
         Item::Task(t) if t.immediate => vec![seq.clone()],
-        Item::Task(t) => vec![Some(Arc::new(Cons {
-            head: Item::Task(Arc::new(TaskNode {
+        Item::Task(t) => vec![cons(
+            Item::Task(Arc::new(TaskNode {
                 id: t.id,
                 term: t.term.clone(),
                 immediate: true,
             })),
-            tail: cell.tail.clone(),
-        }))],
+            cell.tail.clone(),
+        )],
         Item::Unordered(members) => {
             if members.iter().any(starts_immediate) {
                 return vec![seq.clone()];
@@ -123,10 +152,7 @@ pub fn force_immediate(seq: &Seq) -> Vec<Seq> {
                 for variant in force_immediate(m) {
                     let mut next = members.to_vec();
                     next[i] = variant;
-                    out.push(Some(Arc::new(Cons {
-                        head: Item::Unordered(next.into()),
-                        tail: cell.tail.clone(),
-                    })));
+                    out.push(cons(Item::Unordered(next.into()), cell.tail.clone()));
                 }
             }
             out
@@ -144,32 +170,10 @@ fn starts_immediate(seq: &Seq) -> bool {
     }
 }
 
-/// A hash of the network's tasks and shape, ignoring task identities.
+/// A hash of the network's tasks and shape, ignoring task identities;
+/// kept in each cell, so it costs nothing to ask for.
 pub fn hash_network(seq: &Seq) -> u64 {
-    let mut h = FxHasher::default();
-    hash_into(seq, &mut h);
-    h.finish()
-}
-
-fn hash_into(seq: &Seq, h: &mut FxHasher) {
-    let mut at = seq;
-    while let Some(cell) = at {
-        match &cell.head {
-            Item::Task(t) => {
-                0u8.hash(h);
-                t.term.hash(h);
-            }
-            Item::Unordered(ms) => {
-                1u8.hash(h);
-                ms.len().hash(h);
-                for m in ms.iter() {
-                    hash_into(m, h);
-                }
-            }
-        }
-        at = &cell.tail;
-    }
-    2u8.hash(h);
+    seq_hash(seq)
 }
 
 /// The first item of a cell.

@@ -18,9 +18,13 @@ enum Change {
     Unprotected(Term),
 }
 
+/// One predicate's atoms: every slot ever used on the current path, and the
+/// slots that hold a live atom, in order, so that lookups never scan
+/// deleted atoms.
 #[derive(Clone, Debug, Default)]
 struct Table {
     slots: Vec<Option<Term>>,
+    live: Vec<u32>,
 }
 
 /// A mark to undo the state back to.
@@ -48,27 +52,18 @@ fn hash_of(t: &Term) -> u64 {
 /// The atoms of one predicate, newest slot first.
 pub struct Candidates<'a> {
     slots: &'a [Option<Term>],
-    index: Option<std::iter::Rev<std::slice::Iter<'a, u32>>>,
-    next: usize,
+    index: std::iter::Rev<std::slice::Iter<'a, u32>>,
 }
 
 impl<'a> Iterator for Candidates<'a> {
     type Item = &'a Term;
 
     fn next(&mut self) -> Option<&'a Term> {
-        match &mut self.index {
-            Some(ix) => ix
-                .next()
-                .and_then(|&i| self.slots.get(i as usize)?.as_ref()),
-            None => loop {
-                if self.next == 0 {
-                    return None;
-                }
-                self.next -= 1;
-                if let Some(t) = &self.slots[self.next] {
-                    return Some(t);
-                }
-            },
+        loop {
+            let &i = self.index.next()?;
+            if let Some(Some(t)) = self.slots.get(i as usize) {
+                return Some(t);
+            }
         }
     }
 }
@@ -93,26 +88,19 @@ impl State {
     /// The atoms of `pred`, narrowed to those whose first argument is
     /// `first` when it is given.
     pub fn candidates(&self, pred: Pred, first: Option<&Term>) -> Candidates<'_> {
-        let slots = self
-            .tables
-            .get(&pred)
-            .map(|t| t.slots.as_slice())
-            .unwrap_or(&[]);
-        let index = match first {
-            Some(f) if pred.arity > 0 => Some(
-                self.by_first
-                    .get(&(pred, f.clone()))
-                    .map(|v| v.as_slice())
-                    .unwrap_or(&[])
-                    .iter()
-                    .rev(),
-            ),
-            _ => None,
+        let table = self.tables.get(&pred);
+        let slots = table.map(|t| t.slots.as_slice()).unwrap_or(&[]);
+        let index: &[u32] = match first {
+            Some(f) if pred.arity > 0 => self
+                .by_first
+                .get(&(pred, f.clone()))
+                .map(|v| v.as_slice())
+                .unwrap_or(&[]),
+            _ => table.map(|t| t.live.as_slice()).unwrap_or(&[]),
         };
         Candidates {
             slots,
-            index,
-            next: slots.len(),
+            index: index.iter().rev(),
         }
     }
 
@@ -165,6 +153,7 @@ impl State {
         let table = self.tables.entry(pred).or_default();
         table.slots.push(Some(fact.clone()));
         let slot = (table.slots.len() - 1) as u32;
+        table.live.push(slot);
         self.index_insert(pred, &fact, slot);
         self.hash ^= hash_of(&fact);
         self.position.insert(fact.clone(), slot);
@@ -181,6 +170,9 @@ impl State {
         };
         if let Some(table) = self.tables.get_mut(&pred) {
             table.slots[slot as usize] = None;
+            if let Ok(at) = table.live.binary_search(&slot) {
+                table.live.remove(at);
+            }
         }
         self.index_remove(pred, fact, slot);
         self.hash ^= hash_of(fact);
@@ -231,6 +223,7 @@ impl State {
                     self.hash ^= hash_of(&fact);
                     if let Some(table) = self.tables.get_mut(&pred) {
                         table.slots.pop();
+                        table.live.pop();
                     }
                     self.index_remove(pred, &fact, slot);
                 }
@@ -240,6 +233,8 @@ impl State {
                     };
                     if let Some(table) = self.tables.get_mut(&pred) {
                         table.slots[slot as usize] = Some(fact.clone());
+                        let at = table.live.partition_point(|&s| s < slot);
+                        table.live.insert(at, slot);
                     }
                     self.index_insert(pred, &fact, slot);
                     self.hash ^= hash_of(&fact);
