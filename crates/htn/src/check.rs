@@ -3,6 +3,7 @@
 //! order the methods demand.
 
 use candor_kb::{Symbol, Term};
+use rustc_hash::FxHashMap;
 
 use crate::domain::{Domain, Problem, TaskTree};
 use crate::error::{HtnError, Result};
@@ -99,6 +100,7 @@ pub fn check_plan_from(
             "the reduction order does not list every compound task".into()
         ));
     }
+    let leaves = plan.leaves();
     let mut next = 0;
     for i in 0..=plan.steps.len() {
         while next < compounds.len() {
@@ -114,10 +116,11 @@ pub fn check_plan_from(
         let Some(step) = plan.steps.get(i) else {
             break;
         };
-        let leaf = plan
-            .nodes
-            .iter()
-            .find(|n| matches!(n.kind, NodeKind::Primitive { step: s } if s == i))
+        let leaf = leaves
+            .get(i)
+            .copied()
+            .flatten()
+            .and_then(|id| plan.node(id))
             .ok_or_else(|| bad(format!("step {i} has no task")))?;
         let name = leaf.task.functor().unwrap_or(Symbol::new("?"));
         let op = domain
@@ -145,7 +148,7 @@ pub fn check_plan_from(
             return Err(bad("the goal does not hold at the end".into()));
         }
     }
-    check_order(domain, plan, &problem.tasks, &plan.roots)
+    check_order(domain, plan, &spans(plan), &problem.tasks, &plan.roots)
 }
 
 fn check_reduction(domain: &Domain, state: &State, plan: &Plan, n: &TreeNode) -> Result<()> {
@@ -212,22 +215,36 @@ fn check_reduction(domain: &Domain, state: &State, plan: &Plan, n: &TreeNode) ->
     }
 }
 
-/// The first and last step under a node.
-fn span(plan: &Plan, id: u32) -> Option<(usize, usize)> {
-    match &plan.node(id)?.kind {
-        NodeKind::Primitive { step } => Some((*step, *step)),
-        NodeKind::Compound { children, .. } => children
-            .iter()
-            .filter_map(|&c| span(plan, c))
-            .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1))),
+/// The first and last step under each node, worked out once for the tree.
+fn spans(plan: &Plan) -> FxHashMap<u32, (usize, usize)> {
+    let mut out: FxHashMap<u32, (usize, usize)> = FxHashMap::default();
+    // Children have larger ids than their parents, so largest first is bottom-up.
+    for n in plan.nodes.iter().rev() {
+        let s = match &n.kind {
+            NodeKind::Primitive { step } => Some((*step, *step)),
+            NodeKind::Compound { children, .. } => children
+                .iter()
+                .filter_map(|c| out.get(c).copied())
+                .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1))),
+        };
+        if let Some(s) = s {
+            out.insert(n.id, s);
+        }
     }
+    out
 }
 
 /// Where a task list is total, its tasks' steps come in its order.
-fn check_order(domain: &Domain, plan: &Plan, tree: &TaskTree, ids: &[u32]) -> Result<()> {
+fn check_order(
+    domain: &Domain,
+    plan: &Plan,
+    spans: &FxHashMap<u32, (usize, usize)>,
+    tree: &TaskTree,
+    ids: &[u32],
+) -> Result<()> {
     if tree.is_total() {
-        let spans: Vec<(usize, usize)> = ids.iter().filter_map(|&c| span(plan, c)).collect();
-        if spans.windows(2).any(|w| w[0].1 >= w[1].0) {
+        let order: Vec<(usize, usize)> = ids.iter().filter_map(|c| spans.get(c).copied()).collect();
+        if order.windows(2).any(|w| w[0].1 >= w[1].0) {
             return Err(bad("steps of ordered tasks are interleaved".into()));
         }
     }
@@ -247,7 +264,7 @@ fn check_order(domain: &Domain, plan: &Plan, tree: &TaskTree, ids: &[u32]) -> Re
                 .and_then(|ms| ms.iter().find(|m| m.name == *method))
                 .and_then(|m| m.branches.iter().find(|b| b.name == *branch));
             if let Some(b) = b {
-                check_order(domain, plan, &b.tasks, children)?;
+                check_order(domain, plan, spans, &b.tasks, children)?;
             }
         }
     }

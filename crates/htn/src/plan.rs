@@ -124,6 +124,19 @@ impl Plan {
             .map(|i| &self.nodes[i])
     }
 
+    /// For each step, the id of the primitive task node it does.
+    pub fn leaves(&self) -> Vec<Option<u32>> {
+        let mut out = vec![None; self.steps.len()];
+        for n in &self.nodes {
+            if let NodeKind::Primitive { step } = n.kind {
+                if let Some(slot) = out.get_mut(step) {
+                    *slot = Some(n.id);
+                }
+            }
+        }
+        out
+    }
+
     /// The tasks above action `action` (counted as in `actions`), from the
     /// root down to the action's own task.
     pub fn chain(&self, action: usize) -> Vec<&TreeNode> {
@@ -162,29 +175,26 @@ impl Plan {
     pub fn to_ipc(&self) -> String {
         let mut out = String::from("==>\n");
         // Primitive steps get the ids 0..n in plan order; compound tasks follow.
-        let mut ids: Vec<(u32, usize)> = Vec::new();
+        let mut ids: rustc_hash::FxHashMap<u32, usize> = Default::default();
         let mut next = 0usize;
-        let visible: Vec<usize> = (0..self.steps.len())
-            .filter(|&i| !self.steps[i].internal)
-            .collect();
-        for &i in &visible {
-            if let Some(n) = self
-                .nodes
-                .iter()
-                .find(|n| matches!(n.kind, NodeKind::Primitive { step } if step == i))
-            {
-                ids.push((n.id, next));
-                let _ = writeln!(out, "{next} {}", ipc_task(&self.steps[i].action));
+        let leaves = self.leaves();
+        for (i, step) in self.steps.iter().enumerate() {
+            if step.internal {
+                continue;
+            }
+            if let Some(Some(node)) = leaves.get(i) {
+                ids.insert(*node, next);
+                let _ = writeln!(out, "{next} {}", ipc_task(&step.action));
                 next += 1;
             }
         }
         for n in &self.nodes {
             if matches!(n.kind, NodeKind::Compound { .. }) {
-                ids.push((n.id, next));
+                ids.insert(n.id, next);
                 next += 1;
             }
         }
-        let id_of = |node: u32| ids.iter().find(|(n, _)| *n == node).map(|(_, i)| *i);
+        let id_of = |node: u32| ids.get(&node).copied();
         let list = |nodes: &[u32]| {
             nodes
                 .iter()
