@@ -2,8 +2,8 @@
 //! guard, realization and the log writes to SQLite): on the paper's case,
 //! the first event "hesitated 8 s" of a fresh session, and misplaced pills
 //! in one long session (each re-plans); on a generated week of ten
-//! medications, misplaced pills. Prints p50, p99 and the maximum in
-//! milliseconds.
+//! medications, misplaced pills; and "Why?" to explanation on the paper's
+//! case. Prints p50, p99 and the maximum in milliseconds.
 //!
 //! `cargo run --release -p candor-agent --example latency [SAMPLES]`
 
@@ -103,6 +103,46 @@ fn first_event(
     report(&format!("{label}, first event to hint"), times);
 }
 
+/// A fresh session per sample on the paper's case: after the hint, the first
+/// "Why?" (timed: alternative plans, commonsense look-up, forward chaining,
+/// ranking and English).
+fn first_why(knowledge: &Path, case: &Path, samples: usize, dir: &Path) {
+    let mut times = Vec::with_capacity(samples);
+    for i in 0..samples {
+        let mut session = open(knowledge, case, dir.join(format!("first-why-{i}.db")));
+        let hint = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
+        assert!(is_hint(&hint), "no hint: {hint:?}");
+        let start = Instant::now();
+        let actions = session.handle_line(r#"{"t": 47.0, "event": "said", "text": "Why?"}"#, 2);
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+        assert!(
+            actions.iter().any(|a| matches!(a, Action::Explain { .. })),
+            "no explanation: {actions:?}"
+        );
+    }
+    report("paper state8, first \"Why?\" to explanation", times);
+}
+
+/// One session on the paper's case: after the hint, each sample asks "Why?"
+/// again (the alternative plans of the unchanged state are reused).
+fn why(knowledge: &Path, case: &Path, samples: usize, dir: &Path) {
+    let mut session = open(knowledge, case, dir.join("why.db"));
+    let hint = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
+    assert!(is_hint(&hint), "no hint: {hint:?}");
+    let mut times = Vec::with_capacity(samples);
+    for i in 0..samples {
+        let line = format!(r#"{{"t": {}, "event": "said", "text": "Why?"}}"#, 46 + i);
+        let start = Instant::now();
+        let actions = session.handle_line(&line, i + 2);
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+        assert!(
+            actions.iter().any(|a| matches!(a, Action::Explain { .. })),
+            "no explanation: {actions:?}"
+        );
+    }
+    report("paper state8, \"Why?\" again to explanation", times);
+}
+
 /// One session; each sample misplaces `med` at noon on the next day (timed:
 /// re-plan and hint) and takes it out again (untimed).
 fn misplacements(
@@ -163,6 +203,8 @@ fn main() {
         samples,
         &dir,
     );
+    first_why(&knowledge, &state8, samples, &dir);
+    why(&knowledge, &state8, samples, &dir);
     let ten = dir.join("ten-medications.krf");
     std::fs::write(&ten, ten_medications()).unwrap();
     misplacements(

@@ -83,6 +83,8 @@ pub struct Session {
     pending: Option<Pending>,
     plan: Option<PlanOutcome>,
     plan_stale: bool,
+    /// The plan with its alternatives, made for an explanation of this state.
+    explained_plan: Option<PlanOutcome>,
     last_hint: Option<(Term, Symbol)>,
     last_explanation: Option<ExplanationOut>,
     reported_unavailable: Vec<&'static str>,
@@ -159,6 +161,7 @@ impl Session {
             pending: None,
             plan: None,
             plan_stale: true,
+            explained_plan: None,
             last_hint: None,
             last_explanation: None,
             reported_unavailable: Vec::new(),
@@ -459,11 +462,18 @@ impl Session {
             _ => false,
         };
         self.cues.acted(error);
-        self.plan_stale = true;
+        self.state_changed();
         self.consider_hint(false, out)
     }
 
     // ---------------------------------------------------------------- hints
+
+    /// The organizer, the preferences or the calendar changed: plans made
+    /// before no longer hold.
+    fn state_changed(&mut self) {
+        self.plan_stale = true;
+        self.explained_plan = None;
+    }
 
     /// Re-plans when the state changed; false when no plan could be made
     /// (the reason reported once for a missing component).
@@ -645,12 +655,16 @@ impl Session {
         contrast: bool,
         out: &mut Vec<Action>,
     ) -> Result<(), AgentError> {
-        // Alternative plans are made only now: hints do not need them.
-        let plan = match self.hooks.planner.plan_with_alternatives(&self.kb) {
-            Ok(plan) => Some(plan),
-            Err(AgentError::Unavailable { .. }) => None,
-            Err(other) => return Err(other),
-        };
+        // Alternative plans are made only now (hints do not need them), once
+        // for each state of the task.
+        if self.explained_plan.is_none() {
+            self.explained_plan = match self.hooks.planner.plan_with_alternatives(&self.kb) {
+                Ok(plan) => Some(plan),
+                Err(AgentError::Unavailable { .. }) => None,
+                Err(other) => return Err(other),
+            };
+        }
+        let plan = self.explained_plan.clone();
         let request = ExplainRequest {
             query: query.clone(),
             contrast,
@@ -845,7 +859,7 @@ impl Session {
             }
             None => return Ok(()),
         }
-        self.plan_stale = true;
+        self.state_changed();
         self.last_hint = None;
         self.consider_hint(false, out)
     }
@@ -868,7 +882,7 @@ impl Session {
         }
         self.kb
             .assert(preference.clone(), Source::labelled(label))?;
-        self.plan_stale = true;
+        self.state_changed();
         Ok(())
     }
 }
