@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use candor_dialogue::{say, understand, DialogueContext, Level, Lexicon};
+use candor_dialogue::{confirm, say, understand, DialogueContext, Level, Lexicon};
 use candor_kb::read_term;
 
 /// Where the lexicon and vocabulary are looked for when `--knowledge` is not given.
@@ -11,7 +11,8 @@ const DEFAULT_KNOWLEDGE: &str = "knowledge/pill-sorting";
 /// Options for `candor say`.
 #[derive(clap::Args, Debug)]
 pub struct SayArgs {
-    /// The action term, such as '(addPill Levodopa 3 0)'.
+    /// The action term, such as '(addPill Levodopa 3 0)', or a (prefers user …)
+    /// or (correction …) term to ask back as a confirmation question.
     pub term: String,
     /// The assistance level: supportive, non-directive, directive or gesture.
     #[arg(long, default_value = "directive")]
@@ -40,21 +41,22 @@ pub struct UnderstandArgs {
     pub json: bool,
 }
 
+/// The lexicon from the given knowledge folder, or the default one.
 fn load_lexicon(path: Option<&Path>) -> Result<Lexicon, Box<dyn std::error::Error>> {
     let path = match path {
         Some(p) => p.to_path_buf(),
         None => {
-            let here = PathBuf::from(DEFAULT_LEXICON);
+            let here = PathBuf::from(DEFAULT_KNOWLEDGE);
             if here.exists() {
                 here
             } else {
                 Path::new(env!("CARGO_MANIFEST_DIR"))
                     .join("../..")
-                    .join(DEFAULT_LEXICON)
+                    .join(DEFAULT_KNOWLEDGE)
             }
         }
     };
-    Ok(Lexicon::load_file(path)?)
+    Ok(Lexicon::load_knowledge_dir(path)?)
 }
 
 /// Runs `candor say`.
@@ -67,6 +69,20 @@ pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
         )
     })?;
     let term = read_term(&args.term, "<term>")?;
+    if matches!(
+        term.functor().map(|f| f.as_str()),
+        Some("prefers" | "correction")
+    ) {
+        let text = confirm(&lexicon, &term)?;
+        if args.json {
+            let out =
+                serde_json::json!({"action": "confirm", "text": text, "term": term.to_string()});
+            println!("{out}");
+        } else {
+            println!("{text}");
+        }
+        return Ok(());
+    }
     let said = say(&lexicon, &term, level)?;
     if args.json {
         let mut out = serde_json::json!({

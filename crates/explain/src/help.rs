@@ -51,10 +51,17 @@ impl Explainer {
         })
     }
 
-    /// A cue by its `cuePhrase`, `{1}`, `{2}` … its arguments; a cue with no
+    /// A cue by its `cuePhrase` (looked up by the argument `cueNameAt` names,
+    /// else by its predicate), `{1}`, `{2}` … its arguments; a cue with no
     /// phrase is said as its term.
     fn cue_words(&self, cue: &Term) -> Result<String, ExplainError> {
-        let Some(template) = cue.functor().and_then(|f| self.rules.cue_phrases.get(&f)) else {
+        let name = cue
+            .functor()
+            .and_then(|f| match self.rules.cue_name_at.get(&f) {
+                Some(at) => cue.args().get(at - 1).and_then(Term::as_sym),
+                None => Some(f),
+            });
+        let Some(template) = name.and_then(|n| self.rules.cue_phrases.get(&n)) else {
             return Ok(cue.to_string());
         };
         let args: Vec<String> = cue.args().iter().map(|a| self.words_of(a)).collect();

@@ -35,6 +35,43 @@ fn preference_one_reads_a_few_hours_before_in_the_morning() {
 }
 
 #[test]
+fn why_after_try_placing_in_the_morning_joins_both_chains() {
+    let answers = explainer()
+        .explain(
+            &state8(),
+            &term("(inSlot Levodopa Wednesday morning)"),
+            &paper_plan(),
+            1,
+        )
+        .unwrap();
+    let explanation = best(&answers[0].outcome);
+    assert!(explanation
+        .trace
+        .contains("(atTime appt afternoon)", "Rule fired"));
+    assert!(explanation
+        .trace
+        .contains("(atTime appt \"1pm\")", "calendar"));
+    assert!(explanation
+        .justification
+        .contains(&term("(onDate Levodopa Wednesday)")));
+    assert!(answers[0]
+        .english
+        .ends_with("you should take it in the morning."));
+    let noon = explainer()
+        .explain(
+            &state8(),
+            &term("(inSlot Levodopa Wednesday noon)"),
+            &paper_plan(),
+            1,
+        )
+        .unwrap();
+    assert!(
+        matches!(noon[0].outcome, Outcome::Unjustified(_)),
+        "{noon:?}"
+    );
+}
+
+#[test]
 fn preference_zero_reads_immediately_before_in_the_afternoon() {
     let plan = PlanContext::new()
         .with_deciding(term(
@@ -169,14 +206,30 @@ fn why_not_with_no_reason_at_all_names_what_is_missing() {
 fn why_did_you_help_gives_the_need_and_its_cues() {
     let plan = paper_plan().with_help(HelpJustification {
         need: term("(needLevel user 4)"),
-        cues: vec![term("(hesitated user 8)"), term("(misplaced Levodopa 3 1)")],
+        cues: vec![
+            term("(needCue user hesitated 2)"),
+            term("(needCue user madeAnError 3)"),
+        ],
         hint_level: Some(Symbol::new("directive")),
     });
     let answer = explainer().explain_help(&plan).unwrap();
     assert_eq!(
         answer.english,
-        "I helped because you paused for 8 seconds and a Levodopa was in the wrong place, so I \
-         judged your need for help at level 4 and gave a directive hint."
+        "I helped because you paused and a pill went where it does not belong, so I judged your \
+         need for help at level 4 and gave a directive hint."
+    );
+    let seconds = paper_plan().with_help(HelpJustification {
+        need: term("(needLevel user 2)"),
+        cues: vec![
+            term("(hesitationSeconds user 8)"),
+            term("(somethingNew user)"),
+        ],
+        hint_level: None,
+    });
+    assert_eq!(
+        explainer().explain_help(&seconds).unwrap().english,
+        "I helped because you paused for 8 seconds and (somethingNew user), so I judged your \
+         need for help at level 2."
     );
     let none = explainer().explain_help(&PlanContext::new()).unwrap();
     assert_eq!(none.english, "I have no record of why I helped.");
@@ -306,6 +359,22 @@ fn a_query_with_a_variable_is_answered_per_binding() {
 }
 
 #[test]
+fn a_given_fact_is_explained_by_its_source() {
+    let answers = explainer()
+        .explain(&state8(), &term("(onDay appt Wednesday)"), &paper_plan(), 3)
+        .unwrap();
+    let explanation = best(&answers[0].outcome);
+    assert_eq!(
+        explanation.trace.to_string(),
+        "[(onDay appt Wednesday), 'calendar']\n"
+    );
+    assert_eq!(
+        answers[0].english,
+        "(onDay appt Wednesday) is given (calendar)."
+    );
+}
+
+#[test]
 fn a_query_that_is_not_a_goal_is_an_error_not_a_panic() {
     let err = explainer()
         .explain(&state8(), &term("Levodopa"), &paper_plan(), 3)
@@ -334,4 +403,40 @@ fn json_follows_the_explain_action_of_the_event_protocol() {
         .iter()
         .any(|t| t == "(atTime appt \"1pm\")"));
     assert_eq!(json["text"], answers[0].english.as_str());
+}
+
+#[test]
+fn a_medication_taken_with_food_is_explained_through_the_cases_own_rule() {
+    let kb = case("scenarios/food/metformin-with-meals.krf");
+    let answers = explainer()
+        .explain(
+            &kb,
+            &term("(inSlot Metformin Monday evening)"),
+            &PlanContext::new(),
+            1,
+        )
+        .unwrap();
+    let explanation = best(&answers[0].outcome);
+    assert!(explanation
+        .trace
+        .contains("(takenWithFood Metformin)", "Given"));
+    assert!(explanation
+        .trace
+        .contains("(takenAt Metformin evening)", "Rule fired"));
+    assert_eq!(
+        answers[0].english,
+        "Metformin is taken in the evening, so you should take it in the evening."
+    );
+    let verdict = explainer()
+        .judge_placement(
+            &kb,
+            &term("(pillAt Metformin Monday morning)"),
+            &PlanContext::new(),
+        )
+        .unwrap();
+    assert!(!verdict.reasonable);
+    assert_eq!(
+        verdict.right_instead,
+        [term("(inSlot Metformin Monday evening)")]
+    );
 }

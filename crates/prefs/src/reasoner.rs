@@ -9,7 +9,7 @@ use candor_analogy::{MacFacParams, SageParams, Vocabulary};
 use candor_kb::{Context, Proof, QueryOptions, Source, Symbol, Term};
 use rustc_hash::{FxHashMap, FxHashSet};
 
-use crate::episode::{probe_case, EVIDENCE_PREDICATES, Episode, EpisodeKind, Situation};
+use crate::episode::{probe_case, Episode, EpisodeKind, Situation, EVIDENCE_PREDICATES};
 use crate::error::PrefsError;
 use crate::knowledge::PrefsKnowledge;
 use crate::pools::OwnerPools;
@@ -87,11 +87,50 @@ pub struct Reasoner<S: PreferenceStore> {
     sage: SageParams,
     macfac: MacFacParams,
     pools: FxHashMap<String, OwnerPools>,
-    episodes: OnceCell<Vec<Episode>>,
+    episodes: OnceCell<EpisodeIndex>,
 }
 
+/// The stored episodes, with the newest of each person and label found at once.
+#[derive(Default)]
+struct EpisodeIndex {
+    episodes: Vec<Episode>,
+    by_name: FxHashMap<String, usize>,
+    newest: FxHashMap<(String, Term), usize>,
+    newest_anyone: FxHashMap<Term, usize>,
+}
+
+impl EpisodeIndex {
+    fn push(&mut self, episode: Episode) {
+        let at = self.episodes.len();
+        let label = episode.generic_label();
+        let newer = |slot: &mut usize, episodes: &[Episode]| {
+            if episodes[*slot].at <= episode.at {
+                *slot = at;
+            }
+        };
+        self.by_name.insert(episode.name.clone(), at);
+        let key = (episode.person.clone(), label.clone());
+        match self.newest.get_mut(&key) {
+            Some(slot) => newer(slot, &self.episodes),
+            None => {
+                self.newest.insert(key, at);
+            }
+        }
+        match self.newest_anyone.get_mut(&label) {
+            Some(slot) => newer(slot, &self.episodes),
+            None => {
+                self.newest_anyone.insert(label, at);
+            }
+        }
+        self.episodes.push(episode);
+    }
+}
+
+/// The pools of a person (or of [`POPULATION`]) are stored under this prefix and the name.
+const POOL_PREFIX: &str = "prefs-";
+
 fn person_pool(person: &str) -> String {
-    format!("prefs-{person}")
+    format!("{POOL_PREFIX}{person}")
 }
 
 impl<S: PreferenceStore> Reasoner<S> {
@@ -256,8 +295,8 @@ impl<S: PreferenceStore> Reasoner<S> {
             name: episode.name.clone(),
             krf: episode.to_krf(),
         })?;
-        if let Some(episodes) = self.episodes.get_mut() {
-            episodes.push(episode.clone());
+        if let Some(index) = self.episodes.get_mut() {
+            index.push(episode.clone());
         }
         for owner in [person_pool(&episode.person), person_pool(POPULATION)] {
             self.load_pools(&owner)?;
@@ -390,9 +429,9 @@ impl<S: PreferenceStore> Reasoner<S> {
         at: f64,
     ) -> Result<Hypothesis, PrefsError> {
         let current = self.preferences(person)?;
-        let given = current
-            .iter()
-            .any(|r| r.is_given() && (r.term == preference || self.contradicts(&r.term, &preference)));
+        let given = current.iter().any(|r| {
+            r.is_given() && (r.term == preference || self.contradicts(&r.term, &preference))
+        });
         let used = !given && confidence >= self.knowledge.confidence_threshold;
         let question = if used || given {
             None
@@ -436,31 +475,34 @@ impl<S: PreferenceStore> Reasoner<S> {
     /// The episode to cite for a pool member: itself, or the newest case of
     /// the owner that showed the member's label.
     fn cite(&self, owner: &str, member: &str, label: &Term) -> Result<Option<String>, PrefsError> {
-        let episodes = self.episodes()?;
-        if episodes.iter().any(|e| e.name == member) {
+        let index = self.episode_index()?;
+        if index.by_name.contains_key(member) {
             return Ok(Some(member.to_owned()));
         }
-        let mine = |e: &&Episode| owner == person_pool(POPULATION) || owner == person_pool(&e.person);
-        Ok(episodes
-            .iter()
-            .filter(mine)
-            .filter(|e| &e.generic_label() == label)
-            .max_by(|a, b| a.at.total_cmp(&b.at))
-            .map(|e| e.name.clone()))
+        let newest = if owner == person_pool(POPULATION) {
+            index.newest_anyone.get(label)
+        } else {
+            owner
+                .strip_prefix(POOL_PREFIX)
+                .and_then(|person| index.newest.get(&(person.to_owned(), label.clone())))
+        };
+        Ok(newest.map(|&at| index.episodes[at].name.clone()))
+    }
+
+    fn episode_index(&self) -> Result<&EpisodeIndex, PrefsError> {
+        if let Some(index) = self.episodes.get() {
+            return Ok(index);
+        }
+        let mut index = EpisodeIndex::default();
+        for case in self.store.cases()? {
+            index.push(Episode::parse_krf(&case.krf, &case.name)?);
+        }
+        Ok(self.episodes.get_or_init(|| index))
     }
 
     /// Every stored episode, read from the store once.
     pub fn episodes(&self) -> Result<&[Episode], PrefsError> {
-        if let Some(episodes) = self.episodes.get() {
-            return Ok(episodes);
-        }
-        let episodes = self
-            .store
-            .cases()?
-            .iter()
-            .map(|c| Episode::parse_krf(&c.krf, &c.name))
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(self.episodes.get_or_init(|| episodes))
+        Ok(&self.episode_index()?.episodes)
     }
 
     /// Reads the sorting order off the person's first placements; when they
@@ -476,13 +518,15 @@ impl<S: PreferenceStore> Reasoner<S> {
         };
         let preference = Term::app(
             "prefers",
-            [Term::sym("user"), Term::app("sortOrder", [Term::Sym(order)])],
+            [
+                Term::sym("user"),
+                Term::app("sortOrder", [Term::Sym(order)]),
+            ],
         );
         let current = self.preferences(person)?;
-        if current
-            .iter()
-            .any(|r| r.term == preference || (r.is_given() && self.contradicts(&r.term, &preference)))
-        {
+        if current.iter().any(|r| {
+            r.term == preference || (r.is_given() && self.contradicts(&r.term, &preference))
+        }) {
             return Ok(None);
         }
         let evidence = placements[..self.knowledge.sort_order_evidence]
@@ -537,7 +581,12 @@ impl<S: PreferenceStore> Reasoner<S> {
             (Provenance::Stated { .. }, None) => (given("stated", record.at)?, None),
             (Provenance::Corrected { .. }, None) => (given("corrected", record.at)?, None),
             (Provenance::Observed { .. }, None) => (
-                fill(k, "sourceTemplate", "observed", &[("preference", phrase.clone())])?,
+                fill(
+                    k,
+                    "sourceTemplate",
+                    "observed",
+                    &[("preference", phrase.clone())],
+                )?,
                 None,
             ),
             (Provenance::Analogy { case, .. }, None) => {
@@ -594,7 +643,11 @@ impl<S: PreferenceStore> Reasoner<S> {
         week: &Arc<Context>,
         at: f64,
     ) -> Result<Forgetting, PrefsError> {
-        if !self.preferences(person)?.iter().any(|r| &r.term == preference) {
+        if !self
+            .preferences(person)?
+            .iter()
+            .any(|r| &r.term == preference)
+        {
             return Err(not_held(person, preference));
         }
         let mut context = self.context(person, week)?;
