@@ -9,9 +9,11 @@
 //! planner, the Hint Engine (candor-assist), candor-dialogue and the
 //! Explanation Synthesizer through the [`hooks`] traits, and a component
 //! missing from the build is reported as not available, never imitated.
-//! Its own sentences (confirmations, clarifying questions) are the
-//! `agentSays` templates of `knowledge/pill-sorting/agent-speech.krf`; what a
-//! correction implies is `feedback.krf`'s `correctionImplies` rules.
+//! Preferences are asked back with candor-dialogue's `confirm`; the agent's
+//! other sentences (calendar confirmations, acknowledgements, clarifying
+//! questions) are the `agentSays` templates of
+//! `knowledge/pill-sorting/agent-speech.krf`; what a correction implies is
+//! `feedback.krf`'s `correctionImplies` rules.
 //!
 //! ```no_run
 //! use candor_agent::{Hooks, Session, SessionConfig};

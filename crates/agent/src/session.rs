@@ -21,7 +21,7 @@ use crate::error::AgentError;
 use crate::grid::Grid;
 use crate::hooks::{ExplainRequest, ExplanationOut, Hooks, PlanOutcome};
 use crate::protocol::{parse_event, Action, Event, EventKind, Point};
-use crate::speech::{preference_words, text_of, Phrases};
+use crate::speech::{text_of, Phrases};
 use crate::store::{preference_key, LogKind, PersonId, Provenance, UserStore};
 
 /// The source label of perceived grid facts.
@@ -721,25 +721,14 @@ impl Session {
         provenance: Provenance,
         out: &mut Vec<Action>,
     ) -> Result<(), AgentError> {
-        let inner = match term.args() {
-            [_, inner] if term.is_ground() => inner.clone(),
-            _ => return self.ask("notAPreference", &[], out),
-        };
-        let Some(name) = inner.functor() else {
+        // Only a whole preference the lexicon can ask back is put to the person.
+        let asked = term
+            .is_ground()
+            .then(|| candor_dialogue::confirm(&self.lexicon, &term).ok())
+            .flatten();
+        let Some(text) = asked else {
             return self.ask("notAPreference", &[], out);
         };
-        let mut kind = String::from("confirm");
-        let mut chars = name.as_str().chars();
-        if let Some(first) = chars.next() {
-            kind.extend(first.to_uppercase());
-            kind.push_str(chars.as_str());
-        }
-        if !self.phrases.has(&kind) {
-            return self.ask("notAPreference", &[], out);
-        }
-        let text = self
-            .phrases
-            .say(&kind, &preference_words(&self.kb, &inner))?;
         out.push(Action::Confirm {
             t: self.now(),
             text: text.clone(),

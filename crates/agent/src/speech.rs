@@ -91,37 +91,3 @@ impl Phrases {
         })?)
     }
 }
-
-/// The words for each argument of a preference, by what kind of thing it is:
-/// `{med}`, `{slot}`, `{day}`, `{order}`, `{distance}` and, for the thing to
-/// start with, `{what}`.
-pub fn preference_words(kb: &Context, preference: &Term) -> Vec<(&'static str, String)> {
-    let mut values = Vec::new();
-    for arg in preference.args() {
-        if let Term::Int(_) = arg {
-            if let Some(text) = text_of(kb, "confirmDistancePhrase", arg)
-                .or_else(|| text_of(kb, "distancePhrase", arg))
-            {
-                values.push(("distance", text));
-            }
-            continue;
-        }
-        if let Some(text) = text_of(kb, "slotPhrase", arg) {
-            values.push(("slot", text));
-        } else if let Some(text) = text_of(kb, "orderPhrase", arg) {
-            values.push(("order", text));
-        } else if let Some(text) = text_of(kb, "spoken", arg) {
-            let name = if matches!(
-                kb.holds(&Term::app("dayIndex", [arg.clone(), Term::var("i")])),
-                Ok(true)
-            ) {
-                "day"
-            } else {
-                "med"
-            };
-            values.push((name, text.clone()));
-            values.push(("what", text));
-        }
-    }
-    values
-}

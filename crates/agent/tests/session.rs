@@ -63,7 +63,7 @@ fn a_confirmed_correction_is_stored_first_then_used_for_the_next_hint() {
     };
     assert_eq!(
         text,
-        "So you'd rather take Levodopa right before your activity?"
+        "So you prefer to take Levodopa right before an activity?"
     );
     assert_eq!(
         term,
@@ -251,7 +251,10 @@ fn a_missing_component_is_reported_and_the_session_goes_on() {
     );
     // Dialogue that needs no plan still works.
     let confirm = said(&mut session, 48.0, "I'd rather do one day at a time.");
-    assert_eq!(texts(&confirm), ["So you'd rather sort one day at a time?"]);
+    assert_eq!(
+        texts(&confirm),
+        ["So you'd like to sort one day at a time?"]
+    );
 }
 
 #[test]
