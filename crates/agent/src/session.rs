@@ -871,7 +871,42 @@ impl Session {
         }
         self.kb
             .assert(preference.clone(), Source::labelled(label))?;
+        self.override_knowledge(preference, label)?;
         self.state_changed();
+        Ok(())
+    }
+
+    /// For a preference `(prefers user (P A... V))` whose P the knowledge
+    /// says overrides medication knowledge, `(P A... V)` replaces every
+    /// `(P A... OTHER)`.
+    fn override_knowledge(&mut self, preference: &Term, label: &str) -> Result<(), AgentError> {
+        let Some(inner) = preference.args().get(1) else {
+            return Ok(());
+        };
+        let (Some(name), Some(items)) = (inner.functor(), inner.items()) else {
+            return Ok(());
+        };
+        let overrides = Term::app("preferenceOverridesKnowledge", [Term::Sym(name)]);
+        if items.len() < 2 || !self.kb.contains(&overrides) {
+            return Ok(());
+        }
+        let same_key = &items[1..items.len() - 1];
+        let bound: Vec<(usize, &Term)> = same_key.iter().enumerate().collect();
+        let mut old = Vec::new();
+        let _ = self.kb.for_each_fact(
+            pred(name.as_str(), items.len() - 1),
+            &bound,
+            &mut |_, fact| {
+                if fact != inner {
+                    old.push(fact.clone());
+                }
+                ControlFlow::Continue(())
+            },
+        );
+        for fact in &old {
+            self.kb.retract(fact);
+        }
+        self.kb.assert(inner.clone(), Source::labelled(label))?;
         Ok(())
     }
 }

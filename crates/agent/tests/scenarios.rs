@@ -134,6 +134,19 @@ fn every_scenario_gives_its_expected_actions() {
             "scenario {required} is missing"
         );
     }
-    let failures: Vec<String> = files.iter().filter_map(|f| play(f).err()).collect();
+    // Planning a long week recurses once per step; the `candor` command runs
+    // on the main thread's 8 MiB stack, more than a test thread's default.
+    let failures: Vec<String> = files
+        .iter()
+        .filter_map(|f| {
+            let f = f.clone();
+            std::thread::Builder::new()
+                .stack_size(8 << 20)
+                .spawn(move || play(&f).err())
+                .unwrap()
+                .join()
+                .unwrap()
+        })
+        .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }

@@ -318,3 +318,35 @@ fn the_planner_gives_the_papers_plan_and_alternative() {
         Some("(prefers user (medicationBeforeActivityBy Levodopa 1))")
     );
 }
+
+#[test]
+fn a_confirmed_time_of_day_replaces_the_medication_knowledge() {
+    let mut session = common::session("medication-knowledge/vitamin-d-at-bedtime.krf", None);
+    said(
+        &mut session,
+        1.0,
+        "No, I prefer to take Vitamin D at bedtime.",
+    );
+    said(&mut session, 2.0, "yes");
+    let old = read_term("(takenAt VitaminD morning)", "<t>").unwrap();
+    let new = read_term("(takenAt VitaminD bedtime)", "<t>").unwrap();
+    assert!(
+        !session.kb().contains(&old),
+        "the old time of day is still known"
+    );
+    assert!(session.kb().contains(&new));
+    let labels: Vec<String> = session
+        .kb()
+        .supports(&new)
+        .iter()
+        .map(|s| s.label().to_string())
+        .collect();
+    assert_eq!(labels, ["Given preference"]);
+    let plan = session.plan().expect("a plan");
+    assert!(
+        plan.actions
+            .contains(&read_term("(removePill VitaminD 0 0)", "<t>").unwrap()),
+        "{}",
+        plan.plan
+    );
+}
