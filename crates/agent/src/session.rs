@@ -71,6 +71,8 @@ enum Pending {
 /// One person's session.
 pub struct Session {
     kb: Context,
+    /// The words: the domain with the lexicon and the agent's sentences.
+    words: Context,
     lexicon: Lexicon,
     phrases: Phrases,
     hooks: Hooks,
@@ -93,7 +95,25 @@ pub struct Session {
     at_open: Vec<Action>,
 }
 
-/// Loads every `.krf` file of `dir`, in name order, into one context.
+/// Files of the domain folder that are not about the task itself: the words
+/// (read into the session's word context), and the models other components
+/// load for themselves (need, assistance, safety, explanation rules,
+/// preference reasoning). Planning and explaining over the task's facts alone
+/// keeps them fast.
+const NOT_TASK_KNOWLEDGE: [&str; 7] = [
+    "lexicon.krf",
+    "agent-speech.krf",
+    "explanation-rules.krf",
+    "need.krf",
+    "assistance.krf",
+    "safety.krf",
+    "preferences.krf",
+];
+
+/// The words the agent speaks and reads: the lexicon and its own sentences.
+const WORD_FILES: [&str; 2] = ["lexicon.krf", "agent-speech.krf"];
+
+/// Loads the task's `.krf` files of `dir`, in name order, into one context.
 fn load_domain(dir: &Path) -> Result<Context, AgentError> {
     let io = |source| AgentError::Io {
         path: dir.display().to_string(),
@@ -103,6 +123,11 @@ fn load_domain(dir: &Path) -> Result<Context, AgentError> {
         .map_err(io)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "krf"))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_none_or(|n| !NOT_TASK_KNOWLEDGE.contains(&n))
+        })
         .collect();
     files.sort();
     let mut kb = Context::new();
@@ -126,7 +151,11 @@ impl Session {
     pub fn open(config: &SessionConfig, hooks: Hooks) -> Result<Session, AgentError> {
         let domain = Arc::new(load_domain(&config.knowledge_dir)?);
         let lexicon = Lexicon::load_knowledge_dir(&config.knowledge_dir)?;
-        let phrases = Phrases::from_kb(&domain)?;
+        let mut words = Context::child(&domain);
+        for file in WORD_FILES {
+            words.load_file(config.knowledge_dir.join(file))?;
+        }
+        let phrases = Phrases::from_kb(&words)?;
         let mut case = Context::child(&domain);
         case.load_file(&config.case)?;
         let case = Arc::new(case);
@@ -142,6 +171,7 @@ impl Session {
         let grid = Grid::from_kb(&kb);
         let mut session = Session {
             kb,
+            words,
             lexicon,
             phrases,
             hooks,
@@ -375,7 +405,7 @@ impl Session {
                 Term::app(kind, [Term::var("x")]),
             ],
         );
-        self.kb
+        self.words
             .first_answer(&goal)
             .ok()
             .flatten()
@@ -437,7 +467,7 @@ impl Session {
                     ("day", self.lexicon.spoken(d)),
                     (
                         "slot",
-                        text_of(&self.kb, "slotPhrase", &Term::Sym(s)).unwrap_or_default(),
+                        text_of(&self.words, "slotPhrase", &Term::Sym(s)).unwrap_or_default(),
                     ),
                 ];
                 return self.ask("notInOrganizer", &values, out);
@@ -786,7 +816,7 @@ impl Session {
                 .and_then(|a| a.binding("t").cloned())
         });
         let mut values = Vec::new();
-        if let Some(noun) = text_of(&self.kb, "activityNoun", &kind) {
+        if let Some(noun) = text_of(&self.words, "activityNoun", &kind) {
             values.push(("activity", noun));
         }
         if let Some(Term::Str(t)) = &shown_time {
