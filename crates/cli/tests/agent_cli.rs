@@ -1,0 +1,131 @@
+//! `candor run` and `candor chat`, run as a user runs them.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Runs candor with `args`, `stdin` as its input; (success, stdout, stderr).
+fn candor(args: &[&str], stdin: &str) -> (bool, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_candor"))
+        .args(args)
+        .current_dir(repo())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn run_plays_the_proof_of_concept_as_json_lines() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    let (ok, out, err) = candor(
+        &[
+            "run",
+            "scenarios/paper/state8.krf",
+            "--events",
+            "scenarios/paper/state8.events.jsonl",
+            "--json",
+            "--db",
+            db.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    let first: serde_json::Value = serde_json::from_str(out.lines().next().unwrap()).unwrap();
+    assert_eq!(first["action"], "say");
+    assert_eq!(first["text"], "Try removing a Levodopa from Wednesday.");
+    assert_eq!(first["level"], "directive");
+    assert_eq!(first["focus"], "(removePill Levodopa 3 1)");
+    assert!(out.contains(r#""action":"explain""#), "{out}");
+    assert!(db.exists());
+}
+
+#[test]
+fn run_reads_stdin_and_answers_a_malformed_line_without_stopping() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    let events = "not json\n{\"t\": 45, \"event\": \"hesitated\", \"seconds\": 8}\n";
+    let (ok, out, err) = candor(
+        &[
+            "run",
+            "scenarios/paper/state8.krf",
+            "--db",
+            db.to_str().unwrap(),
+        ],
+        events,
+    );
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].starts_with("error at event line 1:"), "{out}");
+    assert!(
+        lines[1].ends_with("robot (directive): Try removing a Levodopa from Wednesday."),
+        "{out}"
+    );
+}
+
+#[test]
+fn a_corrupt_user_database_is_one_clear_error_and_left_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    std::fs::write(&db, "my shopping list\n").unwrap();
+    let (ok, out, err) = candor(
+        &[
+            "run",
+            "scenarios/paper/state8.krf",
+            "--db",
+            db.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert!(!ok);
+    assert!(out.is_empty());
+    assert!(err.starts_with("candor: user database"), "{err}");
+    assert!(err.contains("corrupt"), "{err}");
+    assert_eq!(std::fs::read_to_string(&db).unwrap(), "my shopping list\n");
+}
+
+#[test]
+fn chat_redraws_the_organizer_and_replies() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    let (ok, out, err) = candor(
+        &[
+            "chat",
+            "scenarios/paper/state8.krf",
+            "--db",
+            db.to_str().unwrap(),
+        ],
+        "place levodopa fri evening\nwait 8\nquit\n",
+    );
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("noon    |      |      |      |  L   |"),
+        "{out}"
+    );
+    assert!(
+        out.contains("evening |      |      |      |      |      |  L   |"),
+        "{out}"
+    );
+    assert!(
+        out.contains("Try removing a Levodopa from Wednesday."),
+        "{out}"
+    );
+}
