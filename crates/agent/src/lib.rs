@@ -3,7 +3,8 @@
 //! contexts for the domain, the case, the person's preferences and the
 //! organizer; the need model's cues; the dialogue), and the user model on
 //! disk (SQLite: people, preferences with provenance and history, the log of
-//! every event and action, analogy cases and SAGE pools).
+//! every event and action, analogy cases and SAGE pools), which is also the
+//! Preference Reasoner's `PreferenceStore`.
 //!
 //! It does not plan, choose hint levels, word hints or explain: it asks the
 //! planner, the Hint Engine (candor-assist), candor-dialogue and the
@@ -35,6 +36,7 @@ pub mod cues;
 mod error;
 pub mod grid;
 pub mod hooks;
+mod prefs_store;
 pub mod protocol;
 pub mod session;
 pub mod speech;

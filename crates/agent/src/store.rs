@@ -32,7 +32,8 @@ CREATE TABLE IF NOT EXISTS preferences (
     person        INTEGER NOT NULL REFERENCES people(id),
     key           TEXT NOT NULL,
     term          TEXT NOT NULL,
-    provenance    TEXT NOT NULL CHECK (provenance IN ('stated', 'corrected', 'analogy')),
+    provenance    TEXT NOT NULL CHECK (provenance IN ('stated', 'corrected', 'analogy', 'observed')),
+    detail        TEXT,
     analogy_case  TEXT,
     analogy_score REAL,
     stated_at     REAL NOT NULL,
@@ -81,6 +82,8 @@ pub enum Provenance {
         /// The structural evaluation score of the match.
         score: f64,
     },
+    /// Read off the person's placements.
+    Observed,
 }
 
 impl Provenance {
@@ -89,6 +92,7 @@ impl Provenance {
             Provenance::Stated => "stated",
             Provenance::Corrected => "corrected",
             Provenance::Analogy { .. } => "analogy",
+            Provenance::Observed => "observed",
         }
     }
 }
@@ -106,6 +110,8 @@ pub struct StoredPreference {
     pub term: Term,
     /// Where it came from.
     pub provenance: Provenance,
+    /// What shows it: the words said, the correction, or the placements, as text.
+    pub detail: Option<String>,
     /// When it was stated or inferred, in Unix seconds.
     pub stated_at: f64,
     /// When the person confirmed it, if they did.
@@ -314,6 +320,67 @@ impl UserStore {
         Ok(id)
     }
 
+    /// The person named `name`, if the database knows them.
+    pub fn find_person(&self, name: &str) -> Result<Option<PersonId>, AgentError> {
+        self.conn
+            .query_row("SELECT id FROM people WHERE name = ?1", [name], |r| {
+                r.get(0)
+            })
+            .optional()
+            .map(|id| id.map(PersonId))
+            .map_err(|e| self.fail(e))
+    }
+
+    /// Appends `row` as it is, superseding nothing; committed when this returns.
+    pub fn append_preference(
+        &mut self,
+        person: PersonId,
+        row: &StoredPreference,
+    ) -> Result<(), AgentError> {
+        let (case, score) = match &row.provenance {
+            Provenance::Analogy { case, score } => (Some(case.as_str()), Some(*score)),
+            _ => (None, None),
+        };
+        self.conn
+            .execute(
+                "INSERT INTO preferences (person, key, term, provenance, detail, analogy_case, analogy_score, stated_at, confirmed_at, superseded_at)
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+                params![
+                    person.0,
+                    preference_key(&row.term),
+                    row.term.to_string(),
+                    row.provenance.name(),
+                    row.detail,
+                    case,
+                    score,
+                    row.stated_at,
+                    row.confirmed_at,
+                    row.superseded_at
+                ],
+            )
+            .map_err(|e| self.fail(e))?;
+        Ok(())
+    }
+
+    /// Marks the person's current `term` as no longer holding from `at`;
+    /// false when it did not hold.
+    pub fn retire_preference(
+        &mut self,
+        person: PersonId,
+        term: &Term,
+        at: f64,
+    ) -> Result<bool, AgentError> {
+        let changed = self
+            .conn
+            .execute(
+                "UPDATE preferences SET superseded_at = ?1
+                 WHERE person = ?2 AND term = ?3 AND superseded_at IS NULL",
+                params![at, person.0, term.to_string()],
+            )
+            .map_err(|e| self.fail(e))?;
+        Ok(changed > 0)
+    }
+
     /// The person's preferences that hold now, oldest first.
     pub fn preferences(&self, person: PersonId) -> Result<Vec<StoredPreference>, AgentError> {
         self.select_preferences(person, "AND superseded_at IS NULL")
@@ -330,7 +397,7 @@ impl UserStore {
         filter: &str,
     ) -> Result<Vec<StoredPreference>, AgentError> {
         let sql = format!(
-            "SELECT id, term, provenance, analogy_case, analogy_score, stated_at, confirmed_at, superseded_at
+            "SELECT id, term, provenance, analogy_case, analogy_score, stated_at, confirmed_at, superseded_at, detail
              FROM preferences WHERE person = ?1 {filter} ORDER BY id"
         );
         let mut stmt = self.conn.prepare(&sql).map_err(|e| self.fail(e))?;
@@ -345,12 +412,13 @@ impl UserStore {
                     r.get::<_, f64>(5)?,
                     r.get::<_, Option<f64>>(6)?,
                     r.get::<_, Option<f64>>(7)?,
+                    r.get::<_, Option<String>>(8)?,
                 ))
             })
             .map_err(|e| self.fail(e))?;
         let mut out = Vec::new();
         for row in rows {
-            let (id, text, provenance, case, score, stated_at, confirmed_at, superseded_at) =
+            let (id, text, provenance, case, score, stated_at, confirmed_at, superseded_at, detail) =
                 row.map_err(|e| self.fail(e))?;
             let origin = format!("{} preference {id}", self.path.display());
             let term = read_term(&text, &origin).map_err(candor_kb::KbError::from)?;
@@ -358,6 +426,7 @@ impl UserStore {
                 ("stated", _, _) => Provenance::Stated,
                 ("corrected", _, _) => Provenance::Corrected,
                 ("analogy", Some(case), Some(score)) => Provenance::Analogy { case, score },
+                ("observed", _, _) => Provenance::Observed,
                 (other, _, _) => {
                     return Err(AgentError::Corrupt {
                         path: self.path.display().to_string(),
@@ -369,6 +438,7 @@ impl UserStore {
                 id,
                 term,
                 provenance,
+                detail,
                 stated_at,
                 confirmed_at,
                 superseded_at,
@@ -428,14 +498,17 @@ impl UserStore {
         Ok(())
     }
 
-    /// Every stored case as (name, `.krf` text), oldest first.
-    pub fn cases(&self) -> Result<Vec<(String, String)>, AgentError> {
+    /// Every stored case as (person's name if any, case name, `.krf` text), oldest first.
+    pub fn cases(&self) -> Result<Vec<(Option<String>, String, String)>, AgentError> {
         let mut stmt = self
             .conn
-            .prepare("SELECT name, krf FROM cases ORDER BY id")
+            .prepare(
+                "SELECT people.name, cases.name, cases.krf FROM cases
+                 LEFT JOIN people ON people.id = cases.person ORDER BY cases.id",
+            )
             .map_err(|e| self.fail(e))?;
         let rows = stmt
-            .query_map([], |r| Ok((r.get(0)?, r.get(1)?)))
+            .query_map([], |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)))
             .map_err(|e| self.fail(e))?;
         rows.collect::<rusqlite::Result<Vec<_>>>()
             .map_err(|e| self.fail(e))
@@ -684,6 +757,7 @@ mod tests {
         assert_eq!(
             store.cases().unwrap(),
             [(
+                None,
                 "state8".to_string(),
                 "(caseName state8)\n(isa user Patient)".to_string()
             )]
