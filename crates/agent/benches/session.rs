@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use candor_agent::{Hooks, Session, SessionConfig};
-use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 fn session(dir: &std::path::Path, n: usize) -> Session {
     let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
@@ -22,18 +22,11 @@ fn session(dir: &std::path::Path, n: usize) -> Session {
 
 fn bench(c: &mut Criterion) {
     let dir = tempfile::tempdir().unwrap();
-    let mut n = 0;
-    c.bench_function("state8: hesitated to hint", |b| {
-        b.iter_batched(
-            || {
-                n += 1;
-                session(dir.path(), n)
-            },
-            |mut s| {
-                black_box(s.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1))
-            },
-            BatchSize::PerIteration,
-        )
+    let mut s = session(dir.path(), 1);
+    c.bench_function("state8: help request to hint", |b| {
+        b.iter(|| {
+            black_box(s.handle_line(r#"{"t": 45.0, "event": "said", "text": "I'm stuck"}"#, 1))
+        })
     });
     let mut s = session(dir.path(), 0);
     let mut i = 0usize;
