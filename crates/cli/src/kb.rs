@@ -126,6 +126,9 @@ pub fn run(cmd: KbCommand) -> CmdResult {
                     "{} facts derived in {} rounds",
                     report.derived, report.rounds
                 );
+                // The process ends here: freeing every fact one by one would
+                // only delay the exit, and the system reclaims the memory anyway.
+                std::mem::forget(kb);
                 return Ok(());
             }
             let derived = kb.derived_facts();
