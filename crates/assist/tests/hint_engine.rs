@@ -272,3 +272,32 @@ fn a_model_missing_its_timings_is_a_clear_error() {
         "{err}"
     );
 }
+
+#[test]
+fn a_medication_taken_at_two_times_may_go_at_either() {
+    let engine = engine();
+    let mut kb = Context::new();
+    for file in ["vocabulary.krf", "medication-rules.krf"] {
+        kb.load_file(domain().join(file)).unwrap();
+    }
+    kb.load_str(
+        "(isa Metformin Medication) (takenAt Metformin morning) (takenAt Metformin evening) (dosesPerDay Metformin 2)",
+        "<two times>",
+    )
+    .unwrap();
+    let grid = Arc::new(kb);
+    engine
+        .check_safe(&grid, &t("(addPill Metformin 1 0)"))
+        .unwrap();
+    engine
+        .check_safe(&grid, &t("(addPill Metformin 1 2)"))
+        .unwrap();
+    let err = engine
+        .check_safe(&grid, &t("(addPill Metformin 1 1)"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("wrongTimeOfDay Metformin Monday noon"),
+        "{err}"
+    );
+}
