@@ -36,6 +36,7 @@ pub mod cues;
 mod error;
 pub mod grid;
 pub mod hooks;
+mod learning;
 mod prefs_store;
 pub mod protocol;
 pub mod session;

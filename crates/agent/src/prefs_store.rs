@@ -53,6 +53,11 @@ fn to_record(row: StoredPreference) -> Result<PreferenceRecord, PrefsError> {
     let origin = format!("preference {}", row.id);
     let provenance = match row.provenance {
         Provenance::Stated => Given::Stated { said: detail },
+        // Rows the session stored before the reasoner kept corrections carry
+        // no correction term; they read as a correction of unknown detail.
+        Provenance::Corrected if detail.trim().is_empty() => Given::Corrected {
+            correction: Term::app("correction", []),
+        },
         Provenance::Corrected => Given::Corrected {
             correction: read_term(&detail, &origin).map_err(candor_kb::KbError::from)?,
         },

@@ -20,6 +20,7 @@ use crate::cues::CueTracker;
 use crate::error::AgentError;
 use crate::grid::Grid;
 use crate::hooks::{ExplainRequest, ExplanationOut, Hooks, PlanOutcome};
+use crate::learning::Learning;
 use crate::protocol::{parse_event, Action, Event, EventKind, Point};
 use crate::speech::{text_of, Phrases};
 use crate::store::{preference_key, LogKind, PersonId, Provenance, UserStore};
@@ -59,8 +60,12 @@ pub enum Speaker {
 /// A change the robot has asked the person to confirm.
 #[derive(Clone, Debug, PartialEq)]
 enum Pending {
-    /// A preference to store and use.
-    Preference { term: Term, provenance: Provenance },
+    /// A preference to store and use, with the correction it came from.
+    Preference {
+        term: Term,
+        provenance: Provenance,
+        correction: Option<Term>,
+    },
     /// Calendar facts to replace.
     Calendar {
         retract: Vec<Term>,
@@ -77,6 +82,8 @@ pub struct Session {
     phrases: Phrases,
     hooks: Hooks,
     user: Option<(UserStore, PersonId)>,
+    /// The Preference Reasoner, when there is a user database to keep its cases.
+    learning: Option<Learning>,
     session_id: String,
     grid: Grid,
     cues: CueTracker,
@@ -175,6 +182,10 @@ impl Session {
             lexicon,
             phrases,
             hooks,
+            learning: match &config.db {
+                Some(path) => Some(Learning::open(&config.knowledge_dir, path, &config.person)?),
+                None => None,
+            },
             user,
             session_id: format!(
                 "{}-{}",
@@ -199,10 +210,11 @@ impl Session {
             at_open: Vec::new(),
         };
         session.load_stored_preferences()?;
+        let mut at_open = Vec::new();
+        session.infer_preferences(&mut at_open)?;
         session.sync_dialogue_grid();
         // The robot plans as soon as it sees the organizer, so the first
         // event is judged against a plan and answered without waiting for one.
-        let mut at_open = Vec::new();
         if let Err(error) = session.ensure_plan(&mut at_open) {
             at_open.push(Action::Error {
                 line: None,
@@ -211,6 +223,44 @@ impl Session {
         }
         session.at_open = at_open;
         Ok(session)
+    }
+
+    /// Preferences for this week by analogy with the person's past cases:
+    /// a confident one is used at once (marked `Inferred by analogy`), a
+    /// doubtful one is put to the person. Preferences already in force for
+    /// the same medication are never replaced.
+    fn infer_preferences(&mut self, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        let Some(learning) = &mut self.learning else {
+            return Ok(());
+        };
+        let hypotheses = learning.infer(&self.kb)?;
+        for hypothesis in hypotheses {
+            let key = preference_key(&hypothesis.preference);
+            let user = Term::sym("user");
+            let mut held = false;
+            let _ = self
+                .kb
+                .for_each_fact(pred("prefers", 2), &[(0, &user)], &mut |_, fact| {
+                    held |= preference_key(fact) == key;
+                    ControlFlow::Continue(())
+                });
+            if held {
+                continue;
+            }
+            let provenance = Provenance::Analogy {
+                case: hypothesis.case.clone().unwrap_or(hypothesis.member.clone()),
+                score: hypothesis.confidence,
+            };
+            if hypothesis.used {
+                if let Some((store, person)) = &mut self.user {
+                    store.commit_preference(*person, &hypothesis.preference, &provenance, false)?;
+                }
+                self.replace_preference(&hypothesis.preference, INFERRED_BY_ANALOGY)?;
+            } else if self.pending.is_none() {
+                self.propose_preference(hypothesis.preference, provenance, None, out)?;
+            }
+        }
+        Ok(())
     }
 
     fn load_stored_preferences(&mut self) -> Result<(), AgentError> {
@@ -662,7 +712,9 @@ impl Session {
         match heard.act {
             Act::Why | Act::WhyNot => self.explain(heard.term, heard.act == Act::WhyNot, out),
             Act::Correction => self.on_correction(&heard.term, out),
-            Act::StatedPreference => self.propose_preference(heard.term, Provenance::Stated, out),
+            Act::StatedPreference => {
+                self.propose_preference(heard.term, Provenance::Stated, None, out)
+            }
             Act::Calendar => self.on_calendar(&heard.term, out),
             Act::Affirm => self.on_affirm(out),
             Act::Deny => match self.pending.take() {
@@ -738,7 +790,7 @@ impl Session {
         match implied {
             Some(preference) => {
                 let term = Term::app("prefers", [Term::sym("user"), preference]);
-                self.propose_preference(term, Provenance::Corrected, out)
+                self.propose_preference(term, Provenance::Corrected, Some(correction.clone()), out)
             }
             None if self.last_explanation.is_some() => self.ask("whatWasWrong", &[], out),
             None => self.ask("notAPreference", &[], out),
@@ -749,6 +801,7 @@ impl Session {
         &mut self,
         term: Term,
         provenance: Provenance,
+        correction: Option<Term>,
         out: &mut Vec<Action>,
     ) -> Result<(), AgentError> {
         // Only a whole preference the lexicon can ask back is put to the person.
@@ -765,7 +818,11 @@ impl Session {
             term: term.to_string(),
         });
         self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&text, term.clone());
-        self.pending = Some(Pending::Preference { term, provenance });
+        self.pending = Some(Pending::Preference {
+            term,
+            provenance,
+            correction,
+        });
         Ok(())
     }
 
@@ -859,9 +916,22 @@ impl Session {
 
     fn on_affirm(&mut self, out: &mut Vec<Action>) -> Result<(), AgentError> {
         match self.pending.take() {
-            Some(Pending::Preference { term, provenance }) => {
-                // Committed to disk before the robot says it will remember.
-                if let Some((store, person)) = &mut self.user {
+            Some(Pending::Preference {
+                term,
+                provenance,
+                correction,
+            }) => {
+                // One correction is a case to learn from: the next week's
+                // medications taken before activity are placed by analogy. The
+                // reasoner then commits the preference with its correction;
+                // either way it is on disk before the robot says it will remember.
+                let learned = match (&correction, &mut self.learning) {
+                    (Some(correction), Some(learning)) => {
+                        learning.learn_correction(&self.kb, correction)?
+                    }
+                    _ => false,
+                };
+                if let (false, Some((store, person))) = (learned, &mut self.user) {
                     store.commit_preference(*person, &term, &provenance, true)?;
                 }
                 self.replace_preference(&term, GIVEN_PREFERENCE)?;

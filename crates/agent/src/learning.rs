@@ -1,0 +1,88 @@
+//! The Preference Reasoner inside the session: a confirmed correction
+//! becomes a labelled analogy case in the person's pools, and a new week's
+//! preferences are inferred from those cases (AToM), all kept in the user
+//! database through candor-prefs' `PreferenceStore`.
+
+use std::path::Path;
+
+use candor_kb::{Context, Term};
+use candor_prefs::{Episode, Hypothesis, PrefsKnowledge, Reasoner, Situation};
+
+use crate::error::AgentError;
+use crate::store::UserStore;
+
+fn prefs_error(hook: &'static str) -> impl Fn(candor_prefs::PrefsError) -> AgentError {
+    move |e| AgentError::Hook {
+        hook,
+        why: e.to_string(),
+    }
+}
+
+/// Seconds since the Unix epoch: preferences and cases are dated by the
+/// wall clock, so that "you told me on Monday" names the right day.
+pub(crate) fn wall_clock() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs_f64())
+        .unwrap_or(0.0)
+}
+
+/// One person's Preference Reasoner over the user database.
+pub(crate) struct Learning {
+    reasoner: Reasoner<UserStore>,
+    person: String,
+}
+
+impl Learning {
+    /// Opens the reasoner on its own connection to the user database.
+    pub(crate) fn open(
+        knowledge_dir: &Path,
+        db: &Path,
+        person: &str,
+    ) -> Result<Learning, AgentError> {
+        let knowledge =
+            PrefsKnowledge::load_dir(knowledge_dir).map_err(prefs_error("preference reasoner"))?;
+        Ok(Learning {
+            reasoner: Reasoner::new(knowledge, UserStore::open(db)?),
+            person: person.to_owned(),
+        })
+    }
+
+    /// Learns from a confirmed correction: the episode it shows joins the
+    /// person's and the population's pools, and the preference it implies is
+    /// committed with the correction behind it. Returns false when the
+    /// reasoner cannot place the correction (no activity after the wanted
+    /// slot): it then teaches nothing and commits nothing.
+    pub(crate) fn learn_correction(
+        &mut self,
+        kb: &Context,
+        correction: &Term,
+    ) -> Result<bool, AgentError> {
+        let situation = Situation::from_context(kb).map_err(prefs_error("preference reasoner"))?;
+        let at = wall_clock();
+        let name = format!("{}-correction-{}", self.person, at as u64);
+        let episode = Episode::from_correction(
+            self.reasoner.knowledge(),
+            &situation,
+            correction,
+            (&name, &self.person, at),
+        )
+        .map_err(prefs_error("preference reasoner"))?;
+        let Some(episode) = episode else {
+            return Ok(false);
+        };
+        self.reasoner
+            .learn(&episode)
+            .map_err(prefs_error("preference reasoner"))?;
+        Ok(true)
+    }
+
+    /// The preferences a week's situation suggests by analogy with the
+    /// person's past cases (and the population's).
+    pub(crate) fn infer(&mut self, kb: &Context) -> Result<Vec<Hypothesis>, AgentError> {
+        let situation = Situation::from_context(kb).map_err(prefs_error("preference reasoner"))?;
+        self.reasoner
+            .infer(&self.person, &situation, wall_clock())
+            .map_err(prefs_error("preference reasoner"))
+    }
+}
