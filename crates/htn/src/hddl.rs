@@ -440,7 +440,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 let kw = keyword_args(&parts[2..]);
                 let params = f.params(kw.get(":parameters"))?;
                 let pre = match kw.get(":precondition") {
-                    Some(p) => f.cond(p)?,
+                    Some(p) => order_conjunction(Vec::new(), f.cond(p)?),
                     None => Cond::True,
                 };
                 let mut effects = Vec::new();
@@ -534,13 +534,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                         }
                     }
                 }
-                let pre = if guards.is_empty() {
-                    pre
-                } else {
-                    let mut all = guards;
-                    all.push(pre);
-                    Cond::And(all)
-                };
+                let pre = order_conjunction(guards, pre);
                 let tsym = Symbol::new(tname);
                 match dom.task_arity.get(&tsym) {
                     Some(&a) if a != head.len() => {
@@ -605,6 +599,34 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
         supertypes,
         constants,
     })
+}
+
+/// A precondition as one conjunction in an order the left-to-right prover
+/// answers correctly: atoms (which bind), then type guards for what they
+/// leave unbound, then the tests
+/// (negations, equalities, quantifiers) on what they bound. HDDL
+/// conjunctions mean the same in any order.
+fn order_conjunction(guards: Vec<Cond>, pre: Cond) -> Cond {
+    fn flatten(c: Cond, out: &mut Vec<Cond>) {
+        match c {
+            Cond::And(cs) => cs.into_iter().for_each(|c| flatten(c, out)),
+            Cond::True => {}
+            c => out.push(c),
+        }
+    }
+    let mut all = Vec::new();
+    flatten(pre, &mut all);
+    let (binding, tests): (Vec<Cond>, Vec<Cond>) = all
+        .into_iter()
+        .partition(|c| matches!(c, Cond::Atom { .. }));
+    let mut out = binding;
+    out.extend(guards);
+    out.extend(tests);
+    match out.len() {
+        0 => Cond::True,
+        1 => out.pop().unwrap_or(Cond::True),
+        _ => Cond::And(out),
+    }
 }
 
 fn positive_vars(c: &Cond, out: &mut FxHashSet<u32>) {

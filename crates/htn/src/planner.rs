@@ -86,30 +86,48 @@ impl Outcome {
 }
 
 /// Where the search failed, kept cheap until it is printed.
-enum Failure {
+enum Failure<'a> {
     Goal,
     NotATask(Term),
     NoMethod(Term),
     Operator(Term),
     Branch {
         task: Term,
-        method: Symbol,
-        branch: Symbol,
-        condition: Term,
+        method: &'a crate::domain::Method,
+        branch: usize,
+        conjunct: Option<usize>,
     },
 }
 
-impl std::fmt::Display for Failure {
+impl std::fmt::Display for Failure<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Failure::Goal => write!(f, "the goal does not hold after the tasks"),
             Failure::NotATask(t) => write!(f, "{t} is not a task"),
             Failure::NoMethod(t) => write!(f, "no method or operator for task {t}"),
             Failure::Operator(t) => write!(f, "operator {t}: precondition does not hold"),
-            Failure::Branch { task, method, branch, condition } => write!(
-                f,
-                "task {task}: method {method} branch {branch}: precondition {condition} does not hold"
-            ),
+            Failure::Branch {
+                task,
+                method,
+                branch,
+                conjunct,
+            } => {
+                let b = &method.branches[*branch];
+                let shown = match (&b.pre, conjunct) {
+                    (Cond::And(cs), Some(i)) if *i < cs.len() => &cs[*i],
+                    (pre, _) => pre,
+                };
+                let mut env = Env::default();
+                let base = env.alloc(method.vars.len());
+                env.unify_args(&method.params, base, task.args());
+                write!(
+                    f,
+                    "task {task}: method {} branch {}: precondition {} does not hold",
+                    method.name,
+                    b.name,
+                    crate::plan::show_cond(shown, &env, base, &method.vars)
+                )
+            }
         }
     }
 }
@@ -128,31 +146,13 @@ enum Event {
     },
 }
 
-/// Plans `problem`'s network from `state`. Runs on a thread with a large
-/// stack, so deep decompositions do not overflow.
+/// Plans `problem`'s network from `state`. The search recurses once per
+/// decomposition step; its stack grows on the heap as deep plans need it.
 pub fn plan(domain: &Domain, problem: &Problem, state: State, options: &Options) -> Outcome {
-    std::thread::scope(|scope| {
-        let worker = std::thread::Builder::new()
-            .stack_size(1 << 30)
-            .spawn_scoped(scope, move || plan_here(domain, problem, state, options));
-        match worker {
-            Ok(handle) => handle.join().unwrap_or_else(|_| Outcome {
-                plans: Vec::new(),
-                nodes: 0,
-                limit_hit: false,
-                deepest_failure: Some("the planner stopped unexpectedly".into()),
-            }),
-            Err(e) => Outcome {
-                plans: Vec::new(),
-                nodes: 0,
-                limit_hit: false,
-                deepest_failure: Some(format!("cannot start the planner thread: {e}")),
-            },
-        }
-    })
+    plan_here(domain, problem, state, options)
 }
 
-/// Plans on the calling thread.
+/// Plans on the calling thread (the same as `plan`).
 pub fn plan_here(domain: &Domain, problem: &Problem, state: State, options: &Options) -> Outcome {
     let mut search = Search {
         domain,
@@ -294,20 +294,20 @@ struct Search<'a> {
     events: Vec<Event>,
     steps: Vec<Step>,
     path: FxHashSet<u64>,
-    failure: Option<(usize, Failure)>,
+    failure: Option<(usize, Failure<'a>)>,
     limit_hit: bool,
     next_id: u32,
     roots: Vec<u32>,
     tables: Tables,
 }
 
-impl Search<'_> {
+impl<'a> Search<'a> {
     fn out_of_limits(&mut self) -> bool {
         self.nodes += 1;
         if self.nodes > self.options.max_nodes {
             return true;
         }
-        if self.nodes % 512 == 0 {
+        if self.nodes.is_multiple_of(512) {
             if let Some(t) = self.options.max_time {
                 if self.start.elapsed() > t {
                     return true;
@@ -317,7 +317,7 @@ impl Search<'_> {
         false
     }
 
-    fn fail(&mut self, why: impl FnOnce() -> Failure) {
+    fn fail(&mut self, why: impl FnOnce() -> Failure<'a>) {
         let depth = self.events.len();
         if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
             self.failure = Some((depth, why()));
@@ -325,6 +325,12 @@ impl Search<'_> {
     }
 
     fn seek(&mut self, net: &Seq, top: &[Arc<TaskNode>], cost: f64) -> Flow {
+        // Deep decompositions continue on a fresh stack segment rather than
+        // overflow.
+        stacker::maybe_grow(4 << 20, 64 << 20, || self.seek_here(net, top, cost))
+    }
+
+    fn seek_here(&mut self, net: &Seq, top: &[Arc<TaskNode>], cost: f64) -> Flow {
         if self.out_of_limits() {
             self.limit_hit = true;
             return Flow::Break(());
@@ -482,83 +488,97 @@ impl Search<'_> {
         self.path.insert(task_key);
         let mut result = Flow::Continue(());
         'methods: for method in methods {
-            for branch in &method.branches {
-                let mut next = self.next_id;
-                let reductions = {
-                    let mut p = Prover::with_tables(domain, &self.state, &self.tables);
-                    let base = p.env.alloc(method.vars.len());
-                    if !p.env.unify_args(&method.params, base, task.term.args()) {
+            for (branch_index, branch) in method.branches.iter().enumerate() {
+                let mut applied = false;
+                // Answers are fetched in growing batches, so that a branch with
+                // very many answers is not enumerated in full before the first
+                // is tried; the state is the same each time the batch is asked for.
+                let mut seen: FxHashSet<u64> = FxHashSet::default();
+                let mut skip = 0usize;
+                let mut batch = 4usize;
+                loop {
+                    let (answers, mut env, base) = {
+                        let mut p = Prover::with_tables(domain, &self.state, &self.tables);
+                        let base = p.env.alloc(method.vars.len());
+                        if !p.env.unify_args(&method.params, base, task.term.args()) {
+                            break;
+                        }
+                        let answers = if skip == 0 {
+                            let (answers, blocked) = p.answers_or_blocker(&branch.pre, base, batch);
+                            if answers.is_empty() {
+                                let depth = self.events.len();
+                                if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
+                                    self.failure = Some((
+                                        depth,
+                                        Failure::Branch {
+                                            task: task.term.clone(),
+                                            method,
+                                            branch: branch_index,
+                                            conjunct: blocked,
+                                        },
+                                    ));
+                                }
+                            }
+                            answers
+                        } else {
+                            p.answers_after(&branch.pre, base, skip, batch)
+                        };
+                        (answers, std::mem::take(&mut p.env), base)
+                    };
+                    if answers.is_empty() {
                         break;
                     }
-                    let (answers, blocked) = p.answers_or_blocker(&branch.pre, base);
-                    if answers.is_empty() {
-                        let depth = self.events.len();
-                        if self.failure.as_ref().is_none_or(|(d, _)| depth > *d) {
-                            let conjunct = match (&branch.pre, blocked) {
-                                (Cond::And(cs), Some(i)) if i < cs.len() => &cs[i],
-                                _ => &branch.pre,
-                            };
-                            let shown =
-                                crate::plan::show_cond(conjunct, &p.env, base, &method.vars);
-                            self.failure = Some((
-                                depth,
-                                Failure::Branch {
-                                    task: task.term.clone(),
-                                    method: method.name,
-                                    branch: branch.name,
-                                    condition: shown,
-                                },
-                            ));
-                        }
-                        continue;
-                    }
-                    let mut seen: Vec<Vec<Term>> = Vec::new();
-                    let mut out = Vec::new();
-                    for a in answers {
-                        let m = p.env.mark();
-                        p.env.restore(&a.bindings);
+                    let complete = answers.len() < batch;
+                    skip += answers.len();
+                    batch = batch.saturating_mul(4);
+                    applied = true;
+                    for answer in answers {
+                        let m = env.mark();
+                        env.restore(&answer.bindings);
                         let mut ids = Vec::new();
-                        let start = next;
-                        if let Some(seq) =
-                            instantiate(&branch.tasks, &p.env, base, &mut next, &mut ids)
-                        {
-                            let mut terms = Vec::new();
-                            let mut top_terms = Vec::new();
-                            crate::network::terms(&seq, &mut terms);
-                            tops(&seq, &mut top_terms);
-                            if seen.contains(&terms) {
-                                next = start;
-                            } else {
-                                seen.push(terms);
-                                out.push((seq, ids, a.support));
+                        let made =
+                            instantiate(&branch.tasks, &env, base, &mut self.next_id, &mut ids);
+                        env.undo(m);
+                        let Some(seq) = made else { continue };
+                        let mut terms = Vec::new();
+                        crate::network::terms(&seq, &mut terms);
+                        let h = {
+                            use std::hash::{Hash, Hasher};
+                            let mut h = rustc_hash::FxHasher::default();
+                            terms.hash(&mut h);
+                            h.finish()
+                        };
+                        if !seen.insert(h) {
+                            continue;
+                        }
+                        let support = answer.support;
+                        for variant in force_immediate(&seq) {
+                            let Some(new_net) = replace(net, task.id, &variant) else {
+                                continue;
+                            };
+                            let new_top = Self::next_tops(top, task.id, &new_net, true, &variant);
+                            self.events.push(Event::Reduce {
+                                task: Arc::clone(task),
+                                method: method.name,
+                                branch: branch.name,
+                                children: ids.clone(),
+                                support: support.clone(),
+                                at: self.steps.len(),
+                            });
+                            let r = self.seek(&new_net, &new_top, cost);
+                            self.events.pop();
+                            if r.is_break() {
+                                result = r;
+                                break 'methods;
                             }
                         }
-                        p.env.undo(m);
                     }
-                    out
-                };
-                self.next_id = next;
-                for (seq, ids, support) in reductions {
-                    for variant in force_immediate(&seq) {
-                        let Some(new_net) = replace(net, task.id, &variant) else {
-                            continue;
-                        };
-                        let new_top = Self::next_tops(top, task.id, &new_net, true, &variant);
-                        self.events.push(Event::Reduce {
-                            task: Arc::clone(task),
-                            method: method.name,
-                            branch: branch.name,
-                            children: ids.clone(),
-                            support: support.clone(),
-                            at: self.steps.len(),
-                        });
-                        let r = self.seek(&new_net, &new_top, cost);
-                        self.events.pop();
-                        if r.is_break() {
-                            result = r;
-                            break 'methods;
-                        }
+                    if complete {
+                        break;
                     }
+                }
+                if !applied {
+                    continue;
                 }
                 // The first applicable branch is the method's only choice.
                 break;

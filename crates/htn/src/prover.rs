@@ -45,6 +45,9 @@ pub struct Prover<'a> {
     /// Goals tried, for the planner's limits.
     pub steps: u64,
     tables: Option<&'a Tables>,
+    /// Whether answers record the facts they used; off inside negations,
+    /// whose facts are never kept.
+    recording: bool,
 }
 
 const MAX_AXIOM_DEPTH: u32 = 400;
@@ -60,6 +63,7 @@ impl<'a> Prover<'a> {
             depth: 0,
             steps: 0,
             tables: None,
+            recording: true,
         }
     }
 
@@ -92,11 +96,48 @@ impl<'a> Prover<'a> {
         out
     }
 
+    /// Answers of `cond` after the first `skip`, at most `limit` of them.
+    pub fn answers_after(
+        &mut self,
+        cond: &Cond,
+        base: u32,
+        skip: usize,
+        limit: usize,
+    ) -> Vec<Answer> {
+        let mark = self.env.mark();
+        let sup = self.support.len();
+        let mut out = Vec::new();
+        let mut seen = 0usize;
+        let _ = self.prove(cond, base, &mut |p| {
+            seen += 1;
+            if seen <= skip {
+                return Flow::Continue(());
+            }
+            out.push(Answer {
+                bindings: p.env.since(mark),
+                support: p.support[sup..].to_vec(),
+            });
+            if out.len() >= limit {
+                Flow::Break(())
+            } else {
+                Flow::Continue(())
+            }
+        });
+        self.env.undo(mark);
+        self.support.truncate(sup);
+        out
+    }
+
     /// Every answer of `cond`; when it has none and is a conjunction, also
     /// the index of the first conjunct that no answer got past.
-    pub fn answers_or_blocker(&mut self, cond: &Cond, base: u32) -> (Vec<Answer>, Option<usize>) {
+    pub fn answers_or_blocker(
+        &mut self,
+        cond: &Cond,
+        base: u32,
+        limit: usize,
+    ) -> (Vec<Answer>, Option<usize>) {
         let Cond::And(cs) = cond else {
-            let a = self.answers(cond, base, usize::MAX);
+            let a = self.answers(cond, base, limit);
             let blocked = a.is_empty().then_some(0);
             return (a, blocked);
         };
@@ -109,7 +150,11 @@ impl<'a> Prover<'a> {
                 bindings: p.env.since(mark),
                 support: p.support[sup..].to_vec(),
             });
-            Flow::Continue(())
+            if out.len() >= limit {
+                Flow::Break(())
+            } else {
+                Flow::Continue(())
+            }
         });
         self.env.undo(mark);
         self.support.truncate(sup);
@@ -136,11 +181,13 @@ impl<'a> Prover<'a> {
     pub fn holds(&mut self, cond: &Cond, base: u32) -> bool {
         let mark = self.env.mark();
         let sup = self.support.len();
+        let recording = std::mem::replace(&mut self.recording, false);
         let mut found = false;
         let _ = self.prove(cond, base, &mut |_| {
             found = true;
             Flow::Break(())
         });
+        self.recording = recording;
         self.env.undo(mark);
         self.support.truncate(sup);
         found
@@ -297,16 +344,32 @@ impl<'a> Prover<'a> {
         if let Some(tables) = self.tables.filter(|t| t.is_static(pred)) {
             let pattern: Vec<Option<Term>> =
                 args.iter().map(|a| self.env.ground(a, base)).collect();
-            let answers = match tables.get(pred, &pattern) {
+            let key = Tables::key(pred, &pattern);
+            let answers = match tables.get(key, pred, &pattern) {
                 Some(a) => a,
                 None => {
                     let mut found: Vec<(Vec<Term>, Vec<Support>)> = Vec::new();
                     let mut complete = true;
                     let sup = self.support.len();
-                    let _ = self.atom_untabled(pred, args, base, &mut |p| {
-                        match args
+                    // The table keeps the facts behind each answer, whoever asks.
+                    let recording = std::mem::replace(&mut self.recording, true);
+                    // Answer the pattern itself, with a fresh variable for each
+                    // argument not ground, so that nothing else about the
+                    // caller's arguments (shared or partly bound variables)
+                    // narrows what the table holds.
+                    let frame = self.env.alloc(pattern.len() as u32);
+                    let call: Vec<Pat> = pattern
+                        .iter()
+                        .enumerate()
+                        .map(|(i, t)| match t {
+                            Some(t) => Pat::Const(t.clone()),
+                            None => Pat::Var(i as u32),
+                        })
+                        .collect();
+                    let _ = self.atom_untabled(pred, &call, frame, &mut |p| {
+                        match call
                             .iter()
-                            .map(|a| p.env.ground(a, base))
+                            .map(|a| p.env.ground(a, frame))
                             .collect::<Option<Vec<_>>>()
                         {
                             Some(ground) => {
@@ -318,11 +381,13 @@ impl<'a> Prover<'a> {
                         }
                         Flow::Continue(())
                     });
+                    self.recording = recording;
+                    self.env.free(frame);
                     if !complete {
                         return self.atom_untabled(pred, args, base, k);
                     }
                     let found = std::rc::Rc::new(found);
-                    tables.put(pred, pattern, std::rc::Rc::clone(&found));
+                    tables.put(key, pred, pattern, std::rc::Rc::clone(&found));
                     found
                 }
             };
@@ -330,7 +395,9 @@ impl<'a> Prover<'a> {
                 let mark = self.env.mark();
                 if self.env.unify_args(args, base, ground) {
                     let sup = self.support.len();
-                    self.support.extend(support.iter().cloned());
+                    if self.recording {
+                        self.support.extend(support.iter().cloned());
+                    }
                     let r = k(self);
                     self.support.truncate(sup);
                     self.env.undo(mark);
@@ -356,14 +423,19 @@ impl<'a> Prover<'a> {
         for fact in state.candidates(pred, first.as_ref()) {
             let mark = self.env.mark();
             if self.env.unify_args(args, base, fact.args()) {
-                self.support.push(Support {
-                    fact: fact.clone(),
-                    label: state
-                        .label(fact)
-                        .unwrap_or_else(|| Symbol::new("Plan step")),
-                });
+                let recording = self.recording;
+                if recording {
+                    self.support.push(Support {
+                        fact: fact.clone(),
+                        label: state
+                            .label(fact)
+                            .unwrap_or_else(|| Symbol::new("Plan step")),
+                    });
+                }
                 let r = k(self);
-                self.support.pop();
+                if recording {
+                    self.support.pop();
+                }
                 self.env.undo(mark);
                 r?;
             } else {
@@ -407,10 +479,13 @@ impl<'a> Prover<'a> {
                 let mut any = false;
                 let r = self.prove(branch, frame, &mut |p| {
                     any = true;
-                    let head = args
-                        .iter()
-                        .map(|a| p.env.ground(a, base))
-                        .collect::<Option<Vec<_>>>();
+                    let head = if p.recording {
+                        args.iter()
+                            .map(|a| p.env.ground(a, base))
+                            .collect::<Option<Vec<_>>>()
+                    } else {
+                        None
+                    };
                     let pushed = head.is_some();
                     if let Some(items) = head {
                         p.support.push(Support {
