@@ -251,10 +251,9 @@ impl Session {
                 case: hypothesis.case.clone().unwrap_or(hypothesis.member.clone()),
                 score: hypothesis.confidence,
             };
+            // A confident inference is already in the user database: the
+            // reasoner committed it with the case it came from.
             if hypothesis.used {
-                if let Some((store, person)) = &mut self.user {
-                    store.commit_preference(*person, &hypothesis.preference, &provenance, false)?;
-                }
                 self.replace_preference(&hypothesis.preference, INFERRED_BY_ANALOGY)?;
             } else if self.pending.is_none() {
                 self.propose_preference(hypothesis.preference, provenance, None, out)?;

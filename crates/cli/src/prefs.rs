@@ -5,8 +5,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{SystemTime, UNIX_EPOCH};
 
+use candor_agent::store::{default_path, UserStore};
 use candor_kb::{read_term, Context};
-use candor_prefs::{FileStore, PrefsKnowledge, Provenance, Reasoner, DOMAIN_FILES};
+use candor_prefs::{
+    FileStore, PreferenceStore, PrefsKnowledge, Provenance, Reasoner, DOMAIN_FILES,
+};
 
 use crate::knowledge::bundled_dir;
 
@@ -18,7 +21,9 @@ pub enum PrefsCommand {
         /// The person.
         #[arg(long)]
         user: String,
-        /// The preference store (default: $XDG_DATA_HOME/candor/prefs.krf).
+        /// The user database, as `candor run` and `chat` use it (default:
+        /// $XDG_DATA_HOME/candor/users.db); a `.krf` file is read as a
+        /// candor-prefs file store.
         #[arg(long)]
         db: Option<PathBuf>,
         /// The knowledge folder (default: the bundled one).
@@ -35,7 +40,8 @@ pub enum PrefsCommand {
         user: String,
         /// The preference, such as '(prefers user (sortOrder byDay))'.
         pref: String,
-        /// The preference store (default: $XDG_DATA_HOME/candor/prefs.krf).
+        /// The user database (default: $XDG_DATA_HOME/candor/users.db); a
+        /// `.krf` file is read as a candor-prefs file store.
         #[arg(long)]
         db: Option<PathBuf>,
         /// The knowledge folder (default: the bundled one).
@@ -48,15 +54,81 @@ pub enum PrefsCommand {
 }
 
 fn store_path(db: Option<PathBuf>) -> Result<PathBuf, Box<dyn std::error::Error>> {
-    if let Some(db) = db {
-        return Ok(db);
+    match db {
+        Some(db) => Ok(db),
+        None => {
+            Ok(default_path().ok_or("no --db given and neither XDG_DATA_HOME nor HOME is set")?)
+        }
     }
-    let data = std::env::var_os("XDG_DATA_HOME")
-        .filter(|d| !d.is_empty())
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")))
-        .ok_or("no --db given and neither XDG_DATA_HOME nor HOME is set")?;
-    Ok(data.join("candor").join("prefs.krf"))
+}
+
+/// Runs `body` on a reasoner over the store at `path`: the user database,
+/// or a candor-prefs `.krf` file store.
+fn with_store<T>(
+    path: &Path,
+    knowledge: PrefsKnowledge,
+    body: &mut dyn FnMut(&mut dyn ReasonerOps) -> Result<T, Box<dyn std::error::Error>>,
+) -> Result<T, Box<dyn std::error::Error>> {
+    if path.extension().is_some_and(|e| e == "krf") {
+        body(&mut Reasoner::new(knowledge, FileStore::open(path)?))
+    } else {
+        body(&mut Reasoner::new(knowledge, UserStore::open(path)?))
+    }
+}
+
+/// What the subcommands ask of a reasoner, whatever its store.
+trait ReasonerOps {
+    fn records(
+        &self,
+        user: &str,
+        history: bool,
+    ) -> Result<Vec<candor_prefs::PreferenceRecord>, candor_prefs::PrefsError>;
+    fn explain_text(
+        &self,
+        user: &str,
+        term: &candor_kb::Term,
+        now: f64,
+    ) -> Result<String, candor_prefs::PrefsError>;
+    fn forget_pref(
+        &mut self,
+        user: &str,
+        term: &candor_kb::Term,
+        facts: &Arc<Context>,
+        now: f64,
+    ) -> Result<candor_prefs::Forgetting, candor_prefs::PrefsError>;
+}
+
+impl<S: PreferenceStore> ReasonerOps for Reasoner<S> {
+    fn records(
+        &self,
+        user: &str,
+        history: bool,
+    ) -> Result<Vec<candor_prefs::PreferenceRecord>, candor_prefs::PrefsError> {
+        if history {
+            self.store().history(user)
+        } else {
+            self.preferences(user)
+        }
+    }
+
+    fn explain_text(
+        &self,
+        user: &str,
+        term: &candor_kb::Term,
+        now: f64,
+    ) -> Result<String, candor_prefs::PrefsError> {
+        Ok(self.explain(user, term, now)?.text)
+    }
+
+    fn forget_pref(
+        &mut self,
+        user: &str,
+        term: &candor_kb::Term,
+        facts: &Arc<Context>,
+        now: f64,
+    ) -> Result<candor_prefs::Forgetting, candor_prefs::PrefsError> {
+        self.forget(user, term, facts, now)
+    }
 }
 
 fn domain(dir: Option<&Path>) -> Result<Arc<Context>, Box<dyn std::error::Error>> {
@@ -84,39 +156,36 @@ pub fn run(cmd: PrefsCommand) -> Result<(), Box<dyn std::error::Error>> {
             history,
         } => {
             let kb = domain(knowledge.as_deref())?;
-            let store = FileStore::open(store_path(db)?)?;
-            let reasoner = Reasoner::new(PrefsKnowledge::from_context(kb)?, store);
-            let records = if history {
-                candor_prefs::PreferenceStore::history(reasoner.store(), &user)?
-            } else {
-                reasoner.preferences(&user)?
-            };
-            if records.is_empty() {
-                println!("{user} has no preferences");
-            }
-            let now = now();
-            for record in records {
-                let detail = match &record.provenance {
-                    Provenance::Analogy { case, score } => {
-                        format!("analogy, case {case}, score {score:.2}")
-                    }
-                    p => p.kind().to_owned(),
-                };
-                let state = if record.is_current() {
-                    ""
-                } else {
-                    " (retired)"
-                };
-                println!(
-                    "{} [{}] {detail}{state}",
-                    record.term,
-                    record.source_label()
-                );
-                if record.is_current() {
-                    println!("  {}", reasoner.explain(&user, &record.term, now)?.text);
+            let path = store_path(db)?;
+            with_store(&path, PrefsKnowledge::from_context(kb)?, &mut |reasoner| {
+                let records = reasoner.records(&user, history)?;
+                if records.is_empty() {
+                    println!("{user} has no preferences");
                 }
-            }
-            Ok(())
+                let now = now();
+                for record in records {
+                    let detail = match &record.provenance {
+                        Provenance::Analogy { case, score } => {
+                            format!("analogy, case {case}, score {score:.2}")
+                        }
+                        p => p.kind().to_owned(),
+                    };
+                    let state = if record.is_current() {
+                        ""
+                    } else {
+                        " (retired)"
+                    };
+                    println!(
+                        "{} [{}] {detail}{state}",
+                        record.term,
+                        record.source_label()
+                    );
+                    if record.is_current() {
+                        println!("  {}", reasoner.explain_text(&user, &record.term, now)?);
+                    }
+                }
+                Ok(())
+            })
         }
         PrefsCommand::Forget {
             user,
@@ -131,9 +200,12 @@ pub fn run(cmd: PrefsCommand) -> Result<(), Box<dyn std::error::Error>> {
             if let Some(week) = &week {
                 facts.load_file(week)?;
             }
-            let store = FileStore::open(store_path(db)?)?;
-            let mut reasoner = Reasoner::new(PrefsKnowledge::from_context(kb)?, store);
-            let forgetting = reasoner.forget(&user, &preference, &Arc::new(facts), now())?;
+            let path = store_path(db)?;
+            let facts = Arc::new(facts);
+            let forgetting =
+                with_store(&path, PrefsKnowledge::from_context(kb)?, &mut |reasoner| {
+                    Ok(reasoner.forget_pref(&user, &preference, &facts, now())?)
+                })?;
             println!("forgot {preference}");
             for fact in &forgetting.withdrawn {
                 println!("withdrawn {fact}");
