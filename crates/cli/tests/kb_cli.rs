@@ -1,28 +1,12 @@
 //! The `candor kb` and `candor demo` commands, run as a user runs them.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn candor(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_candor"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::candor;
 
 #[test]
 fn demo_replays_the_paper() {
-    let (ok, out, err) = candor(&["demo"]);
+    let (ok, out, err) = candor(&["demo"], "");
     assert!(ok, "{err}");
     for expected in [
         // The proof of concept's plan and alternative plan, exactly as the paper prints them.
@@ -49,15 +33,18 @@ fn demo_replays_the_paper() {
 
 #[test]
 fn query_prints_json() {
-    let (ok, out, err) = candor(&[
-        "kb",
-        "query",
-        "knowledge/pill-sorting",
-        "scenarios/paper/state8.krf",
-        "--query",
-        "(beforeActivity Levodopa Wednesday ?slot appt)",
-        "--json",
-    ]);
+    let (ok, out, err) = candor(
+        &[
+            "kb",
+            "query",
+            "knowledge/pill-sorting",
+            "scenarios/paper/state8.krf",
+            "--query",
+            "(beforeActivity Levodopa Wednesday ?slot appt)",
+            "--json",
+        ],
+        "",
+    );
     assert!(ok, "{err}");
     let value: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(value["answers"][0]["bindings"]["slot"], "morning");
@@ -78,14 +65,14 @@ fn derive_and_why_explain_derived_facts() {
     )
     .unwrap();
     let file = file.to_str().unwrap();
-    let (ok, out, err) = candor(&["kb", "derive", file]);
+    let (ok, out, err) = candor(&["kb", "derive", file], "");
     assert!(ok, "{err}");
     assert!(out.contains("(path a c)"), "{out}");
     assert!(out.contains("3 facts derived"), "{out}");
-    let (ok, out, _) = candor(&["kb", "why", file, "--fact", "(path a c)"]);
+    let (ok, out, _) = candor(&["kb", "why", file, "--fact", "(path a c)"], "");
     assert!(ok);
     assert!(out.contains("(edge b c)  [Given]"), "{out}");
-    let (ok, out, _) = candor(&["kb", "why", file, "--fact", "(path c a)", "--json"]);
+    let (ok, out, _) = candor(&["kb", "why", file, "--fact", "(path c a)", "--json"], "");
     assert!(ok);
     let value: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(value["holds"], false);
@@ -97,13 +84,16 @@ fn a_malformed_file_is_one_clear_error() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("bad.krf");
     std::fs::write(&file, "(isa a b)\n(isa c\n").unwrap();
-    let (ok, out, err) = candor(&[
-        "kb",
-        "query",
-        file.to_str().unwrap(),
-        "--query",
-        "(isa ?x ?y)",
-    ]);
+    let (ok, out, err) = candor(
+        &[
+            "kb",
+            "query",
+            file.to_str().unwrap(),
+            "--query",
+            "(isa ?x ?y)",
+        ],
+        "",
+    );
     assert!(!ok);
     assert!(out.is_empty());
     assert!(
