@@ -62,13 +62,16 @@ fn store_path(db: Option<PathBuf>) -> Result<PathBuf, Box<dyn std::error::Error>
     }
 }
 
+/// What a subcommand's body gives: a value, or one error to print.
+type CmdOutcome<T> = Result<T, Box<dyn std::error::Error>>;
+
 /// Runs `body` on a reasoner over the store at `path`: the user database,
 /// or a candor-prefs `.krf` file store.
 fn with_store<T>(
     path: &Path,
     knowledge: PrefsKnowledge,
-    body: &mut dyn FnMut(&mut dyn ReasonerOps) -> Result<T, Box<dyn std::error::Error>>,
-) -> Result<T, Box<dyn std::error::Error>> {
+    body: &mut dyn FnMut(&mut dyn ReasonerOps) -> CmdOutcome<T>,
+) -> CmdOutcome<T> {
     if path.extension().is_some_and(|e| e == "krf") {
         body(&mut Reasoner::new(knowledge, FileStore::open(path)?))
     } else {
