@@ -9,6 +9,11 @@ use crate::provenance::Support;
 use crate::rule::Pred;
 use crate::term::Term;
 
+fn hash_of(term: &Term) -> u64 {
+    use std::hash::BuildHasher;
+    rustc_hash::FxBuildHasher.hash_one(term)
+}
+
 /// A fact's supports.
 pub(crate) type Supports = smallvec::SmallVec<[Support; 1]>;
 
@@ -34,7 +39,9 @@ impl Entry {
 #[derive(Clone, Debug, Default)]
 pub struct FactStore {
     entries: Vec<Entry>,
-    by_term: FxHashMap<Term, FactIndex>,
+    /// Each entry's index, found by the hash of its term: the terms
+    /// themselves stay in `entries`, stored once.
+    by_term: hashbrown::HashTable<FactIndex>,
     by_pred: FxHashMap<Pred, Vec<FactIndex>>,
     by_arg: FxHashMap<(Pred, u32, Term), Vec<FactIndex>>,
 }
@@ -52,7 +59,10 @@ impl FactStore {
 
     /// The entry of `fact`, live or dead.
     pub fn find(&self, fact: &Term) -> Option<FactIndex> {
-        self.by_term.get(fact).copied()
+        let entries = &self.entries;
+        self.by_term
+            .find(hash_of(fact), |&i| entries[i as usize].term == *fact)
+            .copied()
     }
 
     pub(crate) fn entry(&self, index: FactIndex) -> Option<&Entry> {
@@ -67,32 +77,34 @@ impl FactStore {
     /// index and whether the fact was not live before.
     pub(crate) fn insert(&mut self, fact: Term, support: Support) -> (FactIndex, bool) {
         let index = self.entries.len() as FactIndex;
-        match self.by_term.entry(fact) {
-            std::collections::hash_map::Entry::Occupied(known) => {
-                let entry = &mut self.entries[*known.get() as usize];
-                let was_dead = !entry.alive();
-                entry.supports.push(support);
-                (*known.get(), was_dead)
-            }
-            std::collections::hash_map::Entry::Vacant(slot) => {
-                let fact = slot.key().clone();
-                slot.insert(index);
-                if let Some(pred) = Pred::of(&fact) {
-                    self.by_pred.entry(pred).or_default().push(index);
-                    for (pos, arg) in fact.args().iter().enumerate() {
-                        self.by_arg
-                            .entry((pred, pos as u32, arg.clone()))
-                            .or_default()
-                            .push(index);
-                    }
-                }
-                self.entries.push(Entry {
-                    term: fact,
-                    supports: smallvec::smallvec![support],
-                });
-                (index, true)
+        let hash = hash_of(&fact);
+        let entries = &self.entries;
+        if let Some(&known) = self
+            .by_term
+            .find(hash, |&i| entries[i as usize].term == fact)
+        {
+            let entry = &mut self.entries[known as usize];
+            let was_dead = !entry.alive();
+            entry.supports.push(support);
+            return (known, was_dead);
+        }
+        let entries = &self.entries;
+        self.by_term
+            .insert_unique(hash, index, |&i| hash_of(&entries[i as usize].term));
+        if let Some(pred) = Pred::of(&fact) {
+            self.by_pred.entry(pred).or_default().push(index);
+            for (pos, arg) in fact.args().iter().enumerate() {
+                self.by_arg
+                    .entry((pred, pos as u32, arg.clone()))
+                    .or_default()
+                    .push(index);
             }
         }
+        self.entries.push(Entry {
+            term: fact,
+            supports: smallvec::smallvec![support],
+        });
+        (index, true)
     }
 
     /// Removes the newest entry, which must be `index`; used to undo an insert.
@@ -103,7 +115,12 @@ impl FactStore {
         let Some(entry) = self.entries.pop() else {
             return;
         };
-        self.by_term.remove(&entry.term);
+        if let Ok(slot) = self
+            .by_term
+            .find_entry(hash_of(&entry.term), |&i| i == index)
+        {
+            slot.remove();
+        }
         if let Some(pred) = Pred::of(&entry.term) {
             if let Some(list) = self.by_pred.get_mut(&pred) {
                 list.pop();
