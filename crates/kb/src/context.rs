@@ -13,7 +13,7 @@ use crate::graph::RuleGraph;
 use crate::provenance::{FactRef, Source, Support};
 use crate::reader::{read_knowledge, Statement};
 use crate::rule::{Pred, Rule};
-use crate::store::{FactIndex, FactStore};
+use crate::store::{FactIndex, FactStore, Lookup};
 use crate::symbol::Symbol;
 use crate::term::Term;
 
@@ -159,8 +159,8 @@ impl Context {
         fact: Term,
         support: Support,
     ) -> Result<FactRef, KbError> {
-        let existing = self.store.find(&fact);
-        self.assert_known(fact, support, existing)
+        let looked = self.store.lookup(&fact);
+        self.assert_known(fact, support, looked)
     }
 
     /// As `assert_support`, when the caller has already looked the fact up
@@ -169,8 +169,9 @@ impl Context {
         &mut self,
         fact: Term,
         support: Support,
-        existing: Option<FactIndex>,
+        looked: Lookup,
     ) -> Result<FactRef, KbError> {
+        let existing = looked.index;
         if Pred::of(&fact).is_none() {
             return Err(KbError::BadFact {
                 fact: fact.to_string(),
@@ -201,7 +202,7 @@ impl Context {
                 None => trail.push(Undo::Inserted(index)),
             }
         }
-        let (index, became_live) = self.store.insert(fact.clone(), support);
+        let (index, became_live) = self.store.insert(fact.clone(), support, looked);
         if !self.hidden.is_empty() && self.hidden.remove(&fact) {
             if let Some(trail) = &mut self.trail {
                 trail.push(Undo::Unhid(fact.clone()));

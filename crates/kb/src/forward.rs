@@ -188,8 +188,8 @@ impl Context {
     /// Stores one derived fact, unless it is already visible; a known fact of
     /// this layer gains the justification if it is new.
     fn add_derived(&mut self, fact: Term, justification: Justification) -> Result<Added, KbError> {
-        let existing = self.store.find(&fact);
-        if let Some(entry) = existing.and_then(|index| self.store.entry(index)) {
+        let looked = self.store.lookup(&fact);
+        if let Some(entry) = looked.index.and_then(|index| self.store.entry(index)) {
             let alive = entry.alive();
             let duplicate = entry.supports.iter().any(|s| match s {
                 Support::Derived(j) => {
@@ -201,13 +201,13 @@ impl Context {
             if duplicate {
                 return Ok(Added::Known);
             }
-            self.assert_known(fact, Support::Derived(Box::new(justification)), existing)?;
+            self.assert_known(fact, Support::Derived(Box::new(justification)), looked)?;
             return Ok(if alive { Added::Known } else { Added::Revived });
         }
         if self.parent().is_some_and(|p| p.find(&fact).is_some()) && self.find(&fact).is_some() {
             return Ok(Added::Known);
         }
-        self.assert_known(fact, Support::Derived(Box::new(justification)), None)?;
+        self.assert_known(fact, Support::Derived(Box::new(justification)), looked)?;
         Ok(Added::New)
     }
 

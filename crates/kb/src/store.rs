@@ -14,6 +14,14 @@ fn hash_of(term: &Term) -> u64 {
     rustc_hash::FxBuildHasher.hash_one(term)
 }
 
+/// Where a term is in a store, with its hash.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lookup {
+    hash: u64,
+    /// The entry, live or dead, if the store has one.
+    pub(crate) index: Option<FactIndex>,
+}
+
 /// A fact's supports.
 pub(crate) type Supports = smallvec::SmallVec<[Support; 1]>;
 
@@ -59,10 +67,18 @@ impl FactStore {
 
     /// The entry of `fact`, live or dead.
     pub fn find(&self, fact: &Term) -> Option<FactIndex> {
+        self.lookup(fact).index
+    }
+
+    /// Looks `fact` up, keeping its hash for an insert that follows.
+    pub(crate) fn lookup(&self, fact: &Term) -> Lookup {
+        let hash = hash_of(fact);
         let entries = &self.entries;
-        self.by_term
-            .find(hash_of(fact), |&i| entries[i as usize].term == *fact)
-            .copied()
+        let index = self
+            .by_term
+            .find(hash, |&i| entries[i as usize].term == *fact)
+            .copied();
+        Lookup { hash, index }
     }
 
     pub(crate) fn entry(&self, index: FactIndex) -> Option<&Entry> {
@@ -73,24 +89,25 @@ impl FactStore {
         self.entries.get_mut(index as usize)
     }
 
-    /// Adds a support for `fact`, creating its entry if needed. Returns the
+    /// Adds a support for `fact`, creating its entry if needed; `looked`
+    /// is this store's [`lookup`](Self::lookup) of the fact. Returns the
     /// index and whether the fact was not live before.
-    pub(crate) fn insert(&mut self, fact: Term, support: Support) -> (FactIndex, bool) {
-        let index = self.entries.len() as FactIndex;
-        let hash = hash_of(&fact);
-        let entries = &self.entries;
-        if let Some(&known) = self
-            .by_term
-            .find(hash, |&i| entries[i as usize].term == fact)
-        {
+    pub(crate) fn insert(
+        &mut self,
+        fact: Term,
+        support: Support,
+        looked: Lookup,
+    ) -> (FactIndex, bool) {
+        if let Some(known) = looked.index {
             let entry = &mut self.entries[known as usize];
             let was_dead = !entry.alive();
             entry.supports.push(support);
             return (known, was_dead);
         }
+        let index = self.entries.len() as FactIndex;
         let entries = &self.entries;
         self.by_term
-            .insert_unique(hash, index, |&i| hash_of(&entries[i as usize].term));
+            .insert_unique(looked.hash, index, |&i| hash_of(&entries[i as usize].term));
         if let Some(pred) = Pred::of(&fact) {
             self.by_pred.entry(pred).or_default().push(index);
             for (pos, arg) in fact.args().iter().enumerate() {
