@@ -3,15 +3,18 @@
 //! contexts for the domain, the case, the person's preferences and the
 //! organizer; the need model's cues; the dialogue), and the user model on
 //! disk (SQLite: people, preferences with provenance and history, the log of
-//! every event and action, analogy cases and SAGE pools).
+//! every event and action, analogy cases and SAGE pools), which is also the
+//! Preference Reasoner's `PreferenceStore`.
 //!
 //! It does not plan, choose hint levels, word hints or explain: it asks the
 //! planner, the Hint Engine (candor-assist), candor-dialogue and the
 //! Explanation Synthesizer through the [`hooks`] traits, and a component
 //! missing from the build is reported as not available, never imitated.
-//! Its own sentences (confirmations, clarifying questions) are the
-//! `agentSays` templates of `knowledge/pill-sorting/agent-speech.krf`; what a
-//! correction implies is `feedback.krf`'s `correctionImplies` rules.
+//! Preferences are asked back with candor-dialogue's `confirm`; the agent's
+//! other sentences (calendar confirmations, acknowledgements, clarifying
+//! questions) are the `agentSays` templates of
+//! `knowledge/pill-sorting/agent-speech.krf`; what a correction implies is
+//! `feedback.krf`'s `correctionImplies` rules.
 //!
 //! ```no_run
 //! use candor_agent::{Hooks, Session, SessionConfig};
@@ -33,6 +36,8 @@ pub mod cues;
 mod error;
 pub mod grid;
 pub mod hooks;
+mod learning;
+mod prefs_store;
 pub mod protocol;
 pub mod session;
 pub mod speech;

@@ -20,8 +20,9 @@ use crate::cues::CueTracker;
 use crate::error::AgentError;
 use crate::grid::Grid;
 use crate::hooks::{ExplainRequest, ExplanationOut, Hooks, PlanOutcome};
+use crate::learning::Learning;
 use crate::protocol::{parse_event, Action, Event, EventKind, Point};
-use crate::speech::{preference_words, text_of, Phrases};
+use crate::speech::{text_of, Phrases};
 use crate::store::{preference_key, LogKind, PersonId, Provenance, UserStore};
 
 /// The source label of perceived grid facts.
@@ -59,8 +60,12 @@ pub enum Speaker {
 /// A change the robot has asked the person to confirm.
 #[derive(Clone, Debug, PartialEq)]
 enum Pending {
-    /// A preference to store and use.
-    Preference { term: Term, provenance: Provenance },
+    /// A preference to store and use, with the correction it came from.
+    Preference {
+        term: Term,
+        provenance: Provenance,
+        correction: Option<Term>,
+    },
     /// Calendar facts to replace.
     Calendar {
         retract: Vec<Term>,
@@ -71,10 +76,14 @@ enum Pending {
 /// One person's session.
 pub struct Session {
     kb: Context,
+    /// The words: the domain with the lexicon and the agent's sentences.
+    words: Context,
     lexicon: Lexicon,
     phrases: Phrases,
     hooks: Hooks,
     user: Option<(UserStore, PersonId)>,
+    /// The Preference Reasoner, when there is a user database to keep its cases.
+    learning: Option<Learning>,
     session_id: String,
     grid: Grid,
     cues: CueTracker,
@@ -83,6 +92,8 @@ pub struct Session {
     pending: Option<Pending>,
     plan: Option<PlanOutcome>,
     plan_stale: bool,
+    /// The plan with its alternatives, made for an explanation of this state.
+    explained_plan: Option<PlanOutcome>,
     last_hint: Option<(Term, Symbol)>,
     last_explanation: Option<ExplanationOut>,
     reported_unavailable: Vec<&'static str>,
@@ -91,7 +102,25 @@ pub struct Session {
     at_open: Vec<Action>,
 }
 
-/// Loads every `.krf` file of `dir`, in name order, into one context.
+/// Files of the domain folder that are not about the task itself: the words
+/// (read into the session's word context), and the models other components
+/// load for themselves (need, assistance, safety, explanation rules,
+/// preference reasoning). Planning and explaining over the task's facts alone
+/// keeps them fast.
+const NOT_TASK_KNOWLEDGE: [&str; 7] = [
+    "lexicon.krf",
+    "agent-speech.krf",
+    "explanation-rules.krf",
+    "need.krf",
+    "assistance.krf",
+    "safety.krf",
+    "preferences.krf",
+];
+
+/// The words the agent speaks and reads: the lexicon and its own sentences.
+const WORD_FILES: [&str; 2] = ["lexicon.krf", "agent-speech.krf"];
+
+/// Loads the task's `.krf` files of `dir`, in name order, into one context.
 fn load_domain(dir: &Path) -> Result<Context, AgentError> {
     let io = |source| AgentError::Io {
         path: dir.display().to_string(),
@@ -101,6 +130,11 @@ fn load_domain(dir: &Path) -> Result<Context, AgentError> {
         .map_err(io)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "krf"))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_none_or(|n| !NOT_TASK_KNOWLEDGE.contains(&n))
+        })
         .collect();
     files.sort();
     let mut kb = Context::new();
@@ -124,7 +158,11 @@ impl Session {
     pub fn open(config: &SessionConfig, hooks: Hooks) -> Result<Session, AgentError> {
         let domain = Arc::new(load_domain(&config.knowledge_dir)?);
         let lexicon = Lexicon::load_knowledge_dir(&config.knowledge_dir)?;
-        let phrases = Phrases::from_kb(&domain)?;
+        let mut words = Context::child(&domain);
+        for file in WORD_FILES {
+            words.load_file(config.knowledge_dir.join(file))?;
+        }
+        let phrases = Phrases::from_kb(&words)?;
         let mut case = Context::child(&domain);
         case.load_file(&config.case)?;
         let case = Arc::new(case);
@@ -140,9 +178,14 @@ impl Session {
         let grid = Grid::from_kb(&kb);
         let mut session = Session {
             kb,
+            words,
             lexicon,
             phrases,
             hooks,
+            learning: match &config.db {
+                Some(path) => Some(Learning::open(&config.knowledge_dir, path, &config.person)?),
+                None => None,
+            },
             user,
             session_id: format!(
                 "{}-{}",
@@ -159,6 +202,7 @@ impl Session {
             pending: None,
             plan: None,
             plan_stale: true,
+            explained_plan: None,
             last_hint: None,
             last_explanation: None,
             reported_unavailable: Vec::new(),
@@ -166,10 +210,11 @@ impl Session {
             at_open: Vec::new(),
         };
         session.load_stored_preferences()?;
+        let mut at_open = Vec::new();
+        session.infer_preferences(&mut at_open)?;
         session.sync_dialogue_grid();
         // The robot plans as soon as it sees the organizer, so the first
         // event is judged against a plan and answered without waiting for one.
-        let mut at_open = Vec::new();
         if let Err(error) = session.ensure_plan(&mut at_open) {
             at_open.push(Action::Error {
                 line: None,
@@ -178,6 +223,43 @@ impl Session {
         }
         session.at_open = at_open;
         Ok(session)
+    }
+
+    /// Preferences for this week by analogy with the person's past cases:
+    /// a confident one is used at once (marked `Inferred by analogy`), a
+    /// doubtful one is put to the person. Preferences already in force for
+    /// the same medication are never replaced.
+    fn infer_preferences(&mut self, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        let Some(learning) = &mut self.learning else {
+            return Ok(());
+        };
+        let hypotheses = learning.infer(&self.kb)?;
+        for hypothesis in hypotheses {
+            let key = preference_key(&hypothesis.preference);
+            let user = Term::sym("user");
+            let mut held = false;
+            let _ = self
+                .kb
+                .for_each_fact(pred("prefers", 2), &[(0, &user)], &mut |_, fact| {
+                    held |= preference_key(fact) == key;
+                    ControlFlow::Continue(())
+                });
+            if held {
+                continue;
+            }
+            let provenance = Provenance::Analogy {
+                case: hypothesis.case.clone().unwrap_or(hypothesis.member.clone()),
+                score: hypothesis.confidence,
+            };
+            // A confident inference is already in the user database: the
+            // reasoner committed it with the case it came from.
+            if hypothesis.used {
+                self.replace_preference(&hypothesis.preference, INFERRED_BY_ANALOGY)?;
+            } else if self.pending.is_none() {
+                self.propose_preference(hypothesis.preference, provenance, None, out)?;
+            }
+        }
+        Ok(())
     }
 
     fn load_stored_preferences(&mut self) -> Result<(), AgentError> {
@@ -372,7 +454,7 @@ impl Session {
                 Term::app(kind, [Term::var("x")]),
             ],
         );
-        self.kb
+        self.words
             .first_answer(&goal)
             .ok()
             .flatten()
@@ -434,7 +516,7 @@ impl Session {
                     ("day", self.lexicon.spoken(d)),
                     (
                         "slot",
-                        text_of(&self.kb, "slotPhrase", &Term::Sym(s)).unwrap_or_default(),
+                        text_of(&self.words, "slotPhrase", &Term::Sym(s)).unwrap_or_default(),
                     ),
                 ];
                 return self.ask("notInOrganizer", &values, out);
@@ -459,11 +541,18 @@ impl Session {
             _ => false,
         };
         self.cues.acted(error);
-        self.plan_stale = true;
+        self.state_changed();
         self.consider_hint(false, out)
     }
 
     // ---------------------------------------------------------------- hints
+
+    /// The organizer, the preferences or the calendar changed: plans made
+    /// before no longer hold.
+    fn state_changed(&mut self) {
+        self.plan_stale = true;
+        self.explained_plan = None;
+    }
 
     /// Re-plans when the state changed; false when no plan could be made
     /// (the reason reported once for a missing component).
@@ -622,7 +711,9 @@ impl Session {
         match heard.act {
             Act::Why | Act::WhyNot => self.explain(heard.term, heard.act == Act::WhyNot, out),
             Act::Correction => self.on_correction(&heard.term, out),
-            Act::StatedPreference => self.propose_preference(heard.term, Provenance::Stated, out),
+            Act::StatedPreference => {
+                self.propose_preference(heard.term, Provenance::Stated, None, out)
+            }
             Act::Calendar => self.on_calendar(&heard.term, out),
             Act::Affirm => self.on_affirm(out),
             Act::Deny => match self.pending.take() {
@@ -645,12 +736,16 @@ impl Session {
         contrast: bool,
         out: &mut Vec<Action>,
     ) -> Result<(), AgentError> {
-        // Alternative plans are made only now: hints do not need them.
-        let plan = match self.hooks.planner.plan_with_alternatives(&self.kb) {
-            Ok(plan) => Some(plan),
-            Err(AgentError::Unavailable { .. }) => None,
-            Err(other) => return Err(other),
-        };
+        // Alternative plans are made only now (hints do not need them), once
+        // for each state of the task.
+        if self.explained_plan.is_none() {
+            self.explained_plan = match self.hooks.planner.plan_with_alternatives(&self.kb) {
+                Ok(plan) => Some(plan),
+                Err(AgentError::Unavailable { .. }) => None,
+                Err(other) => return Err(other),
+            };
+        }
+        let plan = self.explained_plan.clone();
         let request = ExplainRequest {
             query: query.clone(),
             contrast,
@@ -694,7 +789,7 @@ impl Session {
         match implied {
             Some(preference) => {
                 let term = Term::app("prefers", [Term::sym("user"), preference]);
-                self.propose_preference(term, Provenance::Corrected, out)
+                self.propose_preference(term, Provenance::Corrected, Some(correction.clone()), out)
             }
             None if self.last_explanation.is_some() => self.ask("whatWasWrong", &[], out),
             None => self.ask("notAPreference", &[], out),
@@ -705,34 +800,28 @@ impl Session {
         &mut self,
         term: Term,
         provenance: Provenance,
+        correction: Option<Term>,
         out: &mut Vec<Action>,
     ) -> Result<(), AgentError> {
-        let inner = match term.args() {
-            [_, inner] if term.is_ground() => inner.clone(),
-            _ => return self.ask("notAPreference", &[], out),
-        };
-        let Some(name) = inner.functor() else {
+        // Only a whole preference the lexicon can ask back is put to the person.
+        let asked = term
+            .is_ground()
+            .then(|| candor_dialogue::confirm(&self.lexicon, &term).ok())
+            .flatten();
+        let Some(text) = asked else {
             return self.ask("notAPreference", &[], out);
         };
-        let mut kind = String::from("confirm");
-        let mut chars = name.as_str().chars();
-        if let Some(first) = chars.next() {
-            kind.extend(first.to_uppercase());
-            kind.push_str(chars.as_str());
-        }
-        if !self.phrases.has(&kind) {
-            return self.ask("notAPreference", &[], out);
-        }
-        let text = self
-            .phrases
-            .say(&kind, &preference_words(&self.kb, &inner))?;
         out.push(Action::Confirm {
             t: self.now(),
             text: text.clone(),
             term: term.to_string(),
         });
         self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&text, term.clone());
-        self.pending = Some(Pending::Preference { term, provenance });
+        self.pending = Some(Pending::Preference {
+            term,
+            provenance,
+            correction,
+        });
         Ok(())
     }
 
@@ -783,7 +872,7 @@ impl Session {
                 .and_then(|a| a.binding("t").cloned())
         });
         let mut values = Vec::new();
-        if let Some(noun) = text_of(&self.kb, "activityNoun", &kind) {
+        if let Some(noun) = text_of(&self.words, "activityNoun", &kind) {
             values.push(("activity", noun));
         }
         if let Some(Term::Str(t)) = &shown_time {
@@ -826,9 +915,22 @@ impl Session {
 
     fn on_affirm(&mut self, out: &mut Vec<Action>) -> Result<(), AgentError> {
         match self.pending.take() {
-            Some(Pending::Preference { term, provenance }) => {
-                // Committed to disk before the robot says it will remember.
-                if let Some((store, person)) = &mut self.user {
+            Some(Pending::Preference {
+                term,
+                provenance,
+                correction,
+            }) => {
+                // One correction is a case to learn from: the next week's
+                // medications taken before activity are placed by analogy. The
+                // reasoner then commits the preference with its correction;
+                // either way it is on disk before the robot says it will remember.
+                let learned = match (&correction, &mut self.learning) {
+                    (Some(correction), Some(learning)) => {
+                        learning.learn_correction(&self.kb, correction)?
+                    }
+                    _ => false,
+                };
+                if let (false, Some((store, person))) = (learned, &mut self.user) {
                     store.commit_preference(*person, &term, &provenance, true)?;
                 }
                 self.replace_preference(&term, GIVEN_PREFERENCE)?;
@@ -845,7 +947,7 @@ impl Session {
             }
             None => return Ok(()),
         }
-        self.plan_stale = true;
+        self.state_changed();
         self.last_hint = None;
         self.consider_hint(false, out)
     }
@@ -868,7 +970,42 @@ impl Session {
         }
         self.kb
             .assert(preference.clone(), Source::labelled(label))?;
-        self.plan_stale = true;
+        self.override_knowledge(preference, label)?;
+        self.state_changed();
+        Ok(())
+    }
+
+    /// For a preference `(prefers user (P A... V))` whose P the knowledge
+    /// says overrides medication knowledge, `(P A... V)` replaces every
+    /// `(P A... OTHER)`.
+    fn override_knowledge(&mut self, preference: &Term, label: &str) -> Result<(), AgentError> {
+        let Some(inner) = preference.args().get(1) else {
+            return Ok(());
+        };
+        let (Some(name), Some(items)) = (inner.functor(), inner.items()) else {
+            return Ok(());
+        };
+        let overrides = Term::app("preferenceOverridesKnowledge", [Term::Sym(name)]);
+        if items.len() < 2 || !self.kb.contains(&overrides) {
+            return Ok(());
+        }
+        let same_key = &items[1..items.len() - 1];
+        let bound: Vec<(usize, &Term)> = same_key.iter().enumerate().collect();
+        let mut old = Vec::new();
+        let _ = self.kb.for_each_fact(
+            pred(name.as_str(), items.len() - 1),
+            &bound,
+            &mut |_, fact| {
+                if fact != inner {
+                    old.push(fact.clone());
+                }
+                ControlFlow::Continue(())
+            },
+        );
+        for fact in &old {
+            self.kb.retract(fact);
+        }
+        self.kb.assert(inner.clone(), Source::labelled(label))?;
         Ok(())
     }
 }

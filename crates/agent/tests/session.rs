@@ -63,7 +63,7 @@ fn a_confirmed_correction_is_stored_first_then_used_for_the_next_hint() {
     };
     assert_eq!(
         text,
-        "So you'd rather take Levodopa right before your activity?"
+        "So you prefer to take Levodopa right before an activity?"
     );
     assert_eq!(
         term,
@@ -251,7 +251,10 @@ fn a_missing_component_is_reported_and_the_session_goes_on() {
     );
     // Dialogue that needs no plan still works.
     let confirm = said(&mut session, 48.0, "I'd rather do one day at a time.");
-    assert_eq!(texts(&confirm), ["So you'd rather sort one day at a time?"]);
+    assert_eq!(
+        texts(&confirm),
+        ["So you'd like to sort one day at a time?"]
+    );
 }
 
 #[test]
@@ -313,5 +316,37 @@ fn the_planner_gives_the_papers_plan_and_alternative() {
     assert_eq!(
         full.deciding.map(|d| d.to_string()).as_deref(),
         Some("(prefers user (medicationBeforeActivityBy Levodopa 1))")
+    );
+}
+
+#[test]
+fn a_confirmed_time_of_day_replaces_the_medication_knowledge() {
+    let mut session = common::session("medication-knowledge/vitamin-d-at-bedtime.krf", None);
+    said(
+        &mut session,
+        1.0,
+        "No, I prefer to take Vitamin D at bedtime.",
+    );
+    said(&mut session, 2.0, "yes");
+    let old = read_term("(takenAt VitaminD morning)", "<t>").unwrap();
+    let new = read_term("(takenAt VitaminD bedtime)", "<t>").unwrap();
+    assert!(
+        !session.kb().contains(&old),
+        "the old time of day is still known"
+    );
+    assert!(session.kb().contains(&new));
+    let labels: Vec<String> = session
+        .kb()
+        .supports(&new)
+        .iter()
+        .map(|s| s.label().to_string())
+        .collect();
+    assert_eq!(labels, ["Given preference"]);
+    let plan = session.plan().expect("a plan");
+    assert!(
+        plan.actions
+            .contains(&read_term("(removePill VitaminD 0 0)", "<t>").unwrap()),
+        "{}",
+        plan.plan
     );
 }

@@ -9,6 +9,19 @@ use crate::provenance::Support;
 use crate::rule::Pred;
 use crate::term::Term;
 
+fn hash_of(term: &Term) -> u64 {
+    use std::hash::BuildHasher;
+    rustc_hash::FxBuildHasher.hash_one(term)
+}
+
+/// Where a term is in a store, with its hash.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lookup {
+    hash: u64,
+    /// The entry, live or dead, if the store has one.
+    pub(crate) index: Option<FactIndex>,
+}
+
 /// A fact's supports.
 pub(crate) type Supports = smallvec::SmallVec<[Support; 1]>;
 
@@ -34,7 +47,9 @@ impl Entry {
 #[derive(Clone, Debug, Default)]
 pub struct FactStore {
     entries: Vec<Entry>,
-    by_term: FxHashMap<Term, FactIndex>,
+    /// Each entry's index, found by the hash of its term: the terms
+    /// themselves stay in `entries`, stored once.
+    by_term: hashbrown::HashTable<FactIndex>,
     by_pred: FxHashMap<Pred, Vec<FactIndex>>,
     by_arg: FxHashMap<(Pred, u32, Term), Vec<FactIndex>>,
 }
@@ -52,7 +67,18 @@ impl FactStore {
 
     /// The entry of `fact`, live or dead.
     pub fn find(&self, fact: &Term) -> Option<FactIndex> {
-        self.by_term.get(fact).copied()
+        self.lookup(fact).index
+    }
+
+    /// Looks `fact` up, keeping its hash for an insert that follows.
+    pub(crate) fn lookup(&self, fact: &Term) -> Lookup {
+        let hash = hash_of(fact);
+        let entries = &self.entries;
+        let index = self
+            .by_term
+            .find(hash, |&i| entries[i as usize].term == *fact)
+            .copied();
+        Lookup { hash, index }
     }
 
     pub(crate) fn entry(&self, index: FactIndex) -> Option<&Entry> {
@@ -63,36 +89,39 @@ impl FactStore {
         self.entries.get_mut(index as usize)
     }
 
-    /// Adds a support for `fact`, creating its entry if needed. Returns the
+    /// Adds a support for `fact`, creating its entry if needed; `looked`
+    /// is this store's [`lookup`](Self::lookup) of the fact. Returns the
     /// index and whether the fact was not live before.
-    pub(crate) fn insert(&mut self, fact: Term, support: Support) -> (FactIndex, bool) {
+    pub(crate) fn insert(
+        &mut self,
+        fact: Term,
+        support: Support,
+        looked: Lookup,
+    ) -> (FactIndex, bool) {
+        if let Some(known) = looked.index {
+            let entry = &mut self.entries[known as usize];
+            let was_dead = !entry.alive();
+            entry.supports.push(support);
+            return (known, was_dead);
+        }
         let index = self.entries.len() as FactIndex;
-        match self.by_term.entry(fact) {
-            std::collections::hash_map::Entry::Occupied(known) => {
-                let entry = &mut self.entries[*known.get() as usize];
-                let was_dead = !entry.alive();
-                entry.supports.push(support);
-                (*known.get(), was_dead)
-            }
-            std::collections::hash_map::Entry::Vacant(slot) => {
-                let fact = slot.key().clone();
-                slot.insert(index);
-                if let Some(pred) = Pred::of(&fact) {
-                    self.by_pred.entry(pred).or_default().push(index);
-                    for (pos, arg) in fact.args().iter().enumerate() {
-                        self.by_arg
-                            .entry((pred, pos as u32, arg.clone()))
-                            .or_default()
-                            .push(index);
-                    }
-                }
-                self.entries.push(Entry {
-                    term: fact,
-                    supports: smallvec::smallvec![support],
-                });
-                (index, true)
+        let entries = &self.entries;
+        self.by_term
+            .insert_unique(looked.hash, index, |&i| hash_of(&entries[i as usize].term));
+        if let Some(pred) = Pred::of(&fact) {
+            self.by_pred.entry(pred).or_default().push(index);
+            for (pos, arg) in fact.args().iter().enumerate() {
+                self.by_arg
+                    .entry((pred, pos as u32, arg.clone()))
+                    .or_default()
+                    .push(index);
             }
         }
+        self.entries.push(Entry {
+            term: fact,
+            supports: smallvec::smallvec![support],
+        });
+        (index, true)
     }
 
     /// Removes the newest entry, which must be `index`; used to undo an insert.
@@ -103,7 +132,12 @@ impl FactStore {
         let Some(entry) = self.entries.pop() else {
             return;
         };
-        self.by_term.remove(&entry.term);
+        if let Ok(slot) = self
+            .by_term
+            .find_entry(hash_of(&entry.term), |&i| i == index)
+        {
+            slot.remove();
+        }
         if let Some(pred) = Pred::of(&entry.term) {
             if let Some(list) = self.by_pred.get_mut(&pred) {
                 list.pop();

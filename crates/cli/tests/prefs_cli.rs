@@ -1,0 +1,77 @@
+//! `candor run` learns from a correction into the user database, the next
+//! week's session infers by analogy, and `candor prefs` shows and forgets.
+
+mod common;
+
+use common::candor;
+
+#[test]
+fn a_correction_is_remembered_inferred_from_and_forgotten() {
+    let dir = std::env::temp_dir().join(format!("candor-prefs-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let db = dir.join("users.db");
+    let _ = std::fs::remove_file(&db);
+    let db = db.to_str().unwrap();
+
+    let (ok, _, err) = candor(
+        &[
+            "run",
+            "scenarios/correction/levodopa-closer.krf",
+            "--events",
+            "scenarios/correction/levodopa-closer.events.jsonl",
+            "--db",
+            db,
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    let (ok, out, err) = candor(
+        &["run", "scenarios/analogy/new-week.krf", "--db", db],
+        "{\"t\": 30, \"event\": \"hesitated\", \"seconds\": 16}\n",
+    );
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("Try placing a Ropinirole pill in the evening on Friday."),
+        "{out}"
+    );
+
+    let (ok, out, err) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
+    assert!(ok, "{err}");
+    assert!(
+        out.contains(
+            "(prefers user (medicationBeforeActivityBy Levodopa 0)) [Given preference] corrected"
+        ),
+        "{out}"
+    );
+    assert!(out.contains("(prefers user (medicationBeforeActivityBy Ropinirole 0)) [Inferred by analogy] analogy"), "{out}");
+    assert!(
+        out.contains("so I thought you prefer to take Ropinirole immediately before activity."),
+        "{out}"
+    );
+
+    let (ok, out, err) = candor(
+        &[
+            "prefs",
+            "forget",
+            "--user",
+            "user",
+            "--db",
+            db,
+            "(prefers user (medicationBeforeActivityBy Ropinirole 0))",
+            "--week",
+            "scenarios/analogy/new-week.krf",
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("withdrawn (beforeActivity Ropinirole Friday evening dance)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("re-plan (requiredAt Ropinirole Friday evening)"),
+        "{out}"
+    );
+    let (_, out, _) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
+    assert!(!out.contains("Ropinirole"), "{out}");
+}
