@@ -60,7 +60,6 @@ pub fn run(args: PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
         },
         max_nodes: args.node_limit,
         max_time: Some(Duration::from_secs_f64(args.time_limit.max(0.0))),
-        ..Options::default()
     };
     if args.domain.is_dir() {
         return run_pills(&args, &options);
