@@ -39,6 +39,9 @@ impl PlanOutcome {
     }
 }
 
+/// The source label of the person's preferences.
+const GIVEN_PREFERENCE: &str = "Given preference";
+
 /// Plans the pill-sorting task from a knowledge base holding the domain,
 /// the case, the person's preferences and the grid.
 pub trait Planner {
@@ -320,10 +323,24 @@ impl Explainer for Synthesizer {
                 .explainer
                 .explain_why_not(&view, &request.query, &plan)
                 .map_err(explainer_error)?;
+            // The answer rests on the stated preferences that rule the
+            // contrast out: they are its trace, each with its source.
+            let trace = answer
+                .ruled_out_by
+                .iter()
+                .map(|fact| {
+                    let label = kb
+                        .supports(fact)
+                        .first()
+                        .map(|s| s.label().to_string())
+                        .unwrap_or_else(|| GIVEN_PREFERENCE.to_string());
+                    (fact.clone(), label)
+                })
+                .collect();
             return Ok(ExplanationOut {
                 text: answer.english,
                 triples: answer.ruled_out_by,
-                trace: Vec::new(),
+                trace,
             });
         }
         // A placement, (inSlot MED DAY SLOT), is explained as the day's

@@ -26,6 +26,10 @@ fn demo_replays_the_paper() {
         "[(atTime appt \"1pm\"), 'calendar']",
         "[(onDay appt Wednesday), 'calendar']",
         "[(atTime appt afternoon), 'Rule fired']",
+        // "Why not at noon?", answered from the alternative plan, with the
+        // stated preference that rules noon out as its trace.
+        "Robot: That would be right if you preferred to take it immediately before activity",
+        "[(prefers user (medicationBeforeActivityBy Levodopa 1)), 'Given preference']",
     ] {
         assert!(out.contains(expected), "missing {expected}\n{out}");
     }
