@@ -186,9 +186,13 @@ pub trait Advisor {
         plan: &[Term],
         now: f64,
     ) -> Result<(u8, Option<Assistance>), AgentError>;
-    /// Fails when following `hint` in the organizer `grid` would break a
-    /// prescription constraint.
-    fn check_safe(&self, grid: &Arc<Context>, hint: &Term) -> Result<(), AgentError>;
+    /// The index of the first of `steps` the safety guard accepts in the
+    /// organizer `grid`, or why none is: what the first refused step would break.
+    fn first_safe_step(
+        &self,
+        grid: &Arc<Context>,
+        steps: &[Term],
+    ) -> Result<Result<usize, String>, AgentError>;
 }
 
 impl Advisor for HintEngine {
@@ -208,11 +212,27 @@ impl Advisor for HintEngine {
         Ok((need.level, help))
     }
 
-    fn check_safe(&self, grid: &Arc<Context>, hint: &Term) -> Result<(), AgentError> {
-        HintEngine::check_safe(self, grid, hint).map_err(|e| AgentError::Hook {
-            hook: "safety guard",
-            why: e.to_string(),
-        })
+    fn first_safe_step(
+        &self,
+        grid: &Arc<Context>,
+        steps: &[Term],
+    ) -> Result<Result<usize, String>, AgentError> {
+        let (safe, refused) =
+            HintEngine::first_safe_step(self, grid, steps).map_err(|e| AgentError::Hook {
+                hook: "safety guard",
+                why: e.to_string(),
+            })?;
+        Ok(safe.ok_or_else(|| match refused.first() {
+            Some((step, violations)) => format!(
+                "{step} would break a prescription: {}",
+                violations
+                    .iter()
+                    .map(|v| v.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+            None => "no step is left".to_string(),
+        }))
     }
 }
 

@@ -624,22 +624,10 @@ impl Session {
         // The hint is about the first step the safety guard lets through: a
         // step that would break a prescription is never suggested.
         let grid = Arc::new(self.kb.clone());
-        let mut refused = None;
-        let mut safe_from = None;
-        for (i, step) in plan.actions.iter().enumerate() {
-            match self.hooks.advisor.check_safe(&grid, step) {
-                Ok(()) => {
-                    safe_from = Some(i);
-                    break;
-                }
-                Err(why) => {
-                    refused.get_or_insert(why);
-                }
-            }
-        }
+        let safe_from = self.hooks.advisor.first_safe_step(&grid, &plan.actions)?;
         let help = match safe_from {
-            Some(0) => help,
-            Some(i) => {
+            Ok(0) => help,
+            Ok(i) => {
                 self.hooks
                     .advisor
                     .advise(
@@ -650,8 +638,7 @@ impl Session {
                     )?
                     .1
             }
-            None => {
-                let why = refused.map(|e| e.to_string()).unwrap_or_default();
+            Err(why) => {
                 out.push(Action::Error {
                     line: None,
                     message: format!("hint withheld: {why}"),

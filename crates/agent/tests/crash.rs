@@ -14,6 +14,44 @@ use candor_kb::read_term;
 const CHILD_DB: &str = "CANDOR_CRASH_TEST_DB";
 const UPDATES: usize = 100_000;
 
+/// Runs this test binary's `test` as the child writer (told the database by
+/// the environment variable `role`), reads the updates it acknowledges, and
+/// kills it with SIGKILL after `count` of them. Returns them in order.
+fn acknowledged_before_sigkill(
+    test: &str,
+    role: &str,
+    path: &std::path::Path,
+    count: usize,
+) -> Vec<usize> {
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args([test, "--exact", "--nocapture", "--test-threads=1"])
+        .env(role, path)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let mut acknowledged = Vec::new();
+    for line in BufReader::new(stdout).lines() {
+        let Ok(line) = line else { break };
+        // The test harness may print its own words before the first one on a line.
+        if let Some(n) = line.find("ack ").map(|at| &line[at + 4..]) {
+            acknowledged.push(n.parse::<usize>().unwrap());
+            if acknowledged.len() == count {
+                // SAFETY: kill(2) on our own child's pid.
+                unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGKILL) };
+                break;
+            }
+        }
+    }
+    let status = child.wait().unwrap();
+    assert!(
+        !status.success(),
+        "the writer must have been killed, not finished"
+    );
+    acknowledged
+}
+
 /// Commits preference after preference and prints `ack N` after each commit.
 fn write_until_killed(path: &str) {
     let mut store = UserStore::open(path).unwrap();
@@ -39,36 +77,11 @@ fn every_acknowledged_update_survives_sigkill() {
     }
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("users.db");
-    let mut child = Command::new(std::env::current_exe().unwrap())
-        .args([
-            "every_acknowledged_update_survives_sigkill",
-            "--exact",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .env(CHILD_DB, &path)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let stdout = child.stdout.take().unwrap();
-    let mut acknowledged = Vec::new();
-    for line in BufReader::new(stdout).lines() {
-        let Ok(line) = line else { break };
-        // The test harness may print its own words before the first one on a line.
-        if let Some(n) = line.find("ack ").map(|at| &line[at + 4..]) {
-            acknowledged.push(n.parse::<usize>().unwrap());
-            if acknowledged.len() == 60 {
-                // SAFETY: kill(2) on our own child's pid.
-                unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGKILL) };
-                break;
-            }
-        }
-    }
-    let status = child.wait().unwrap();
-    assert!(
-        !status.success(),
-        "the writer must have been killed, not finished"
+    let acknowledged = acknowledged_before_sigkill(
+        "every_acknowledged_update_survives_sigkill",
+        CHILD_DB,
+        &path,
+        60,
     );
     assert_eq!(
         acknowledged.len(),
@@ -130,33 +143,12 @@ fn every_preference_the_robot_acknowledged_survives_sigkill() {
     }
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("users.db");
-    let mut child = Command::new(std::env::current_exe().unwrap())
-        .args([
-            "every_preference_the_robot_acknowledged_survives_sigkill",
-            "--exact",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .env(CHILD_SESSION_DB, &path)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let stdout = child.stdout.take().unwrap();
-    let mut acknowledged = Vec::new();
-    for line in BufReader::new(stdout).lines() {
-        let Ok(line) = line else { break };
-        // The test harness may print its own words before the first one on a line.
-        if let Some(n) = line.find("ack ").map(|at| &line[at + 4..]) {
-            acknowledged.push(n.parse::<usize>().unwrap());
-            if acknowledged.len() == 25 {
-                // SAFETY: kill(2) on our own child's pid.
-                unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGKILL) };
-                break;
-            }
-        }
-    }
-    assert!(!child.wait().unwrap().success());
+    let acknowledged = acknowledged_before_sigkill(
+        "every_preference_the_robot_acknowledged_survives_sigkill",
+        CHILD_SESSION_DB,
+        &path,
+        25,
+    );
     assert_eq!(acknowledged, (0..25).collect::<Vec<_>>());
 
     let mut store = UserStore::open(&path).unwrap();

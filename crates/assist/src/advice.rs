@@ -29,6 +29,28 @@ pub struct Advice {
 }
 
 impl HintEngine {
+    /// The index of the first of `steps` that the safety guard accepts in
+    /// `grid`, if any, and the steps before it that it refused, with what
+    /// they would break. A hint is only ever about that first safe step.
+    #[allow(clippy::type_complexity)]
+    pub fn first_safe_step(
+        &self,
+        grid: &Arc<Context>,
+        steps: &[Term],
+    ) -> Result<(Option<usize>, Vec<(Term, Vec<Violation>)>), AssistError> {
+        let mut refused = Vec::new();
+        for (i, step) in steps.iter().enumerate() {
+            match self.check_safe(grid, step) {
+                Ok(()) => return Ok((Some(i), refused)),
+                Err(AssistError::Unsafe { violations, .. }) => {
+                    refused.push((step.clone(), violations))
+                }
+                Err(other) => return Err(other),
+            }
+        }
+        Ok((None, refused))
+    }
+
     /// Plans the rest of the task over `view` (domain knowledge, the case, the
     /// person's preferences and the grid) and chooses the help to give.
     pub fn advise(
@@ -42,20 +64,7 @@ impl HintEngine {
     ) -> Result<Advice, AssistError> {
         let plans = plan_with_alternatives(domain, view, options)?;
         let steps = plans.main.steps();
-        let mut refused = Vec::new();
-        let mut safe_from = None;
-        for (i, step) in steps.iter().enumerate() {
-            match self.check_safe(view, step) {
-                Ok(()) => {
-                    safe_from = Some(i);
-                    break;
-                }
-                Err(AssistError::Unsafe { violations, .. }) => {
-                    refused.push((step.clone(), violations))
-                }
-                Err(other) => return Err(other),
-            }
-        }
+        let (safe_from, refused) = self.first_safe_step(view, &steps)?;
         let need = self.assess_need(cues)?;
         let rest = safe_from.map_or(&[][..], |i| &steps[i..]);
         let assistance = self.choose(&need, rest, state, now)?;

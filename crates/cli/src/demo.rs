@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use candor_agent::hooks::Planner;
 use candor_agent::{Action, Hooks, Session, SessionConfig};
 use clap::Args;
 use serde_json::Value;
@@ -22,21 +23,20 @@ pub struct DemoArgs {
     knowledge: Option<PathBuf>,
 }
 
-/// The parts of the demo: the scenario's name and what it shows.
-const PARTS: &[(&str, &str)] = &[
-    (
-        "intro-before1",
-        "The introduction: Vitamin D is sorted, physical therapy is on Wednesday at 1pm,\nand the person likes Levodopa a few hours before an activity.",
-    ),
-    (
-        "intro-before0",
-        "The same week, for a person who takes Levodopa immediately before an activity.",
-    ),
-    (
-        "state8",
-        "The proof of concept (state8): activities Wednesday 1pm and Friday 8pm, a\npreference of one slot before, and one Levodopa just put in Wednesday noon.",
-    ),
-];
+/// The paper's scenarios, in the order the paper tells them. What each one
+/// shows is the comment that opens its case file.
+const PARTS: &[&str] = &["intro-before1", "intro-before0", "state8"];
+
+/// The comment lines that open a knowledge file, without their `;`.
+fn opening_comment(path: &Path) -> Result<String, Box<dyn std::error::Error>> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(text
+        .lines()
+        .take_while(|l| l.trim_start().starts_with(';'))
+        .map(|l| l.trim_start().trim_start_matches(';').trim())
+        .collect::<Vec<_>>()
+        .join("\n"))
+}
 
 /// Replays the paper's scenarios.
 pub fn run(args: DemoArgs) -> CmdResult {
@@ -45,16 +45,20 @@ pub fn run(args: DemoArgs) -> CmdResult {
     let scenarios = knowledge.join("../scenarios/paper");
     println!("Candor replays the paper: Wilson, Gilpin and Rabkina, \"A Knowledge Driven");
     println!("Approach to Adaptive Assistance Using Preference Reasoning and Explanation\".");
-    for (i, (name, about)) in PARTS.iter().enumerate() {
+    // The session plans hints without alternatives; the demo shows them too,
+    // as the paper does, from the same planner over the same knowledge.
+    let planner = Hooks::available(&domain)?.planner;
+    for (i, name) in PARTS.iter().enumerate() {
+        let about = opening_comment(&scenarios.join(format!("{name}.krf")))?;
         println!("\n{}", "=".repeat(78));
         println!("{}. {about}", i + 1);
         println!("{}", "=".repeat(78));
-        play(&domain, &scenarios, name)?;
+        play(&domain, &scenarios, name, planner.as_ref())?;
     }
     Ok(())
 }
 
-fn play(domain: &Path, scenarios: &Path, name: &str) -> CmdResult {
+fn play(domain: &Path, scenarios: &Path, name: &str, planner: &dyn Planner) -> CmdResult {
     let config = SessionConfig {
         knowledge_dir: domain.to_path_buf(),
         case: scenarios.join(format!("{name}.krf")),
@@ -63,9 +67,6 @@ fn play(domain: &Path, scenarios: &Path, name: &str) -> CmdResult {
     };
     let mut session = Session::open(&config, Hooks::available(domain)?)?;
     println!("\nThe organizer:\n{}", session.draw_grid());
-    // The session plans hints without alternatives; the demo shows them too,
-    // as the paper does, from the same planner over the same knowledge.
-    let planner = Hooks::available(domain)?.planner;
     let plan = planner.plan_with_alternatives(session.kb())?;
     println!("The robot plans the rest of the task, and what another preference would change:");
     println!("  {}", plan.plan);

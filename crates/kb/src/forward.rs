@@ -332,17 +332,9 @@ impl Context {
         match pred.name.as_str() {
             "and" => {
                 for (k, conjunct) in goal.args().iter().enumerate() {
-                    let prefix = Term::List(
-                        std::iter::once(Term::sym("and"))
-                            .chain(goal.args()[..=k].iter().cloned())
-                            .collect(),
-                    );
+                    let prefix = conjunction(goal.args()[..=k].iter().cloned());
                     if !self.holds(&prefix)? {
-                        let before = Term::List(
-                            std::iter::once(Term::sym("and"))
-                                .chain(goal.args()[..k].iter().cloned())
-                                .collect(),
-                        );
+                        let before = conjunction(goal.args()[..k].iter().cloned());
                         let bound = match self.first_answer(&before)? {
                             Some(answer) => substitute(conjunct, &answer.bindings),
                             None => conjunct.clone(),
@@ -399,19 +391,14 @@ impl Context {
                         renamed.1.iter().map(|t| substitute(t, &pairs)).collect();
                     let mut held = 0;
                     while held < premises.len() {
-                        let prefix = Term::List(
-                            std::iter::once(Term::sym("and"))
-                                .chain(premises[..=held].iter().cloned())
-                                .collect(),
-                        );
+                        let prefix = conjunction(premises[..=held].iter().cloned());
                         if !self.holds(&prefix)? {
                             break;
                         }
                         held += 1;
                     }
                     if best.as_ref().is_none_or(|(most, _)| held > *most) {
-                        let body =
-                            Term::List(std::iter::once(Term::sym("and")).chain(premises).collect());
+                        let body = conjunction(premises);
                         best = Some((held, body));
                     }
                 }
@@ -452,11 +439,7 @@ fn rename_apart(rule: &Rule, depth: usize) -> (Term, Vec<Term>) {
 fn goal_term(goal: &Goal) -> Term {
     match goal {
         Goal::Atom(t) | Goal::Builtin(_, t) => t.clone(),
-        Goal::And(gs) => Term::List(
-            std::iter::once(Term::sym("and"))
-                .chain(gs.iter().map(goal_term))
-                .collect(),
-        ),
+        Goal::And(gs) => conjunction(gs.iter().map(goal_term)),
         Goal::Or(gs) => Term::List(
             std::iter::once(Term::sym("or"))
                 .chain(gs.iter().map(goal_term))
@@ -513,4 +496,9 @@ fn unify_terms(a: &Term, b: &Term, bindings: &mut FxHashMap<Symbol, Term>) -> bo
         }
         _ => a == b,
     }
+}
+
+/// The goal `(and GOALS…)`.
+fn conjunction(goals: impl IntoIterator<Item = Term>) -> Term {
+    Term::List(std::iter::once(Term::sym("and")).chain(goals).collect())
 }

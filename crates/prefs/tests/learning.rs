@@ -1,22 +1,16 @@
 //! Learning from one example: one correction about Levodopa before physical
 //! therapy, and the next week's new medication before a dance class.
 
+mod common;
+
+use common::{levodopa_correction, term, DOMAIN, WEEK, WEEK1};
+
 use std::sync::Arc;
 
-use candor_kb::{read_term, Context, Symbol, Term};
+use candor_kb::{Context, Symbol, Term};
 use candor_prefs::{
-    Activity, Episode, EpisodeKind, Medication, MemoryStore, PrefsKnowledge, Reasoner, Situation,
-    INFERRED_BY_ANALOGY,
+    Episode, EpisodeKind, MemoryStore, PrefsKnowledge, Reasoner, Situation, INFERRED_BY_ANALOGY,
 };
-
-const DOMAIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
-/// Wednesday 10 December 2025, 13:00 UTC.
-const WEEK1: f64 = 1_765_371_600.0;
-const WEEK: f64 = 7.0 * 86_400.0;
-
-fn term(text: &str) -> Term {
-    read_term(text, "<test>").unwrap()
-}
 
 fn domain() -> Arc<Context> {
     let mut kb = Context::new();
@@ -30,28 +24,6 @@ fn week(domain: &Arc<Context>, facts: &str) -> Arc<Context> {
     let mut kb = Context::child(domain);
     kb.load_str(facts, "<week>").unwrap();
     Arc::new(kb)
-}
-
-fn levodopa_correction(person: &str) -> Episode {
-    Episode {
-        name: format!("{person}-week1-correction"),
-        person: person.into(),
-        kind: EpisodeKind::Correction,
-        at: WEEK1,
-        medication: Medication {
-            name: Symbol::new("Levodopa"),
-            constraints: vec![Symbol::new("takenBeforeActivity")],
-        },
-        activity: Activity {
-            name: Symbol::new("appt"),
-            kind: Symbol::new("PhysicalTherapy"),
-            day: Symbol::new("Wednesday"),
-            slot: Symbol::new("noon"),
-        },
-        slots_before: 0,
-        refused_slots_before: Some(1),
-        preference: term("(prefers user (medicationBeforeActivityBy Levodopa 0))"),
-    }
 }
 
 const WEEK2: &str = r#"

@@ -2,25 +2,17 @@
 //! about Levodopa before physical therapy, the first hint of a new week with
 //! a dance class and Ropinirole puts Ropinirole in the class's own slot.
 
+mod common;
+
+use common::{levodopa_correction, term, DOMAIN, WEEK, WEEK1};
+
 use std::path::Path;
 use std::sync::Arc;
 
 use candor_htn::pill::{load_pill_domain, plan_pills};
 use candor_htn::Options;
-use candor_kb::{read_term, Context, Symbol, Term};
-use candor_prefs::{
-    Activity, Episode, EpisodeKind, Medication, MemoryStore, Placement, PrefsKnowledge, Reasoner,
-    Situation,
-};
-
-const DOMAIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
-/// Wednesday 10 December 2025, 13:00 UTC.
-const WEEK1: f64 = 1_765_371_600.0;
-const WEEK: f64 = 7.0 * 86_400.0;
-
-fn term(text: &str) -> Term {
-    read_term(text, "<test>").unwrap()
-}
+use candor_kb::{Context, Symbol};
+use candor_prefs::{MemoryStore, Placement, PrefsKnowledge, Reasoner, Situation};
 
 fn steps(plan: &candor_htn::Plan) -> Vec<String> {
     plan.actions().iter().map(|a| a.to_string()).collect()
@@ -34,27 +26,7 @@ fn the_first_hint_of_a_new_week_follows_the_corrected_preference() {
         PrefsKnowledge::from_context(knowledge.clone()).unwrap(),
         MemoryStore::new(),
     );
-    reasoner
-        .learn(&Episode {
-            name: "ann-week1-correction".into(),
-            person: "ann".into(),
-            kind: EpisodeKind::Correction,
-            at: WEEK1,
-            medication: Medication {
-                name: Symbol::new("Levodopa"),
-                constraints: vec![Symbol::new("takenBeforeActivity")],
-            },
-            activity: Activity {
-                name: Symbol::new("appt"),
-                kind: Symbol::new("PhysicalTherapy"),
-                day: Symbol::new("Wednesday"),
-                slot: Symbol::new("noon"),
-            },
-            slots_before: 0,
-            refused_slots_before: Some(1),
-            preference: term("(prefers user (medicationBeforeActivityBy Levodopa 0))"),
-        })
-        .unwrap();
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
 
     let mut week2 = Context::child(&knowledge);
     week2
