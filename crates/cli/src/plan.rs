@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use candor_htn::check::check_plan;
 use candor_htn::hddl::{looks_like_hddl, read_hddl_domain};
@@ -44,6 +44,9 @@ pub struct PlanArgs {
     /// Check every plan with the built-in checker before printing it.
     #[arg(long)]
     pub check: bool,
+    /// Print the search's effort (nodes expanded, seconds) on standard error.
+    #[arg(long)]
+    pub stats: bool,
 }
 
 fn read(path: &Path) -> Result<String, Box<dyn std::error::Error>> {
@@ -90,7 +93,17 @@ pub fn run(args: PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
                 .iter()
                 .map(|f| (f.clone(), Symbol::new("Given"))),
         );
+        let started = Instant::now();
         let outcome = plan(&domain, problem, state, &options);
+        if args.stats {
+            eprintln!(
+                "{}: {} search nodes, {} plan(s), {:.3} s",
+                problem.name,
+                outcome.nodes,
+                outcome.plans.len(),
+                started.elapsed().as_secs_f64()
+            );
+        }
         if let Some(msg) = outcome.failure_message() {
             return Err(format!("{}: {msg}", problem.name).into());
         }

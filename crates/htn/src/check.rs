@@ -5,7 +5,7 @@
 use candor_kb::{Symbol, Term};
 use rustc_hash::FxHashMap;
 
-use crate::domain::{Domain, Problem, TaskTree};
+use crate::domain::{Cond, Domain, Problem, TaskTree};
 use crate::error::{HtnError, Result};
 use crate::pattern::Env;
 use crate::plan::{NodeKind, Plan, TreeNode};
@@ -196,14 +196,23 @@ fn check_reduction(domain: &Domain, state: &State, plan: &Plan, n: &TreeNode) ->
         }
     }
     let b = &m.branches[index];
-    let licensed = p.answers(&b.pre, base, usize::MAX).into_iter().any(|a| {
-        let mark = p.env.mark();
-        p.env.restore(&a.bindings);
-        let mut terms = Vec::new();
-        let ok = flat_terms(&b.tasks, &p.env, base, &mut terms).is_some() && terms == kids;
-        p.env.undo(mark);
-        ok
-    });
+    let licensed = if keeps_first_answer(&b.pre) {
+        // Only the first answer counts, so every answer is tried as the planner did.
+        p.answers(&b.pre, base, usize::MAX).into_iter().any(|a| {
+            let mark = p.env.mark();
+            p.env.restore(&a.bindings);
+            let mut terms = Vec::new();
+            let ok = flat_terms(&b.tasks, &p.env, base, &mut terms).is_some() && terms == kids;
+            p.env.undo(mark);
+            ok
+        })
+    } else {
+        // The subtasks fix the variables they mention; the precondition must
+        // then hold for some value of the rest.
+        let mut pats = Vec::new();
+        b.tasks.visit_tasks(&mut |pat, _| pats.push(pat.clone()));
+        pats.len() == kids.len() && p.env.unify_args(&pats, base, &kids) && p.holds(&b.pre, base)
+    };
     if licensed {
         Ok(())
     } else {
@@ -212,6 +221,21 @@ fn check_reduction(domain: &Domain, state: &State, plan: &Plan, n: &TreeNode) ->
             n.task,
             Term::list(kids)
         )))
+    }
+}
+
+/// True when a condition keeps only the first answer of some part (`:first`),
+/// so which answers it has depends on the order they are found in.
+fn keeps_first_answer(c: &Cond) -> bool {
+    match c {
+        Cond::First(_) => true,
+        Cond::And(cs) | Cond::Or(cs) => cs.iter().any(keeps_first_answer),
+        Cond::Not(c) | Cond::Count(_, _, c) => keeps_first_answer(c),
+        Cond::Forall(a, b) => keeps_first_answer(a) || keeps_first_answer(b),
+        Cond::SortBy { inner, .. } => keeps_first_answer(inner),
+        Cond::True | Cond::Atom { .. } | Cond::Assign(..) | Cond::Test(_) | Cond::Builtin(..) => {
+            false
+        }
     }
 }
 

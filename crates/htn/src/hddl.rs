@@ -100,6 +100,17 @@ impl Formulas<'_> {
         Ok(out)
     }
 
+    /// The parameters that are variables, with their declared types.
+    fn typed(&self, params: &[Pat]) -> Vec<(u32, Symbol)> {
+        params
+            .iter()
+            .filter_map(|p| match p {
+                Pat::Var(v) => Some((*v, self.types.get(v).copied()?)),
+                _ => None,
+            })
+            .collect()
+    }
+
     fn quantified(&mut self, vars: &Sx) -> Result<Vec<Cond>> {
         let items = vars
             .list()
@@ -107,6 +118,9 @@ impl Formulas<'_> {
         let mut guards = Vec::new();
         for (name, ty) in typed_list(items)? {
             let p = self.vars.pat(&name.to_term());
+            if let Pat::Var(v) = p {
+                self.types.insert(v, ty);
+            }
             guards.push(type_atom(ty, p));
         }
         Ok(guards)
@@ -371,6 +385,13 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     let mut predicates: FxHashMap<Symbol, usize> = FxHashMap::default();
     let mut parents: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
     let mut constants = Vec::new();
+    let mut op_types = FxHashMap::default();
+    let mut method_types = FxHashMap::default();
+    // Declared argument types of predicates and tasks, and the typed
+    // parameters of each action and method.
+    let mut signatures: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
+    let mut op_params: FxHashMap<Symbol, Vec<(u32, Symbol)>> = FxHashMap::default();
+    let mut method_params: FxHashMap<(Symbol, usize), Vec<(u32, Symbol)>> = FxHashMap::default();
     let mut dom = Domain {
         name,
         ..Domain::default()
@@ -399,7 +420,10 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 for p in &parts[1..] {
                     let pi = p.list().unwrap_or_default();
                     if let Some(n) = pi.first().and_then(Sx::sym) {
-                        predicates.insert(Symbol::new(n), typed_list(&pi[1..])?.len());
+                        let types: Vec<Symbol> =
+                            typed_list(&pi[1..])?.into_iter().map(|(_, t)| t).collect();
+                        predicates.insert(Symbol::new(n), types.len());
+                        signatures.insert(Symbol::new(n), types);
                     }
                 }
             }
@@ -409,11 +433,15 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     .and_then(Sx::sym)
                     .ok_or_else(|| bad(s, "a task needs a name"))?;
                 let kw = keyword_args(&parts[2..]);
-                let count = match kw.get(":parameters") {
-                    Some(p) => typed_list(p.list().unwrap_or_default())?.len(),
-                    None => 0,
+                let types: Vec<Symbol> = match kw.get(":parameters") {
+                    Some(p) => typed_list(p.list().unwrap_or_default())?
+                        .into_iter()
+                        .map(|(_, t)| t)
+                        .collect(),
+                    None => Vec::new(),
                 };
-                dom.task_arity.insert(Symbol::new(n), count);
+                dom.task_arity.insert(Symbol::new(n), types.len());
+                signatures.insert(Symbol::new(n), types);
             }
             ":requirements" | ":method" | ":action" => {}
             ":functions" => return Err(s.unsupported("numeric fluents (:functions)")),
@@ -439,8 +467,9 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     .ok_or_else(|| bad(s, "an action needs a name"))?;
                 let kw = keyword_args(&parts[2..]);
                 let params = f.params(kw.get(":parameters"))?;
+                // Arranged with type checks once every method is read.
                 let pre = match kw.get(":precondition") {
-                    Some(p) => order_conjunction(Vec::new(), f.cond(p)?),
+                    Some(p) => f.cond(p)?,
                     None => Cond::True,
                 };
                 let mut effects = Vec::new();
@@ -464,6 +493,8 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     });
                 }
                 let name = Symbol::new(n);
+                op_params.insert(name, f.typed(&params));
+                op_types.insert(name, std::mem::take(&mut f.types));
                 dom.operators.insert(
                     name,
                     Operator {
@@ -515,26 +546,9 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                         )
                     };
                 let tree = subtasks(&mut f.vars, s, tasks, ordering, ordered)?;
-                // Parameters that neither the task nor a positive atom binds range over their type.
-                let mut bound = FxHashSet::default();
-                head.iter().for_each(|p| {
-                    p.visit_vars(&mut |v| {
-                        bound.insert(v);
-                    })
-                });
-                positive_vars(&pre, &mut bound);
-                let mut guards = Vec::new();
-                for p in &params {
-                    if let Pat::Var(v) = p {
-                        if !bound.contains(v) {
-                            guards.push(type_atom(
-                                f.types.get(v).copied().unwrap_or(Symbol::new("object")),
-                                p.clone(),
-                            ));
-                        }
-                    }
-                }
-                let pre = order_conjunction(guards, pre);
+                // Typed when its precondition is arranged, once atoms are
+                // lifted into it from its subtasks.
+                let typed = f.typed(&params);
                 let tsym = Symbol::new(tname);
                 match dom.task_arity.get(&tsym) {
                     Some(&a) if a != head.len() => {
@@ -554,7 +568,10 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     _ => {}
                 }
                 let name = Symbol::new(n);
-                dom.methods.entry(tsym).or_default().push(Method {
+                let methods = dom.methods.entry(tsym).or_default();
+                method_params.insert((tsym, methods.len()), typed);
+                method_types.insert((tsym, methods.len()), std::mem::take(&mut f.types));
+                methods.push(Method {
                     task: tsym,
                     name,
                     params: head,
@@ -594,6 +611,100 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
         }
         supertypes.insert(t, seen);
     }
+    let mut lifted = crate::lift::lifted_atoms(
+        &dom,
+        &crate::lift::Typing {
+            supertypes: &supertypes,
+            operators: &op_types,
+            methods: &method_types,
+        },
+    );
+    let typing = Arranging {
+        supertypes: &supertypes,
+        signatures: &signatures,
+    };
+    // An action's parameter needs no check when every method calling it
+    // passes a variable declared of its type or narrower.
+    let mut op_checked: FxHashMap<Symbol, Vec<bool>> = FxHashMap::default();
+    for (task, methods) in &dom.methods {
+        for (at, m) in methods.iter().enumerate() {
+            let types = method_types.get(&(*task, at));
+            m.branches[0].tasks.visit_tasks(&mut |call, _| {
+                let Some(op) = call.functor().and_then(|n| dom.operators.get(&n)) else {
+                    return;
+                };
+                let typed = op_params.get(&op.name);
+                let known = op_checked
+                    .entry(op.name)
+                    .or_insert_with(|| vec![true; op.params.len()]);
+                for (i, ok) in known.iter_mut().enumerate() {
+                    let want = op.params.get(i).and_then(|p| match p {
+                        Pat::Var(v) => typed?.iter().find(|(w, _)| w == v).map(|(_, t)| *t),
+                        _ => None,
+                    });
+                    let given = match call_args(call).get(i) {
+                        Some(Pat::Var(w)) => types.and_then(|t| t.get(w)).copied(),
+                        _ => None,
+                    };
+                    *ok &= match (given, want) {
+                        (Some(g), Some(w)) => typing.within(g, w),
+                        (_, None) => true,
+                        (None, Some(_)) => false,
+                    };
+                }
+            });
+        }
+    }
+    for op in dom.operators.values_mut() {
+        let typed = op_params.remove(&op.name).unwrap_or_default();
+        let known = op_checked.get(&op.name);
+        let arriving: Vec<(u32, bool)> = op
+            .params
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| match p {
+                Pat::Var(v) => Some((*v, known.is_some_and(|k| k[i]))),
+                _ => None,
+            })
+            .collect();
+        let written = std::mem::replace(&mut op.pre, Cond::True);
+        op.pre = typing.arrange(written, Vec::new(), &arriving, &typed);
+    }
+    for (task, methods) in dom.methods.iter_mut() {
+        let declared = signatures.get(task);
+        for (at, m) in methods.iter_mut().enumerate() {
+            let key = (*task, at);
+            let typed = method_params.remove(&key).unwrap_or_default();
+            let arriving: Vec<(u32, bool)> = m
+                .params
+                .iter()
+                .enumerate()
+                .filter_map(|(i, p)| match p {
+                    Pat::Var(v) => {
+                        let mine = typed.iter().find(|(w, _)| w == v).map(|(_, t)| *t);
+                        let theirs = declared.and_then(|d| d.get(i)).copied();
+                        Some((
+                            *v,
+                            match (theirs, mine) {
+                                (Some(t), Some(m)) => typing.within(t, m),
+                                (_, None) => true,
+                                (None, Some(_)) => false,
+                            },
+                        ))
+                    }
+                    _ => None,
+                })
+                .collect();
+            let branch = &mut m.branches[0];
+            let written = std::mem::replace(&mut branch.pre, Cond::True);
+            branch.pre = typing.arrange(
+                written,
+                lifted.remove(&key).unwrap_or_default(),
+                &arriving,
+                &typed,
+            );
+        }
+    }
     Ok(HddlDomain {
         domain: dom,
         supertypes,
@@ -601,43 +712,108 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     })
 }
 
-/// A precondition as one conjunction in an order the left-to-right prover
-/// answers correctly: atoms (which bind), then type guards for what they
-/// leave unbound, then the tests
-/// (negations, equalities, quantifiers) on what they bound. HDDL
-/// conjunctions mean the same in any order.
-fn order_conjunction(guards: Vec<Cond>, pre: Cond) -> Cond {
-    fn flatten(c: Cond, out: &mut Vec<Cond>) {
-        match c {
-            Cond::And(cs) => cs.into_iter().for_each(|c| flatten(c, out)),
-            Cond::True => {}
-            c => out.push(c),
-        }
-    }
-    let mut all = Vec::new();
-    flatten(pre, &mut all);
-    let (binding, tests): (Vec<Cond>, Vec<Cond>) = all
-        .into_iter()
-        .partition(|c| matches!(c, Cond::Atom { .. }));
-    let mut out = binding;
-    out.extend(guards);
-    out.extend(tests);
-    match out.len() {
-        0 => Cond::True,
-        1 => out.pop().unwrap_or(Cond::True),
-        _ => Cond::And(out),
+/// The arguments of a task or atom pattern.
+fn call_args(p: &Pat) -> Vec<Pat> {
+    match p {
+        Pat::Const(t) => t.args().iter().cloned().map(Pat::Const).collect(),
+        Pat::List(items) => items.get(1..).map(<[Pat]>::to_vec).unwrap_or_default(),
+        Pat::Var(_) | Pat::Cons(..) => Vec::new(),
     }
 }
 
-fn positive_vars(c: &Cond, out: &mut FxHashSet<u32>) {
-    match c {
-        Cond::Atom { args, .. } => args.iter().for_each(|p| {
-            p.visit_vars(&mut |v| {
-                out.insert(v);
-            })
-        }),
-        Cond::And(cs) => cs.iter().for_each(|c| positive_vars(c, out)),
-        _ => {}
+/// What arranging a precondition needs to know of the domain's types.
+struct Arranging<'a> {
+    supertypes: &'a FxHashMap<Symbol, Vec<Symbol>>,
+    /// Declared argument types of predicates and tasks.
+    signatures: &'a FxHashMap<Symbol, Vec<Symbol>>,
+}
+
+impl Arranging<'_> {
+    /// True when every object of type `a` is of type `b`.
+    fn within(&self, a: Symbol, b: Symbol) -> bool {
+        a == b || self.supertypes.get(&a).is_some_and(|s| s.contains(&b))
+    }
+
+    /// A precondition as one conjunction in an order the left-to-right
+    /// prover answers correctly and soon: the type checks of parameters that
+    /// arrive bound; each atom (which binds), then the type checks of the
+    /// parameters it bound; type guards enumerating the parameters nothing
+    /// bound; then the tests (negations, equalities, quantifiers) on what is
+    /// bound. HDDL conjunctions mean the same in any order. A parameter's
+    /// declared type always holds: its check is left out only where the
+    /// declarations already guarantee it (`arriving` says so for parameters
+    /// bound on arrival; an atom declared over the type or a narrower one
+    /// guarantees it for what it binds).
+    fn arrange(
+        &self,
+        written: Cond,
+        lifted: Vec<Cond>,
+        arriving: &[(u32, bool)],
+        typed: &[(u32, Symbol)],
+    ) -> Cond {
+        fn flatten(c: Cond, out: &mut Vec<Cond>) {
+            match c {
+                Cond::And(cs) => cs.into_iter().for_each(|c| flatten(c, out)),
+                Cond::True => {}
+                c => out.push(c),
+            }
+        }
+        let object = Symbol::new("object");
+        let type_of = |v: u32| typed.iter().find(|(w, _)| *w == v).map(|(_, t)| *t);
+        let mut all = Vec::new();
+        flatten(written, &mut all);
+        let (mut atoms, tests): (Vec<Cond>, Vec<Cond>) = all
+            .into_iter()
+            .partition(|c| matches!(c, Cond::Atom { .. }));
+        atoms.extend(lifted);
+        let mut out = Vec::new();
+        let mut bound: FxHashSet<u32> = FxHashSet::default();
+        for &(v, known) in arriving {
+            bound.insert(v);
+            match type_of(v) {
+                Some(t) if !known && t != object => out.push(type_atom(t, Pat::Var(v))),
+                _ => {}
+            }
+        }
+        for atom in atoms {
+            let mut fresh: Vec<(u32, bool)> = Vec::new();
+            if let Cond::Atom { pred, args } = &atom {
+                let declared = self.signatures.get(&pred.name);
+                for (i, a) in args.iter().enumerate() {
+                    let Pat::Var(v) = a else { continue };
+                    if bound.contains(v) {
+                        continue;
+                    }
+                    let sure = match (declared.and_then(|d| d.get(i)), type_of(*v)) {
+                        (_, None) => true,
+                        (Some(d), Some(t)) => self.within(*d, t),
+                        (None, Some(t)) => t == object,
+                    };
+                    match fresh.iter_mut().find(|(w, _)| w == v) {
+                        Some(f) => f.1 |= sure,
+                        None => fresh.push((*v, sure)),
+                    }
+                }
+            }
+            out.push(atom);
+            for (v, sure) in fresh {
+                bound.insert(v);
+                if let (false, Some(t)) = (sure, type_of(v)) {
+                    out.push(type_atom(t, Pat::Var(v)));
+                }
+            }
+        }
+        for &(v, ty) in typed {
+            if !bound.contains(&v) {
+                out.push(type_atom(ty, Pat::Var(v)));
+            }
+        }
+        out.extend(tests);
+        match out.len() {
+            0 => Cond::True,
+            1 => out.pop().unwrap_or(Cond::True),
+            _ => Cond::And(out),
+        }
     }
 }
 

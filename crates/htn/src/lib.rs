@@ -15,6 +15,7 @@ pub mod compile;
 pub mod domain;
 pub mod error;
 pub mod hddl;
+pub mod lift;
 pub mod network;
 pub mod pattern;
 pub mod pill;

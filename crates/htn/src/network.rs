@@ -16,6 +16,34 @@ pub struct TaskNode {
     pub term: Term,
     /// SHOP `:immediate`.
     pub immediate: bool,
+    /// The compound tasks it was reduced from, nearest first.
+    pub ancestry: Option<Arc<Ancestor>>,
+}
+
+/// A compound task being decomposed, and the state it was reduced in.
+#[derive(Debug)]
+pub struct Ancestor {
+    /// The ground task.
+    pub term: Term,
+    /// The state's hash when it was reduced.
+    pub state: u64,
+    /// Its own ancestors.
+    pub up: Option<Arc<Ancestor>>,
+}
+
+impl TaskNode {
+    /// True when the task is being decomposed already, in the same state, by
+    /// one of its ancestors: reducing it again could only repeat that.
+    pub fn repeats_ancestor(&self, state: u64) -> bool {
+        let mut at = &self.ancestry;
+        while let Some(a) = at {
+            if a.state == state && a.term == self.term {
+                return true;
+            }
+            at = &a.up;
+        }
+        false
+    }
 }
 
 /// An item of a sequence.
@@ -140,6 +168,7 @@ pub fn force_immediate(seq: &Seq) -> Vec<Seq> {
                 id: t.id,
                 term: t.term.clone(),
                 immediate: true,
+                ancestry: t.ancestry.clone(),
             })),
             cell.tail.clone(),
         )],

@@ -12,7 +12,7 @@ use rustc_hash::FxHashSet;
 
 use crate::domain::{Cond, Domain, Effect, Operator, Problem, TaskTree};
 use crate::network::{
-    force_immediate, group, hash_network, replace, sequence, tops, Item, Seq, TaskNode,
+    force_immediate, group, hash_network, replace, sequence, tops, Ancestor, Item, Seq, TaskNode,
 };
 use crate::pattern::{Env, VarTable};
 use crate::plan::{NodeKind, Plan, Step, TreeNode};
@@ -174,7 +174,7 @@ pub fn plan_here(domain: &Domain, problem: &Problem, state: State, options: &Opt
     };
     let env = Env::default();
     let mut next = 0;
-    let net = match instantiate(&problem.tasks, &env, 0, &mut next, &mut Vec::new()) {
+    let net = match instantiate(&problem.tasks, &env, 0, &mut next, &mut Vec::new(), &None) {
         Some(n) => n,
         None => {
             return Outcome {
@@ -230,6 +230,7 @@ fn instantiate(
     base: u32,
     next: &mut u32,
     ids: &mut Vec<u32>,
+    ancestry: &Option<Arc<Ancestor>>,
 ) -> Option<Seq> {
     fn items(
         tree: &TaskTree,
@@ -237,6 +238,7 @@ fn instantiate(
         base: u32,
         next: &mut u32,
         ids: &mut Vec<u32>,
+        ancestry: &Option<Arc<Ancestor>>,
         out: &mut Vec<Item>,
     ) -> Option<()> {
         match tree {
@@ -249,18 +251,19 @@ fn instantiate(
                     id,
                     term,
                     immediate: *immediate,
+                    ancestry: ancestry.clone(),
                 })));
             }
             TaskTree::Ordered(ts) => {
                 for t in ts {
-                    items(t, env, base, next, ids, out)?;
+                    items(t, env, base, next, ids, ancestry, out)?;
                 }
             }
             TaskTree::Unordered(ts) => {
                 let mut members = Vec::new();
                 for t in ts {
                     let mut inner = Vec::new();
-                    items(t, env, base, next, ids, &mut inner)?;
+                    items(t, env, base, next, ids, ancestry, &mut inner)?;
                     members.push(sequence(inner, None));
                 }
                 match group(members, None) {
@@ -278,7 +281,7 @@ fn instantiate(
         Some(())
     }
     let mut out = Vec::new();
-    items(tree, env, base, next, ids, &mut out)?;
+    items(tree, env, base, next, ids, ancestry, &mut out)?;
     Some(sequence(out, None))
 }
 
@@ -472,20 +475,19 @@ impl<'a> Search<'a> {
             self.fail(|| Failure::NoMethod(task.term.clone()));
             return Flow::Continue(());
         };
-        // A network seen before on this path, or the same task again in the
-        // same state, is a loop: expanding it again cannot find anything new.
+        // A network seen before on this path in the same state, or a task
+        // that one of its ancestors is decomposing in the same state, is a
+        // loop: expanding it again cannot find anything new.
         let key = hash_network(net) ^ self.state.hash().rotate_left(17);
-        let task_key = {
-            use std::hash::{Hash, Hasher};
-            let mut h = rustc_hash::FxHasher::default();
-            task.term.hash(&mut h);
-            h.finish() ^ self.state.hash().rotate_left(29) ^ 0x9e37_79b9_7f4a_7c15
-        };
-        if self.path.contains(&key) || self.path.contains(&task_key) {
+        if self.path.contains(&key) || task.repeats_ancestor(self.state.hash()) {
             return Flow::Continue(());
         }
         self.path.insert(key);
-        self.path.insert(task_key);
+        let ancestry = Some(Arc::new(Ancestor {
+            term: task.term.clone(),
+            state: self.state.hash(),
+            up: task.ancestry.clone(),
+        }));
         let mut result = Flow::Continue(());
         'methods: for method in methods {
             for (branch_index, branch) in method.branches.iter().enumerate() {
@@ -536,8 +538,14 @@ impl<'a> Search<'a> {
                         let m = env.mark();
                         env.restore(&answer.bindings);
                         let mut ids = Vec::new();
-                        let made =
-                            instantiate(&branch.tasks, &env, base, &mut self.next_id, &mut ids);
+                        let made = instantiate(
+                            &branch.tasks,
+                            &env,
+                            base,
+                            &mut self.next_id,
+                            &mut ids,
+                            &ancestry,
+                        );
                         env.undo(m);
                         let Some(seq) = made else { continue };
                         let mut terms = Vec::new();
@@ -585,7 +593,6 @@ impl<'a> Search<'a> {
             }
         }
         self.path.remove(&key);
-        self.path.remove(&task_key);
         result
     }
 

@@ -43,10 +43,17 @@ pub struct State {
     labels: FxHashMap<Term, Symbol>,
 }
 
+/// A fact's hash, mixed well enough that sums and xors of many facts' hashes
+/// stay distinct (FxHash alone leaves similar facts' hashes correlated).
 fn hash_of(t: &Term) -> u64 {
     let mut h = FxHasher::default();
     t.hash(&mut h);
-    h.finish()
+    let mut x = h.finish();
+    x ^= x >> 30;
+    x = x.wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    x ^= x >> 27;
+    x = x.wrapping_mul(0x94d0_49bb_1331_11eb);
+    x ^ (x >> 31)
 }
 
 /// The atoms of one predicate, newest slot first.
