@@ -13,6 +13,11 @@ use candor_htn::Options;
 use candor_kb::{Context, Term};
 use criterion::Criterion;
 
+// The allocator the `candor` binary plans with, so the figures are the ones a
+// person talking to the robot waits for.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const SLOTS: [&str; 4] = ["morning", "noon", "evening", "bedtime"];
 
 fn day(d: usize) -> String {

@@ -634,6 +634,9 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     return;
                 };
                 let typed = op_params.get(&op.name);
+                let args = crate::lift::atom_parts(call)
+                    .map(|(_, a)| a)
+                    .unwrap_or_default();
                 let known = op_checked
                     .entry(op.name)
                     .or_insert_with(|| vec![true; op.params.len()]);
@@ -642,7 +645,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                         Pat::Var(v) => typed?.iter().find(|(w, _)| w == v).map(|(_, t)| *t),
                         _ => None,
                     });
-                    let given = match call_args(call).get(i) {
+                    let given = match args.get(i) {
                         Some(Pat::Var(w)) => types.and_then(|t| t.get(w)).copied(),
                         _ => None,
                     };
@@ -710,15 +713,6 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
         supertypes,
         constants,
     })
-}
-
-/// The arguments of a task or atom pattern.
-fn call_args(p: &Pat) -> Vec<Pat> {
-    match p {
-        Pat::Const(t) => t.args().iter().cloned().map(Pat::Const).collect(),
-        Pat::List(items) => items.get(1..).map(<[Pat]>::to_vec).unwrap_or_default(),
-        Pat::Var(_) | Pat::Cons(..) => Vec::new(),
-    }
 }
 
 /// What arranging a precondition needs to know of the domain's types.

@@ -68,7 +68,7 @@ fn arg_of<'t>(p: &'t Pat, types: &VarTypes) -> Arg<'t> {
 }
 
 /// An atom's predicate name and argument patterns, whichever way it is written.
-fn atom_parts(p: &Pat) -> Option<AtomPat> {
+pub(crate) fn atom_parts(p: &Pat) -> Option<AtomPat> {
     let name = p.functor()?;
     let args = match p {
         Pat::Const(t) => t.args().iter().cloned().map(Pat::Const).collect(),
@@ -79,7 +79,7 @@ fn atom_parts(p: &Pat) -> Option<AtomPat> {
 }
 
 /// An atom as a predicate name and its argument patterns.
-type AtomPat = (Symbol, Vec<Pat>);
+pub(crate) type AtomPat = (Symbol, Vec<Pat>);
 
 struct Lifter<'a, 'd> {
     domain: &'d Domain,

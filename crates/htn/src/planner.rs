@@ -8,7 +8,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use candor_kb::{Symbol, Term};
-use rustc_hash::FxHashSet;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::domain::{Cond, Domain, Effect, Operator, Problem, TaskTree};
 use crate::network::{
@@ -166,6 +166,7 @@ pub fn plan_here(domain: &Domain, problem: &Problem, state: State, options: &Opt
         events: Vec::new(),
         steps: Vec::new(),
         path: FxHashSet::default(),
+        open_tasks: FxHashMap::default(),
         failure: None,
         limit_hit: false,
         next_id: 0,
@@ -297,6 +298,9 @@ struct Search<'a> {
     events: Vec<Event>,
     steps: Vec<Step>,
     path: FxHashSet<u64>,
+    /// How many tasks being expanded on this path have each (task, state)
+    /// hash: a cheap filter before walking a task's ancestors.
+    open_tasks: FxHashMap<u64, u32>,
     failure: Option<(usize, Failure<'a>)>,
     limit_hit: bool,
     next_id: u32,
@@ -479,10 +483,19 @@ impl<'a> Search<'a> {
         // that one of its ancestors is decomposing in the same state, is a
         // loop: expanding it again cannot find anything new.
         let key = hash_network(net) ^ self.state.hash().rotate_left(17);
-        if self.path.contains(&key) || task.repeats_ancestor(self.state.hash()) {
+        let task_key = {
+            use std::hash::{Hash, Hasher};
+            let mut h = rustc_hash::FxHasher::default();
+            task.term.hash(&mut h);
+            h.finish() ^ self.state.hash().rotate_left(29)
+        };
+        if self.path.contains(&key)
+            || (self.open_tasks.contains_key(&task_key) && task.repeats_ancestor(self.state.hash()))
+        {
             return Flow::Continue(());
         }
         self.path.insert(key);
+        *self.open_tasks.entry(task_key).or_default() += 1;
         let ancestry = Some(Arc::new(Ancestor {
             term: task.term.clone(),
             state: self.state.hash(),
@@ -593,6 +606,12 @@ impl<'a> Search<'a> {
             }
         }
         self.path.remove(&key);
+        if let Some(n) = self.open_tasks.get_mut(&task_key) {
+            *n -= 1;
+            if *n == 0 {
+                self.open_tasks.remove(&task_key);
+            }
+        }
         result
     }
 
