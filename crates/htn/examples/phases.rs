@@ -1,13 +1,20 @@
 //! Times the phases of planning the paper's case: finding the relevant
-//! predicates, adding the rules, building the state, and the whole plan.
+//! predicates, adding the rules, building the state (and settling the
+//! recursive rules), and the whole plan.
 
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-use candor_htn::pill::{load_pill_domain, plan_pills, relevant_preds, state_of, with_rules};
+use candor_htn::pill::{
+    load_pill_domain, plan_pills, planning_input, relevant_preds, state_of, with_rules,
+};
 use candor_htn::Options;
 use candor_kb::Context;
+
+// The allocator of the `candor` binary.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -36,6 +43,9 @@ fn main() {
     });
     time("state", &mut || {
         drop(std::hint::black_box(state_of(&ctx, &relevant)))
+    });
+    time("domain and state, recursive rules settled", &mut || {
+        drop(std::hint::black_box(planning_input(&pill.domain, &ctx)))
     });
     time("whole plan", &mut || {
         drop(std::hint::black_box(

@@ -145,6 +145,12 @@ impl Env {
         self.slots.truncate(base as usize);
     }
 
+    /// Forgets every frame and binding, keeping the memory.
+    pub fn clear(&mut self) {
+        self.slots.clear();
+        self.trail.clear();
+    }
+
     /// The current trail position.
     pub fn mark(&self) -> usize {
         self.trail.len()

@@ -19,7 +19,7 @@ use crate::planner::{plan, Options};
 use crate::sexpr::Case;
 use crate::shop::read_shop;
 use crate::state::State;
-use crate::tables::mentions;
+use crate::tables::{mentions, static_left_recursive};
 
 /// The HTN file inside a pill-sorting knowledge folder.
 pub const DOMAIN_FILE: &str = "sorting.shop";
@@ -213,6 +213,10 @@ pub fn with_rules(domain: &Domain, ctx: &Context, relevant: &FxHashSet<Pred>) ->
 /// The planning state of a context: its facts of the `relevant` predicates,
 /// with their source labels.
 pub fn state_of(ctx: &Context, relevant: &FxHashSet<Pred>) -> State {
+    State::new(facts_of(ctx, relevant))
+}
+
+fn facts_of(ctx: &Context, relevant: &FxHashSet<Pred>) -> Vec<(Term, Symbol)> {
     let given = Symbol::new("Given");
     let mut preds: Vec<Pred> = ctx
         .preds()
@@ -231,7 +235,89 @@ pub fn state_of(ctx: &Context, relevant: &FxHashSet<Pred>) -> State {
             std::ops::ControlFlow::Continue(())
         });
     }
-    State::new(facts)
+    facts
+}
+
+/// What planning in a context starts from: the domain with the context's
+/// rules, and the state.
+pub struct PlanningInput {
+    /// The domain, the context's rules for what it asks about added as axioms.
+    pub domain: Domain,
+    /// The context's facts of what the domain asks about.
+    pub state: State,
+}
+
+/// The domain and state for planning in `ctx`. A rule-defined predicate that
+/// no operator can change and whose rules ask about it again before binding
+/// anything (the explanation rules' `atTime` is one) is answered once by the
+/// knowledge base, whose prover tables recursion, and its answers join the
+/// state as derived facts: the planner's own prover does not table recursion
+/// and would re-derive them, as deep as its depth limit, at every question.
+pub fn planning_input(domain: &Domain, ctx: &Context) -> PlanningInput {
+    let relevant = relevant_preds(domain, ctx);
+    let mut domain = with_rules(domain, ctx, &relevant);
+    let mut facts = facts_of(ctx, &relevant);
+    let mut known: FxHashSet<Term> = facts.iter().map(|(t, _)| t.clone()).collect();
+    for pred in static_left_recursive(&domain) {
+        let Some(derived) = all_answers(ctx, pred) else {
+            continue;
+        };
+        domain.axioms.remove(&pred);
+        if std::env::var_os("PROF").is_some() {
+            eprintln!("S {} {}", pred.name, derived.len());
+        }
+        for fact in derived {
+            if known.insert(fact.clone()) {
+                facts.push((fact, Symbol::new(candor_kb::RULE_FIRED)));
+            }
+        }
+    }
+    PlanningInput {
+        domain,
+        state: State::new(facts),
+    }
+}
+
+/// Every ground instance of `pred` the context proves; `None` when the
+/// question cannot be asked with every argument open, or gives an answer
+/// that is not ground.
+fn all_answers(ctx: &Context, pred: Pred) -> Option<Vec<Term>> {
+    let vars: Vec<Term> = (0..pred.arity)
+        .map(|i| Term::var(&format!("a{i}")))
+        .collect();
+    let goal = Term::list(std::iter::once(Term::Sym(pred.name)).chain(vars.iter().cloned()));
+    let query = candor_kb::Query::new(&goal).ok()?;
+    let options = candor_kb::QueryOptions {
+        proofs: false,
+        distinct: true,
+        ..candor_kb::QueryOptions::default()
+    };
+    let mut out = Vec::new();
+    let mut ground = true;
+    ctx.solve(&query, &[], &options, &mut |answer| {
+        let args: Option<Vec<Term>> = (0..pred.arity)
+            .map(|i| {
+                answer
+                    .binding(&format!("a{i}"))
+                    .filter(|t| t.is_ground())
+                    .cloned()
+            })
+            .collect();
+        match args {
+            Some(args) => {
+                out.push(Term::list(
+                    std::iter::once(Term::Sym(pred.name)).chain(args),
+                ));
+                std::ops::ControlFlow::Continue(())
+            }
+            None => {
+                ground = false;
+                std::ops::ControlFlow::Break(())
+            }
+        }
+    })
+    .ok()?;
+    ground.then_some(out)
 }
 
 fn root_task(ctx: &Context) -> Result<Term> {
@@ -279,10 +365,9 @@ pub fn problem_of(ctx: &Context) -> Result<Problem> {
 /// Plans the pill domain over a context holding the domain knowledge, the
 /// case and the grid.
 pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<Plan> {
-    let relevant = relevant_preds(domain, ctx);
-    let full = with_rules(domain, ctx, &relevant);
+    let input = planning_input(domain, ctx);
     let problem = problem_of(ctx)?;
-    let outcome = plan(&full, &problem, state_of(ctx, &relevant), options);
+    let outcome = plan(&input.domain, &problem, input.state, options);
     match outcome.plans.into_iter().next() {
         Some(p) => Ok(p),
         None => Err(HtnError::BadPlan(outcome_message(

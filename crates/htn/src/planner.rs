@@ -167,6 +167,7 @@ pub fn plan_here(domain: &Domain, problem: &Problem, state: State, options: &Opt
         steps: Vec::new(),
         path: FxHashSet::default(),
         open_tasks: FxHashMap::default(),
+        envs: Vec::new(),
         failure: None,
         limit_hit: false,
         next_id: 0,
@@ -301,6 +302,9 @@ struct Search<'a> {
     /// How many tasks being expanded on this path have each (task, state)
     /// hash: a cheap filter before walking a task's ancestors.
     open_tasks: FxHashMap<u64, u32>,
+    /// Binding environments kept for reuse, so that each precondition does
+    /// not grow a fresh one.
+    envs: Vec<Env>,
     failure: Option<(usize, Failure<'a>)>,
     limit_hit: bool,
     next_id: u32,
@@ -322,6 +326,12 @@ impl<'a> Search<'a> {
             }
         }
         false
+    }
+
+    /// Keeps a binding environment's memory for the next precondition.
+    fn recycle(&mut self, mut env: Env) {
+        env.clear();
+        self.envs.push(env);
     }
 
     fn fail(&mut self, why: impl FnOnce() -> Failure<'a>) {
@@ -514,6 +524,7 @@ impl<'a> Search<'a> {
                 loop {
                     let (answers, mut env, base) = {
                         let mut p = Prover::with_tables(domain, &self.state, &self.tables);
+                        p.env = self.envs.pop().unwrap_or_default();
                         let base = p.env.alloc(method.vars.len());
                         if !p.env.unify_args(&method.params, base, task.term.args()) {
                             break;
@@ -541,6 +552,7 @@ impl<'a> Search<'a> {
                         (answers, std::mem::take(&mut p.env), base)
                     };
                     if answers.is_empty() {
+                        self.recycle(env);
                         break;
                     }
                     let complete = answers.len() < batch;
@@ -594,6 +606,7 @@ impl<'a> Search<'a> {
                             }
                         }
                     }
+                    self.recycle(env);
                     if complete {
                         break;
                     }

@@ -345,7 +345,10 @@ impl<'a> Prover<'a> {
             let pattern: Vec<Option<Term>> =
                 args.iter().map(|a| self.env.ground(a, base)).collect();
             let key = Tables::key(pred, &pattern);
-            let answers = match tables.get(key, pred, &pattern) {
+            let answers = match tables
+                .get(key, pred, &pattern)
+                .or_else(|| tables.more_general(pred, &pattern))
+            {
                 Some(a) => a,
                 None => {
                     let mut found: Vec<(Vec<Term>, Vec<Support>)> = Vec::new();

@@ -113,7 +113,7 @@ fn state8_gives_the_papers_two_plans() {
 #[test]
 fn the_planner_answers_rules_as_the_knowledge_base_does() {
     use candor_htn::compile::Compiler;
-    use candor_htn::pill::{relevant_preds, state_of, with_rules};
+    use candor_htn::pill::planning_input;
     use candor_htn::prover::Prover;
     use std::collections::BTreeSet;
 
@@ -122,11 +122,10 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
          (isa Sinemet Medication) (takenBeforeActivity Sinemet)
          (prefers user (medicationBeforeActivityBy Sinemet 0))",
     );
-    let relevant = relevant_preds(&pill.domain, &ctx);
-    let domain = with_rules(&pill.domain, &ctx, &relevant);
-    let state = state_of(&ctx, &relevant);
+    let input = planning_input(&pill.domain, &ctx);
+    let (domain, state) = (&input.domain, &input.state);
     // One answer table for every question, as in a search.
-    let tables = candor_htn::tables::Tables::for_domain(&domain);
+    let tables = candor_htn::tables::Tables::for_domain(domain);
     for goal in [
         "(medicationBeforeActivityBy Levodopa ?n)",
         "(medicationBeforeActivityBy Sinemet ?n)",
@@ -138,6 +137,13 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
         "(missingAt ?m ?d ?s)",
         "(fullOn ?m ?d)",
         "(activityAt ?a ?d ?s)",
+        // Settled by the knowledge base before planning: rules that ask
+        // about the same predicate first.
+        "(atTime ?e ?t)",
+        "(prefers user ?p)",
+        // A narrower question than one already tabled is answered from its table.
+        "(requiredAt Levodopa Wednesday morning)",
+        "(beforeActivity Levodopa Wednesday morning ?a)",
     ] {
         let term = candor_kb::read_term(goal, "<test>").unwrap();
         let kb: BTreeSet<String> = ctx
@@ -160,7 +166,7 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
         let mut c = Compiler::new(&defined);
         let cond = c.atom(&term);
         let vars = c.vars;
-        let mut p = Prover::with_tables(&domain, &state, &tables);
+        let mut p = Prover::with_tables(domain, state, &tables);
         let base = p.env.alloc(vars.len());
         let ours: BTreeSet<String> = p
             .answers(&cond, base, usize::MAX)
