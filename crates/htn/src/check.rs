@@ -258,7 +258,8 @@ fn spans(plan: &Plan) -> FxHashMap<u32, (usize, usize)> {
     out
 }
 
-/// Where a task list is total, its tasks' steps come in its order.
+/// Where a task list is total, its tasks' steps come in its order. Walks the
+/// tree with its own stack: decompositions can be hundreds of thousands deep.
 fn check_order(
     domain: &Domain,
     plan: &Plan,
@@ -266,29 +267,33 @@ fn check_order(
     tree: &TaskTree,
     ids: &[u32],
 ) -> Result<()> {
-    if tree.is_total() {
-        let order: Vec<(usize, usize)> = ids.iter().filter_map(|c| spans.get(c).copied()).collect();
-        if order.windows(2).any(|w| w[0].1 >= w[1].0) {
-            return Err(bad("steps of ordered tasks are interleaved".into()));
+    let mut work: Vec<(&TaskTree, &[u32])> = vec![(tree, ids)];
+    while let Some((tree, ids)) = work.pop() {
+        if tree.is_total() {
+            let order: Vec<(usize, usize)> =
+                ids.iter().filter_map(|c| spans.get(c).copied()).collect();
+            if order.windows(2).any(|w| w[0].1 >= w[1].0) {
+                return Err(bad("steps of ordered tasks are interleaved".into()));
+            }
         }
-    }
-    for &id in ids {
-        let Some(n) = plan.node(id) else { continue };
-        if let NodeKind::Compound {
-            method,
-            branch,
-            children,
-            ..
-        } = &n.kind
-        {
-            let b = n
-                .task
-                .functor()
-                .and_then(|t| domain.methods.get(&t))
-                .and_then(|ms| ms.iter().find(|m| m.name == *method))
-                .and_then(|m| m.branches.iter().find(|b| b.name == *branch));
-            if let Some(b) = b {
-                check_order(domain, plan, spans, &b.tasks, children)?;
+        for &id in ids {
+            let Some(n) = plan.node(id) else { continue };
+            if let NodeKind::Compound {
+                method,
+                branch,
+                children,
+                ..
+            } = &n.kind
+            {
+                let b = n
+                    .task
+                    .functor()
+                    .and_then(|t| domain.methods.get(&t))
+                    .and_then(|ms| ms.iter().find(|m| m.name == *method))
+                    .and_then(|m| m.branches.iter().find(|b| b.name == *branch));
+                if let Some(b) = b {
+                    work.push((&b.tasks, children));
+                }
             }
         }
     }

@@ -812,7 +812,13 @@ impl Arranging<'_> {
 }
 
 impl HddlDomain {
-    fn type_facts(&self, object: Symbol, ty: Symbol, out: &mut Vec<Term>) {
+    fn type_facts(
+        &self,
+        object: Symbol,
+        ty: Symbol,
+        seen: &mut FxHashSet<Term>,
+        out: &mut Vec<Term>,
+    ) {
         let sups = self
             .supertypes
             .get(&ty)
@@ -820,7 +826,7 @@ impl HddlDomain {
             .unwrap_or_else(|| vec![ty, Symbol::new("object")]);
         for t in sups {
             let f = Term::list([Term::sym(TYPE_PRED), Term::Sym(t), Term::Sym(object)]);
-            if !out.contains(&f) {
+            if seen.insert(f.clone()) {
                 out.push(f);
             }
         }
@@ -925,8 +931,9 @@ impl HddlDomain {
         }
         validate_tasks(&self.domain, &tasks)?;
         let mut typed = Vec::new();
+        let mut seen = FxHashSet::default();
         for (o, t) in objects {
-            self.type_facts(o, t, &mut typed);
+            self.type_facts(o, t, &mut seen, &mut typed);
         }
         typed.extend(facts);
         Ok(Problem {

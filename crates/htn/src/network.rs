@@ -31,6 +31,20 @@ pub struct Ancestor {
     pub up: Option<Arc<Ancestor>>,
 }
 
+impl Drop for Ancestor {
+    // A chain is as long as the decomposition is deep: unlink it one
+    // ancestor at a time rather than by recursion.
+    fn drop(&mut self) {
+        let mut up = self.up.take();
+        while let Some(a) = up {
+            up = match Arc::try_unwrap(a) {
+                Ok(mut inner) => inner.up.take(),
+                Err(_) => None,
+            };
+        }
+    }
+}
+
 impl TaskNode {
     /// True when the task is being decomposed already, in the same state, by
     /// one of its ancestors: reducing it again could only repeat that.

@@ -233,6 +233,11 @@ impl Plan {
     }
 
     fn write_node(&self, id: u32, depth: usize, out: &mut String) {
+        // Deep decompositions continue on a fresh stack segment.
+        stacker::maybe_grow(1 << 20, 16 << 20, || self.write_node_here(id, depth, out))
+    }
+
+    fn write_node_here(&self, id: u32, depth: usize, out: &mut String) {
         let Some(n) = self.node(id) else {
             return;
         };

@@ -235,3 +235,41 @@ fn the_checker_refuses_a_subtask_its_method_does_not_license() {
     let err = check_plan(&d, &p, &plan).unwrap_err().to_string();
     assert!(err.contains("does not"), "{err}");
 }
+
+#[test]
+fn a_plan_decomposed_thousands_deep_is_checked_and_printed() {
+    // Each step reduces `(walk ?from)` to a move and `(walk ?next)`: the
+    // tree is as deep as the plan is long.
+    let domain = "
+    (define (domain chain)
+      (:types spot)
+      (:predicates (next ?a ?b - spot) (end ?a - spot) (at ?a - spot))
+      (:task walk :parameters (?a - spot))
+      (:method done :parameters (?a - spot) :task (walk ?a) :precondition (end ?a)
+        :ordered-subtasks (and))
+      (:method on :parameters (?a ?b - spot) :task (walk ?a) :precondition (next ?a ?b)
+        :ordered-subtasks (and (step ?a ?b) (walk ?b)))
+      (:action step :parameters (?a ?b - spot) :precondition (at ?a)
+        :effect (and (not (at ?a)) (at ?b))))";
+    let n = 5_000;
+    let spots: String = (0..=n).map(|i| format!("s{i} ")).collect();
+    let next: String = (0..n).map(|i| format!("(next s{i} s{}) ", i + 1)).collect();
+    let problem = format!(
+        "(define (problem p) (:domain chain) (:objects {spots}- spot)
+          (:htn :ordered-subtasks (and (walk s0))) (:init (at s0) (end s{n}) {next}))"
+    );
+    // On a small stack, so that anything recursing once per level overflows.
+    std::thread::Builder::new()
+        .stack_size(256 << 10)
+        .spawn(move || {
+            let (d, p) = read(domain, &problem);
+            let plan = run(&d, &p).plans.remove(0);
+            assert_eq!(plan.steps.len(), n);
+            check_plan(&d, &p, &plan).unwrap();
+            assert!(plan.to_tree().lines().count() > n);
+            assert!(plan.to_ipc().ends_with("<==\n"));
+        })
+        .unwrap()
+        .join()
+        .unwrap();
+}
