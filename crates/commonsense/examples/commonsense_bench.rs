@@ -171,7 +171,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     for key in &keys {
         let t = Instant::now();
         let concept = index.concept_by_key(key).ok_or("concept vanished")?;
-        for edge in index.out_edges(concept)? {
+        for edge in index.out_edges_iter(concept)? {
+            let edge = edge?;
             let relation = index.relation_name(edge.relation)?;
             let end = index.concept_key(edge.end)?;
             found_index += relation.len() + end.len() + (edge.weight > 0.0) as usize;

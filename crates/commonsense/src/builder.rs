@@ -1,14 +1,16 @@
 //! Collects edges from any number of sources and writes them as one index file.
 
 use std::fs::File;
-use std::io::{BufWriter, Seek, SeekFrom, Write};
+use std::io::{Seek, SeekFrom, Write};
 use std::path::Path;
+use std::sync::{Arc, Mutex, PoisonError};
 
 use rustc_hash::FxHashMap;
 
 use crate::concept::{ConceptUri, PartOfSpeech};
 use crate::error::CommonsenseError;
 use crate::format::{EdgeRecord, Header, Section, HEADER_LEN, NONE, SECTION_COUNT, VERSION};
+use crate::strings::{join_id, split_id, text_hash, Shard, ShardedStrings, SHARDS};
 
 /// An edge to add to the index, borrowed from whatever the importer read.
 #[derive(Clone, Copy, Debug)]
@@ -50,118 +52,6 @@ pub struct IndexStats {
     pub bytes: u64,
 }
 
-/// The hash interning uses: the same in every thread, so importers can
-/// hash strings off the thread that builds the index.
-pub(crate) fn text_hash(text: &str) -> u64 {
-    let mut hasher = rustc_hash::FxHasher::default();
-    std::hash::Hasher::write(&mut hasher, text.as_bytes());
-    std::hash::Hasher::finish(&hasher)
-}
-
-/// Strings numbered by id and stored once each in one arena. The dedup
-/// table keeps only a hash per string and compares against the arena on a
-/// hit, so it costs a few bytes per string rather than a second copy.
-#[derive(Default)]
-struct StringArena {
-    bytes: Vec<u8>,
-    starts: Vec<u64>,
-    by_hash: FxHashMap<u64, u32>,
-}
-
-impl StringArena {
-    fn len(&self) -> usize {
-        self.starts.len()
-    }
-
-    /// Stores `text` without looking for an earlier copy.
-    fn push(&mut self, text: &str, limit: u32, what: &str) -> Result<u32, CommonsenseError> {
-        let id = u32::try_from(self.starts.len())
-            .ok()
-            .filter(|&id| id < limit)
-            .ok_or_else(|| CommonsenseError::TooLarge(format!("more than {limit} {what}")))?;
-        self.starts.push(self.bytes.len() as u64);
-        self.bytes.extend_from_slice(text.as_bytes());
-        Ok(id)
-    }
-
-    /// The id of the string already stored with this hash and text, if any;
-    /// `Err(())` when the hash is taken by a different text.
-    fn find(&self, text: &str, hash: u64) -> Option<Result<u32, ()>> {
-        self.by_hash.get(&hash).map(|&id| {
-            if self.get(id) == text.as_bytes() {
-                Ok(id)
-            } else {
-                Err(())
-            }
-        })
-    }
-
-    /// The bytes of a stored string.
-    fn get(&self, id: u32) -> &[u8] {
-        let start = self.starts.get(id as usize).map_or(0, |&s| s as usize);
-        let end = self
-            .starts
-            .get(id as usize + 1)
-            .map_or(self.bytes.len(), |&e| e as usize);
-        self.bytes.get(start..end).unwrap_or(&[])
-    }
-}
-
-/// The pool of edge strings (datasets, licences, sources, surface text). On
-/// the rare hash collision between different strings, the newcomer is simply
-/// stored again.
-#[derive(Default)]
-struct StringPool {
-    arena: StringArena,
-}
-
-impl StringPool {
-    fn intern(&mut self, text: &str, hash: u64) -> Result<u32, CommonsenseError> {
-        match self.arena.find(text, hash) {
-            Some(Ok(id)) => Ok(id),
-            Some(Err(())) => self.arena.push(text, NONE, "pooled strings"),
-            None => {
-                let id = self.arena.push(text, NONE, "pooled strings")?;
-                self.arena.by_hash.insert(hash, id);
-                Ok(id)
-            }
-        }
-    }
-}
-
-/// Concept keys numbered in order of first use; unlike pooled strings a key
-/// must never get two ids, so hash collisions go to a small exact table.
-#[derive(Default)]
-struct ConceptTable {
-    arena: StringArena,
-    collided: FxHashMap<Box<str>, u32>,
-}
-
-impl ConceptTable {
-    fn id(&mut self, key: &str, hash: u64) -> Result<u32, CommonsenseError> {
-        match self.arena.find(key, hash) {
-            Some(Ok(id)) => Ok(id),
-            Some(Err(())) => {
-                if let Some(&id) = self.collided.get(key) {
-                    return Ok(id);
-                }
-                let id = self.arena.push(key, u32::MAX - 1, "concepts")?;
-                self.collided.insert(key.into(), id);
-                Ok(id)
-            }
-            None => {
-                let id = self.arena.push(key, u32::MAX - 1, "concepts")?;
-                self.arena.by_hash.insert(hash, id);
-                Ok(id)
-            }
-        }
-    }
-
-    fn key(&self, id: u32) -> &[u8] {
-        self.arena.get(id)
-    }
-}
-
 /// A small table of names (relations, labels) numbered in order of first use.
 #[derive(Default)]
 struct NameTable {
@@ -185,39 +75,171 @@ impl NameTable {
     }
 }
 
+/// The tables importers' parser threads intern into while the builder adds
+/// edges in input order: concept keys, pooled edge strings and relation names.
+pub(crate) struct SharedTables {
+    concepts: ShardedStrings,
+    pool: ShardedStrings,
+    relations: Mutex<NameTable>,
+}
+
+impl SharedTables {
+    fn new() -> SharedTables {
+        SharedTables {
+            concepts: ShardedStrings::new("concepts"),
+            pool: ShardedStrings::new("pooled strings"),
+            relations: Mutex::default(),
+        }
+    }
+
+    /// The concept keys.
+    pub(crate) fn concepts(&self) -> &ShardedStrings {
+        &self.concepts
+    }
+
+    /// The pooled edge strings.
+    pub(crate) fn pool(&self) -> &ShardedStrings {
+        &self.pool
+    }
+
+    /// The id of a concept key (its number until the index is written).
+    pub(crate) fn concept(&self, key: &str) -> Result<u32, CommonsenseError> {
+        self.concepts.intern(key, text_hash(key.as_bytes()))
+    }
+
+    /// The id of a pooled string (dataset, licence, sources, surface words).
+    pub(crate) fn pooled(&self, text: &str) -> Result<u32, CommonsenseError> {
+        self.pool.intern(text, text_hash(text.as_bytes()))
+    }
+
+    /// The id of a relation name, numbered in the order any thread first asked.
+    pub(crate) fn relation(&self, name: &str) -> Result<u16, CommonsenseError> {
+        self.relations
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .id(name, u16::MAX as usize, "relations")
+            .map(|id| id as u16)
+    }
+}
+
+/// A pooled string of an edge, as an importer hands it to the builder.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum EdgeText<'a> {
+    /// The edge has none.
+    Absent,
+    /// A string interned in the shared pool.
+    Shared(u32),
+    /// A string stored as it is, without looking for an earlier copy
+    /// (ConceptNet's surface sentences are nearly all distinct).
+    Own(&'a str),
+}
+
+/// An edge whose concepts, relation and strings are interned in the
+/// builder's `SharedTables`, possibly by another thread.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct InternedEdge<'a> {
+    pub(crate) start: u32,
+    pub(crate) end: u32,
+    pub(crate) relation: u16,
+    pub(crate) start_pos: Option<PartOfSpeech>,
+    pub(crate) end_pos: Option<PartOfSpeech>,
+    pub(crate) label: u8,
+    pub(crate) weight: f32,
+    /// Dataset, licence, sources, surface text, surface start, surface end.
+    pub(crate) strings: [EdgeText<'a>; 6],
+}
+
+/// Where one pooled string of the index comes from.
+#[derive(Clone, Copy)]
+enum PoolEntry {
+    Shared(u32),
+    Own(usize, usize),
+}
+
+/// The index's pooled strings, numbered in the order edges (added in input
+/// order) first use them, so the file does not depend on which parser
+/// thread happened to intern a string first.
+struct PoolOrder {
+    /// Per shard of the shared pool, each string's number in the index (NONE until used).
+    numbers: Vec<Vec<u32>>,
+    /// For each number: the shared string, or a range of `own`.
+    entries: Vec<PoolEntry>,
+    own: Vec<u8>,
+}
+
+impl PoolOrder {
+    fn new() -> PoolOrder {
+        PoolOrder {
+            numbers: vec![Vec::new(); SHARDS],
+            entries: Vec::new(),
+            own: Vec::new(),
+        }
+    }
+
+    fn next_number(&self) -> Result<u32, CommonsenseError> {
+        u32::try_from(self.entries.len())
+            .ok()
+            .filter(|&n| n < NONE)
+            .ok_or_else(|| CommonsenseError::TooLarge(format!("more than {NONE} pooled strings")))
+    }
+
+    fn number(&mut self, text: EdgeText<'_>) -> Result<u32, CommonsenseError> {
+        match text {
+            EdgeText::Absent => Ok(NONE),
+            EdgeText::Shared(id) => {
+                let (shard, local) = split_id(id);
+                let local = local as usize;
+                if let Some(&number) = self.numbers[shard].get(local).filter(|&&n| n != NONE) {
+                    return Ok(number);
+                }
+                let number = self.next_number()?;
+                let numbers = &mut self.numbers[shard];
+                if numbers.len() <= local {
+                    numbers.resize(local + 1, NONE);
+                }
+                numbers[local] = number;
+                self.entries.push(PoolEntry::Shared(id));
+                Ok(number)
+            }
+            EdgeText::Own(text) => {
+                let number = self.next_number()?;
+                let start = self.own.len();
+                self.own.extend_from_slice(text.as_bytes());
+                self.entries.push(PoolEntry::Own(start, self.own.len()));
+                Ok(number)
+            }
+        }
+    }
+}
+
 /// Gathers edges in memory (40 bytes each plus their distinct strings) and
 /// writes the index: sources merge simply by adding them to one builder.
-#[derive(Default)]
 pub struct IndexBuilder {
-    concepts: ConceptTable,
-    relations: NameTable,
+    shared: Arc<SharedTables>,
     labels: NameTable,
-    pool: StringPool,
+    /// Per shared relation id, its number in the index (u16::MAX until used).
+    relation_numbers: Vec<u16>,
+    /// The shared relation id of each relation number.
+    relation_order: Vec<u16>,
+    pool: PoolOrder,
     edges: Vec<EdgeRecord>,
     start_key: String,
     end_key: String,
 }
 
-/// Where the surface text sits in `PreparedEdge::strings`.
-const SURFACE_TEXT_SLOT: usize = 3;
-
-/// An edge whose keys are made and whose strings are hashed: what importers
-/// prepare, possibly on other threads, for `IndexBuilder::add_prepared`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct PreparedEdge<'a> {
-    pub(crate) relation: &'a str,
-    pub(crate) start: (&'a str, u64),
-    pub(crate) end: (&'a str, u64),
-    pub(crate) start_pos: Option<PartOfSpeech>,
-    pub(crate) end_pos: Option<PartOfSpeech>,
-    pub(crate) weight: f32,
-    pub(crate) label: &'a str,
-    /// Dataset, licence, sources, surface text, surface start, surface end, with their hashes.
-    pub(crate) strings: [Option<(&'a str, u64)>; 6],
-    /// Whether surface texts are worth looking up before storing: WordNet's
-    /// glosses repeat on every edge of a synset, ConceptNet's sentences are
-    /// nearly all distinct, and skipping the look-up saves a cache miss per edge.
-    pub(crate) surface_repeats: bool,
+impl Default for IndexBuilder {
+    fn default() -> Self {
+        IndexBuilder {
+            shared: Arc::new(SharedTables::new()),
+            labels: NameTable::default(),
+            relation_numbers: Vec::new(),
+            relation_order: Vec::new(),
+            pool: PoolOrder::new(),
+            edges: Vec::new(),
+            start_key: String::new(),
+            end_key: String::new(),
+        }
+    }
 }
 
 impl IndexBuilder {
@@ -231,66 +253,78 @@ impl IndexBuilder {
         self.edges.len()
     }
 
-    /// Adds one edge.
-    pub fn add(&mut self, edge: &NewEdge<'_>) -> Result<(), CommonsenseError> {
-        let mut start_key = std::mem::take(&mut self.start_key);
-        let mut end_key = std::mem::take(&mut self.end_key);
-        edge.start.write_key(&mut start_key);
-        edge.end.write_key(&mut end_key);
-        let result = self.add_prepared(&PreparedEdge {
-            relation: edge.relation,
-            start: (&start_key, text_hash(&start_key)),
-            end: (&end_key, text_hash(&end_key)),
-            start_pos: edge.start.pos,
-            end_pos: edge.end.pos,
-            weight: edge.weight,
-            label: edge.label,
-            strings: [
-                edge.dataset,
-                edge.license,
-                edge.sources,
-                edge.surface_text,
-                edge.surface_start,
-                edge.surface_end,
-            ]
-            .map(|text| text.map(|t| (t, text_hash(t)))),
-            surface_repeats: true,
-        });
-        self.start_key = start_key;
-        self.end_key = end_key;
-        result
+    /// The tables parser threads intern into before handing edges to `add_interned`.
+    pub(crate) fn shared(&self) -> Arc<SharedTables> {
+        Arc::clone(&self.shared)
     }
 
-    /// Adds one prepared edge.
-    pub(crate) fn add_prepared(&mut self, edge: &PreparedEdge<'_>) -> Result<(), CommonsenseError> {
-        if self.edges.len() >= (u32::MAX - 1) as usize {
-            return Err(CommonsenseError::TooLarge("more than 2^32-2 edges".into()));
-        }
-        let start = self.concepts.id(edge.start.0, edge.start.1)?;
-        let end = self.concepts.id(edge.end.0, edge.end.1)?;
-        let relation = self
-            .relations
-            .id(edge.relation, u16::MAX as usize, "relations")? as u16;
-        let label = self
-            .labels
-            .id(edge.label, u8::MAX as usize, "source labels")? as u8;
-        let mut ids = [NONE; 6];
-        for (slot, (id, text)) in ids.iter_mut().zip(edge.strings).enumerate() {
-            if let Some((text, hash)) = text {
-                *id = if slot == SURFACE_TEXT_SLOT && !edge.surface_repeats {
-                    self.pool.arena.push(text, NONE, "pooled strings")?
-                } else {
-                    self.pool.intern(text, hash)?
-                };
-            }
-        }
-        let [dataset, license, sources, surface_text, surface_start, surface_end] = ids;
-        self.edges.push(EdgeRecord {
+    /// The number of a source label (`ConceptNet`, `WordNet`).
+    pub(crate) fn label(&mut self, name: &str) -> Result<u8, CommonsenseError> {
+        self.labels
+            .id(name, u8::MAX as usize, "source labels")
+            .map(|id| id as u8)
+    }
+
+    /// Adds one edge.
+    pub fn add(&mut self, edge: &NewEdge<'_>) -> Result<(), CommonsenseError> {
+        edge.start.write_key(&mut self.start_key);
+        edge.end.write_key(&mut self.end_key);
+        let shared = &self.shared;
+        let start = shared.concept(&self.start_key)?;
+        let end = shared.concept(&self.end_key)?;
+        let relation = shared.relation(edge.relation)?;
+        let pooled = |text: Option<&str>| -> Result<EdgeText<'static>, CommonsenseError> {
+            Ok(match text {
+                Some(text) => EdgeText::Shared(shared.pooled(text)?),
+                None => EdgeText::Absent,
+            })
+        };
+        let strings = [
+            pooled(edge.dataset)?,
+            pooled(edge.license)?,
+            pooled(edge.sources)?,
+            pooled(edge.surface_text)?,
+            pooled(edge.surface_start)?,
+            pooled(edge.surface_end)?,
+        ];
+        let label = self.label(edge.label)?;
+        self.add_interned(&InternedEdge {
             start,
             end,
             relation,
-            pos: PartOfSpeech::to_bits(edge.start_pos) | (PartOfSpeech::to_bits(edge.end_pos) << 4),
+            start_pos: edge.start.pos,
+            end_pos: edge.end.pos,
             label,
+            weight: edge.weight,
+            strings,
+        })
+    }
+
+    /// Adds one edge whose strings are already in the shared tables.
+    pub(crate) fn add_interned(&mut self, edge: &InternedEdge<'_>) -> Result<(), CommonsenseError> {
+        if self.edges.len() >= (u32::MAX - 1) as usize {
+            return Err(CommonsenseError::TooLarge("more than 2^32-2 edges".into()));
+        }
+        let shared_relation = edge.relation as usize;
+        if self.relation_numbers.len() <= shared_relation {
+            self.relation_numbers.resize(shared_relation + 1, u16::MAX);
+        }
+        if self.relation_numbers[shared_relation] == u16::MAX {
+            self.relation_numbers[shared_relation] = self.relation_order.len() as u16;
+            self.relation_order.push(edge.relation);
+        }
+        let relation = self.relation_numbers[shared_relation];
+        let mut ids = [NONE; 6];
+        for (id, text) in ids.iter_mut().zip(edge.strings) {
+            *id = self.pool.number(text)?;
+        }
+        let [dataset, license, sources, surface_text, surface_start, surface_end] = ids;
+        self.edges.push(EdgeRecord {
+            start: edge.start,
+            end: edge.end,
+            relation,
+            pos: PartOfSpeech::to_bits(edge.start_pos) | (PartOfSpeech::to_bits(edge.end_pos) << 4),
+            label: edge.label,
             weight: edge.weight,
             dataset,
             license,
@@ -315,97 +349,204 @@ impl IndexBuilder {
 
     fn write_to(self, path: &Path) -> Result<IndexStats, CommonsenseError> {
         let IndexBuilder {
-            concepts,
-            relations,
+            shared,
             labels,
+            relation_order,
             pool,
             mut edges,
             ..
         } = self;
+        let concept_shards = shared.concepts.lock_all();
         // Concept ids are ranks in byte order, so the fst's values are the ids.
-        let concept_count = concepts.arena.len();
-        let mut order: Vec<u32> = (0..concept_count as u32).collect();
-        order.sort_unstable_by(|&a, &b| concepts.key(a).cmp(concepts.key(b)));
-        let mut rank = vec![0u32; concept_count];
-        for (new, &old) in order.iter().enumerate() {
-            rank[old as usize] = new as u32;
+        let keys = sorted_keys(&concept_shards);
+        let concept_count = keys.len();
+        let mut rank: Vec<Vec<u32>> = concept_shards.iter().map(|s| vec![0; s.len()]).collect();
+        for (new, &(_, _, id)) in keys.iter().enumerate() {
+            let (shard, local) = split_id(id);
+            rank[shard][local as usize] = new as u32;
         }
+        let (key_offsets, key_bytes) = string_table(keys.iter().map(|k| k.1));
+        drop(keys);
+        drop(concept_shards);
+        let rank_of = |id: u32| {
+            let (shard, local) = split_id(id);
+            rank[shard][local as usize]
+        };
         for edge in &mut edges {
-            edge.start = rank[edge.start as usize];
-            edge.end = rank[edge.end as usize];
+            edge.start = rank_of(edge.start);
+            edge.end = rank_of(edge.end);
         }
         drop(rank);
-        edges.sort_unstable_by_key(|e| (e.start, e.relation, e.end));
 
-        let mut fst = fst::MapBuilder::memory();
-        for (id, &old) in order.iter().enumerate() {
-            fst.insert(concepts.key(old), id as u64)
-                .map_err(|e| CommonsenseError::TooLarge(format!("concept map: {e}")))?;
-        }
-        let fst = fst
-            .into_inner()
-            .map_err(|e| CommonsenseError::TooLarge(format!("concept map: {e}")))?;
+        std::thread::scope(|scope| {
+            // The fst is built while the edge tables are sorted.
+            let fst = scope.spawn(|| concept_fst(&key_offsets, &key_bytes));
+            let out_offsets = bucket_offsets(concept_count, edges.iter().map(|e| e.start));
+            let edges = sorted_edges(edges, &out_offsets);
+            let in_offsets = bucket_offsets(concept_count, edges.iter().map(|e| e.end));
+            // Edges are in start order, so filling each end's bucket in that order
+            // leaves it sorted by start; a stable sort by relation finishes the job.
+            let mut in_edges = vec![0u32; edges.len()];
+            let mut next: Vec<u32> = in_offsets[..concept_count].to_vec();
+            for (id, edge) in edges.iter().enumerate() {
+                let slot = &mut next[edge.end as usize];
+                in_edges[*slot as usize] = id as u32;
+                *slot += 1;
+            }
+            drop(next);
+            let relation: Vec<u16> = edges.iter().map(|e| e.relation).collect();
+            for bucket in in_offsets.windows(2) {
+                let bucket = &mut in_edges[bucket[0] as usize..bucket[1] as usize];
+                if bucket.len() > 1 {
+                    bucket.sort_by_key(|&id| relation[id as usize]);
+                }
+            }
+            drop(relation);
 
-        let out_offsets = bucket_offsets(concept_count, edges.iter().map(|e| e.start));
-        let in_offsets = bucket_offsets(concept_count, edges.iter().map(|e| e.end));
-        // Edges are in start order, so filling each end's bucket in that order
-        // leaves it sorted by start; a stable sort by relation finishes the job.
-        let mut in_edges = vec![0u32; edges.len()];
-        let mut next: Vec<u32> = in_offsets[..concept_count].to_vec();
-        for (id, edge) in edges.iter().enumerate() {
-            let slot = &mut next[edge.end as usize];
-            in_edges[*slot as usize] = id as u32;
-            *slot += 1;
-        }
-        drop(next);
-        for bucket in in_offsets.windows(2) {
-            in_edges[bucket[0] as usize..bucket[1] as usize]
-                .sort_by_key(|&id| edges[id as usize].relation);
-        }
+            let fst = fst
+                .join()
+                .map_err(|_| CommonsenseError::TooLarge("concept map: builder failed".into()))??;
+            let file = File::create(path).map_err(|e| CommonsenseError::io(path, e))?;
+            let mut out = SectionWriter::new(file, path)?;
+            out.section(Section::ConceptFst, |w| w.bytes(&fst))?;
+            drop(fst);
+            out.section(Section::ConceptOffsets, |w| w.u64s(&key_offsets))?;
+            out.section(Section::ConceptBytes, |w| w.bytes(&key_bytes))?;
+            let relations = shared
+                .relations
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner);
+            let relation_names = relation_order.iter().map(|&shared_id| {
+                relations
+                    .names
+                    .get(shared_id as usize)
+                    .map_or(&[][..], |n| n.as_bytes())
+            });
+            let (rel_offsets, rel_bytes) = string_table(relation_names);
+            out.section(Section::RelationOffsets, |w| w.u64s(&rel_offsets))?;
+            out.section(Section::RelationBytes, |w| w.bytes(&rel_bytes))?;
+            let (label_offsets, label_bytes) =
+                string_table(labels.names.iter().map(String::as_bytes));
+            out.section(Section::LabelOffsets, |w| w.u64s(&label_offsets))?;
+            out.section(Section::LabelBytes, |w| w.bytes(&label_bytes))?;
+            out.section(Section::OutOffsets, |w| w.u32s(&out_offsets))?;
+            out.section(Section::Edges, |w| {
+                edges.iter().try_for_each(|e| w.bytes(&e.encode()))
+            })?;
+            out.section(Section::InOffsets, |w| w.u32s(&in_offsets))?;
+            out.section(Section::InEdges, |w| w.u32s(&in_edges))?;
+            let pool_shards = shared.pool.lock_all();
+            let pooled = |entry: &PoolEntry| match *entry {
+                PoolEntry::Shared(id) => {
+                    let (shard, local) = split_id(id);
+                    pool_shards[shard].get(local)
+                }
+                PoolEntry::Own(start, end) => pool.own.get(start..end).unwrap_or(&[]),
+            };
+            out.section(Section::PoolOffsets, |w| {
+                let mut at = 0u64;
+                w.bytes(&at.to_le_bytes())?;
+                pool.entries.iter().try_for_each(|entry| {
+                    at += pooled(entry).len() as u64;
+                    w.bytes(&at.to_le_bytes())
+                })
+            })?;
+            out.section(Section::PoolBytes, |w| {
+                pool.entries
+                    .iter()
+                    .try_for_each(|entry| w.bytes(pooled(entry)))
+            })?;
 
-        let file = File::create(path).map_err(|e| CommonsenseError::io(path, e))?;
-        let mut out = SectionWriter::new(BufWriter::with_capacity(1 << 20, file), path)?;
-        out.section(Section::ConceptFst, |w| w.bytes(&fst))?;
-        drop(fst);
-        let (key_offsets, key_bytes) = string_table(order.iter().map(|&old| concepts.key(old)));
-        drop((order, concepts));
-        out.section(Section::ConceptOffsets, |w| w.u64s(&key_offsets))?;
-        out.section(Section::ConceptBytes, |w| w.bytes(&key_bytes))?;
-        drop((key_offsets, key_bytes));
-        let (rel_offsets, rel_bytes) = string_table(relations.names.iter().map(String::as_bytes));
-        out.section(Section::RelationOffsets, |w| w.u64s(&rel_offsets))?;
-        out.section(Section::RelationBytes, |w| w.bytes(&rel_bytes))?;
-        let (label_offsets, label_bytes) = string_table(labels.names.iter().map(String::as_bytes));
-        out.section(Section::LabelOffsets, |w| w.u64s(&label_offsets))?;
-        out.section(Section::LabelBytes, |w| w.bytes(&label_bytes))?;
-        out.section(Section::OutOffsets, |w| w.u32s(&out_offsets))?;
-        out.section(Section::Edges, |w| {
-            edges.iter().try_for_each(|e| w.bytes(&e.encode()))
-        })?;
-        out.section(Section::InOffsets, |w| w.u32s(&in_offsets))?;
-        out.section(Section::InEdges, |w| w.u32s(&in_edges))?;
-        let mut pool_offsets = pool.arena.starts;
-        pool_offsets.push(pool.arena.bytes.len() as u64);
-        out.section(Section::PoolOffsets, |w| w.u64s(&pool_offsets))?;
-        out.section(Section::PoolBytes, |w| w.bytes(&pool.arena.bytes))?;
-
-        let mut header = Header {
-            version: VERSION,
-            concepts: concept_count as u32,
-            relations: relations.names.len() as u32,
-            labels: labels.names.len() as u32,
-            edges: edges.len() as u32,
-            pool: (pool_offsets.len() - 1) as u32,
-            ..Header::default()
-        };
-        let bytes = out.finish(&mut header)?;
-        Ok(IndexStats {
-            concepts: concept_count as u64,
-            edges: edges.len() as u64,
-            relations: relations.names.len() as u64,
-            bytes,
+            let mut header = Header {
+                version: VERSION,
+                concepts: concept_count as u32,
+                relations: relation_order.len() as u32,
+                labels: labels.names.len() as u32,
+                edges: edges.len() as u32,
+                pool: pool.entries.len() as u32,
+                ..Header::default()
+            };
+            let bytes = out.finish(&mut header)?;
+            Ok(IndexStats {
+                concepts: concept_count as u64,
+                edges: edges.len() as u64,
+                relations: relation_order.len() as u64,
+                bytes,
+            })
         })
     }
+}
+
+/// A concept key with its first eight bytes as a big-endian number (so
+/// most comparisons are one integer compare) and its id.
+type SortKey<'s> = (u64, &'s [u8], u32);
+
+/// Every concept key in byte order, sorted in two halves on two threads and merged.
+fn sorted_keys<'s>(shards: &'s [std::sync::MutexGuard<'_, Shard>]) -> Vec<SortKey<'s>> {
+    let mut keys: Vec<SortKey<'s>> = Vec::with_capacity(shards.iter().map(|s| s.len()).sum());
+    for (shard_no, shard) in shards.iter().enumerate() {
+        for local in 0..shard.len() as u32 {
+            let key = shard.get(local);
+            let mut prefix = [0u8; 8];
+            let n = key.len().min(8);
+            prefix[..n].copy_from_slice(&key[..n]);
+            keys.push((u64::from_be_bytes(prefix), key, join_id(shard_no, local)));
+        }
+    }
+    let order = |a: &SortKey<'_>, b: &SortKey<'_>| a.0.cmp(&b.0).then_with(|| a.1.cmp(b.1));
+    let mid = keys.len() / 2;
+    let (low, high) = keys.split_at_mut(mid);
+    std::thread::scope(|scope| {
+        scope.spawn(|| low.sort_unstable_by(order));
+        high.sort_unstable_by(order);
+    });
+    let mut merged = Vec::with_capacity(keys.len());
+    let (mut i, mut j) = (0, mid);
+    while i < mid && j < keys.len() {
+        if order(&keys[i], &keys[j]).is_le() {
+            merged.push(keys[i]);
+            i += 1;
+        } else {
+            merged.push(keys[j]);
+            j += 1;
+        }
+    }
+    merged.extend_from_slice(&keys[i..mid]);
+    merged.extend_from_slice(&keys[j..]);
+    merged
+}
+
+/// The concept map from sorted keys to their ranks.
+fn concept_fst(offsets: &[u64], bytes: &[u8]) -> Result<Vec<u8>, CommonsenseError> {
+    let too_large = |e: fst::Error| CommonsenseError::TooLarge(format!("concept map: {e}"));
+    let mut fst = fst::MapBuilder::memory();
+    for (id, range) in offsets.windows(2).enumerate() {
+        let key = bytes
+            .get(range[0] as usize..range[1] as usize)
+            .unwrap_or(&[]);
+        fst.insert(key, id as u64).map_err(too_large)?;
+    }
+    fst.into_inner().map_err(too_large)
+}
+
+/// The edges in (start, relation, end) order, equal ones in the order they
+/// were added: a counting sort by start, then a sort of each start's run.
+fn sorted_edges(edges: Vec<EdgeRecord>, out_offsets: &[u32]) -> Vec<EdgeRecord> {
+    let mut next: Vec<u32> = out_offsets[..out_offsets.len() - 1].to_vec();
+    let mut sorted = edges.clone();
+    for edge in edges {
+        let slot = &mut next[edge.start as usize];
+        sorted[*slot as usize] = edge;
+        *slot += 1;
+    }
+    drop(next);
+    for run in out_offsets.windows(2) {
+        let run = &mut sorted[run[0] as usize..run[1] as usize];
+        if run.len() > 1 {
+            run.sort_by_key(|e| (e.relation, e.end));
+        }
+    }
+    sorted
 }
 
 /// CSR offsets: for each of `count` buckets, where its run starts, plus the end.
@@ -431,9 +572,13 @@ fn string_table<'a>(names: impl Iterator<Item = &'a [u8]>) -> (Vec<u64>, Vec<u8>
     (offsets, bytes)
 }
 
+/// How many bytes the writer gathers before one write and one crc update.
+const WRITE_BUFFER: usize = 1 << 22;
+
 /// Writes sections one after another, keeping the section table and the data crc.
 struct SectionWriter<'p> {
-    out: BufWriter<File>,
+    file: File,
+    buffer: Vec<u8>,
     path: &'p Path,
     at: u64,
     crc: crc32fast::Hasher,
@@ -441,14 +586,12 @@ struct SectionWriter<'p> {
 }
 
 impl<'p> SectionWriter<'p> {
-    fn new(
-        mut out: BufWriter<File>,
-        path: &'p Path,
-    ) -> Result<SectionWriter<'p>, CommonsenseError> {
-        out.write_all(&[0u8; HEADER_LEN])
+    fn new(mut file: File, path: &'p Path) -> Result<SectionWriter<'p>, CommonsenseError> {
+        file.write_all(&[0u8; HEADER_LEN])
             .map_err(|e| CommonsenseError::io(path, e))?;
         Ok(SectionWriter {
-            out,
+            file,
+            buffer: Vec::with_capacity(WRITE_BUFFER),
             path,
             at: HEADER_LEN as u64,
             crc: crc32fast::Hasher::new(),
@@ -456,11 +599,27 @@ impl<'p> SectionWriter<'p> {
         })
     }
 
-    fn bytes(&mut self, bytes: &[u8]) -> Result<(), CommonsenseError> {
-        self.out
-            .write_all(bytes)
+    fn flush(&mut self) -> Result<(), CommonsenseError> {
+        self.crc.update(&self.buffer);
+        self.file
+            .write_all(&self.buffer)
             .map_err(|e| CommonsenseError::io(self.path, e))?;
-        self.crc.update(bytes);
+        self.buffer.clear();
+        Ok(())
+    }
+
+    fn bytes(&mut self, bytes: &[u8]) -> Result<(), CommonsenseError> {
+        if self.buffer.len() + bytes.len() > WRITE_BUFFER {
+            self.flush()?;
+        }
+        if bytes.len() >= WRITE_BUFFER {
+            self.crc.update(bytes);
+            self.file
+                .write_all(bytes)
+                .map_err(|e| CommonsenseError::io(self.path, e))?;
+        } else {
+            self.buffer.extend_from_slice(bytes);
+        }
         self.at += bytes.len() as u64;
         Ok(())
     }
@@ -487,16 +646,16 @@ impl<'p> SectionWriter<'p> {
     }
 
     fn finish(mut self, header: &mut Header) -> Result<u64, CommonsenseError> {
+        self.flush()?;
         header.file_len = self.at;
         header.data_crc = self.crc.clone().finalize();
         header.sections = self.sections;
         header.header_crc = header.compute_crc();
         let path = self.path;
         let io = |e| CommonsenseError::io(path, e);
-        self.out.seek(SeekFrom::Start(0)).map_err(io)?;
-        self.out.write_all(&header.encode()).map_err(io)?;
-        let file = self.out.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
+        self.file.seek(SeekFrom::Start(0)).map_err(io)?;
+        self.file.write_all(&header.encode()).map_err(io)?;
+        self.file.sync_all().map_err(io)?;
         Ok(header.file_len)
     }
 }

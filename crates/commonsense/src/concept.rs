@@ -127,7 +127,12 @@ impl<'a> ConceptUri<'a> {
             Some(language) => {
                 key.push_str(language);
                 key.push('/');
-                key.extend(self.text.chars().map(|c| if c == '_' { ' ' } else { c }));
+                let mut words = self.text.split('_');
+                key.push_str(words.next().unwrap_or(""));
+                for word in words {
+                    key.push(' ');
+                    key.push_str(word);
+                }
             }
             None => key.push_str(self.text),
         }

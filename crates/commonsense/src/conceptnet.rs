@@ -8,13 +8,15 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
-use serde::Deserialize;
-use serde_json::value::RawValue;
+use rustc_hash::FxHashMap;
 
-use crate::builder::{text_hash, IndexBuilder, PreparedEdge};
-use crate::concept::ConceptUri;
+use crate::builder::{EdgeText, IndexBuilder, InternedEdge, SharedTables};
+use crate::concept::{ConceptUri, PartOfSpeech};
+use crate::edge_json::{read_edge_info, EdgeInfo};
 use crate::error::CommonsenseError;
+use crate::format::NONE;
 use crate::progress::{CountingReader, Progress};
+use crate::strings::text_hash;
 
 /// The source label of ConceptNet facts.
 pub const CONCEPTNET_LABEL: &str = "ConceptNet";
@@ -118,24 +120,6 @@ impl fmt::Display for ImportSummary {
     }
 }
 
-/// The JSON column; fields the importer does not use are ignored.
-#[derive(Debug, Deserialize)]
-struct EdgeInfo<'a> {
-    #[serde(borrow)]
-    dataset: Option<Cow<'a, str>>,
-    #[serde(borrow)]
-    license: Option<Cow<'a, str>>,
-    #[serde(borrow)]
-    sources: Option<&'a RawValue>,
-    weight: Option<f64>,
-    #[serde(borrow, rename = "surfaceText")]
-    surface_text: Option<Cow<'a, str>>,
-    #[serde(borrow, rename = "surfaceStart")]
-    surface_start: Option<Cow<'a, str>>,
-    #[serde(borrow, rename = "surfaceEnd")]
-    surface_end: Option<Cow<'a, str>>,
-}
-
 /// One line of a dump, read.
 #[derive(Debug)]
 struct Assertion<'a> {
@@ -168,7 +152,7 @@ fn parse_assertion(line: &str) -> Result<Assertion<'_>, String> {
         .ok_or_else(|| format!("relation {relation:?} is not /r/NAME"))?;
     let start = ConceptUri::parse(start)?;
     let end = ConceptUri::parse(end)?;
-    let info: EdgeInfo = serde_json::from_str(json).map_err(|e| format!("bad JSON: {e}"))?;
+    let info = read_edge_info(json)?;
     let weight = info.weight.ok_or("JSON has no weight")?;
     if !weight.is_finite() {
         return Err(format!("weight {weight} is not a finite number"));
@@ -256,18 +240,22 @@ struct Block {
     bytes: Vec<u8>,
 }
 
-/// A string a parser thread copied into its block's arena, with its hash.
-type Span = (u32, u32, u64);
-
-/// One assertion as a parser thread prepared it.
+/// One assertion as a parser thread prepared it: concepts, relation and
+/// repeated strings interned in the shared tables.
 struct ParsedEdge {
-    relation: Span,
-    start: Span,
-    end: Span,
-    start_pos: Option<crate::concept::PartOfSpeech>,
-    end_pos: Option<crate::concept::PartOfSpeech>,
+    relation: u16,
+    start: u32,
+    end: u32,
+    start_pos: Option<PartOfSpeech>,
+    end_pos: Option<PartOfSpeech>,
     weight: f32,
-    strings: [Option<Span>; 6],
+    /// Shared pool ids (NONE when absent) of dataset, licence, sources,
+    /// surface text (when not kept as `surface_text`), surface start and end;
+    /// until the block is interned, `start`, `end` and the last four of these
+    /// are request numbers of the parser's batches.
+    pooled: [u32; 6],
+    /// The surface text's byte range in the block, stored as it is.
+    surface_text: Option<(u32, u32)>,
 }
 
 /// What a parser thread made of one block.
@@ -279,23 +267,14 @@ struct ParsedBlock {
     malformed: u64,
     /// Problems with line numbers counted from the block's first line (1-based).
     problems: Vec<LineProblem>,
-    arena: String,
+    /// The block's text, which `surface_text` ranges point into.
+    bytes: Vec<u8>,
     edges: Vec<ParsedEdge>,
+    /// Why interning failed (a table full), ending the import at this block.
+    failure: Option<CommonsenseError>,
 }
 
 impl ParsedBlock {
-    fn span(&mut self, text: &str) -> Span {
-        let start = self.arena.len() as u32;
-        self.arena.push_str(text);
-        (start, self.arena.len() as u32, text_hash(text))
-    }
-
-    fn text(&self, span: Span) -> &str {
-        self.arena
-            .get(span.0 as usize..span.1 as usize)
-            .unwrap_or("")
-    }
-
     fn problem(&mut self, line: u64, message: String) {
         self.malformed += 1;
         if self.problems.len() < REPORTED_PROBLEMS {
@@ -304,67 +283,232 @@ impl ParsedBlock {
     }
 }
 
-fn parse_block(block: Block, languages: &Languages) -> ParsedBlock {
-    let mut parsed = ParsedBlock {
-        seq: block.seq,
-        ..ParsedBlock::default()
-    };
-    let mut key = String::new();
-    let mut pieces = block.bytes.split(|&b| b == b'\n').peekable();
-    while let Some(piece) = pieces.next() {
-        if pieces.peek().is_none() && piece.is_empty() {
-            break;
+/// Names a parser thread keeps the shared ids of, so the datasets, licences
+/// and relations on nearly every line do not each take a shared lock.
+const CACHED_NAMES: usize = 4096;
+
+/// Strings of one block waiting to be interned: their bytes, and for each
+/// its hash and range.
+#[derive(Default)]
+struct Batch {
+    texts: Vec<u8>,
+    requests: Vec<(u64, u32, u32)>,
+    ids: Vec<u32>,
+}
+
+impl Batch {
+    fn clear(&mut self) {
+        self.texts.clear();
+        self.requests.clear();
+    }
+
+    /// Queues `text`; returns its request number.
+    fn push(&mut self, text: &[u8]) -> u32 {
+        let start = self.texts.len() as u32;
+        self.texts.extend_from_slice(text);
+        let hash = text_hash(text);
+        self.requests.push((hash, start, self.texts.len() as u32));
+        (self.requests.len() - 1) as u32
+    }
+
+    fn push_optional(&mut self, text: Option<&str>) -> u32 {
+        text.map_or(NONE, |text| self.push(text.as_bytes()))
+    }
+
+    /// The id request `n` got (NONE stays NONE).
+    fn id(&self, n: u32) -> u32 {
+        if n == NONE {
+            NONE
+        } else {
+            self.ids.get(n as usize).copied().unwrap_or(NONE)
         }
-        parsed.lines += 1;
-        let line_no = parsed.lines;
-        let bytes = piece.strip_suffix(b"\r").unwrap_or(piece);
-        if bytes.is_empty() {
-            continue;
+    }
+}
+
+/// What one parser thread keeps from block to block.
+struct Parser<'t> {
+    tables: &'t SharedTables,
+    languages: &'t Languages,
+    key: String,
+    relations: FxHashMap<Box<str>, u16>,
+    names: FxHashMap<Box<str>, u32>,
+    concepts: Batch,
+    pooled: Batch,
+}
+
+impl<'t> Parser<'t> {
+    fn new(tables: &'t SharedTables, languages: &'t Languages) -> Parser<'t> {
+        Parser {
+            tables,
+            languages,
+            key: String::new(),
+            relations: FxHashMap::default(),
+            names: FxHashMap::default(),
+            concepts: Batch::default(),
+            pooled: Batch::default(),
         }
-        let line = match std::str::from_utf8(bytes) {
-            Ok(line) => line,
-            Err(e) => {
-                parsed.problem(line_no, format!("not UTF-8 (byte {})", e.valid_up_to()));
-                continue;
-            }
-        };
-        let a = match parse_assertion(line) {
-            Ok(assertion) => assertion,
-            Err(message) => {
-                parsed.problem(line_no, message);
-                continue;
-            }
-        };
-        if !languages.keeps(&a.start) || !languages.keeps(&a.end) {
-            parsed.other_languages += 1;
-            continue;
+    }
+
+    fn relation(&mut self, name: &str) -> Result<u16, CommonsenseError> {
+        if let Some(&id) = self.relations.get(name) {
+            return Ok(id);
         }
-        let relation = parsed.span(a.relation);
-        a.start.write_key(&mut key);
-        let start = parsed.span(&key);
-        a.end.write_key(&mut key);
-        let end = parsed.span(&key);
+        let id = self.tables.relation(name)?;
+        self.relations.insert(name.into(), id);
+        Ok(id)
+    }
+
+    fn name(&mut self, text: Option<&str>) -> Result<u32, CommonsenseError> {
+        let Some(text) = text else { return Ok(NONE) };
+        if let Some(&id) = self.names.get(text) {
+            return Ok(id);
+        }
+        let id = self.tables.pooled(text)?;
+        if self.names.len() < CACHED_NAMES {
+            self.names.insert(text.into(), id);
+        }
+        Ok(id)
+    }
+
+    fn concept(&mut self, uri: &ConceptUri<'_>) -> u32 {
+        uri.write_key(&mut self.key);
+        self.concepts.push(self.key.as_bytes())
+    }
+
+    /// What the index keeps of one assertion, its concepts and pooled
+    /// strings queued (as request numbers) for `intern_queued`; `line_at` is
+    /// where the line starts in the block.
+    fn prepare(
+        &mut self,
+        a: &Assertion<'_>,
+        line: &str,
+        line_at: usize,
+    ) -> Result<ParsedEdge, CommonsenseError> {
         let info = &a.info;
-        let texts = [
-            info.dataset.as_deref(),
-            info.license.as_deref(),
-            info.sources.map(RawValue::get),
-            info.surface_text.as_deref(),
-            info.surface_start.as_deref(),
-            info.surface_end.as_deref(),
-        ];
-        let strings = texts.map(|text| text.map(|t| parsed.span(t)));
-        parsed.edges.push(ParsedEdge {
-            relation,
-            start,
-            end,
+        // A surface text borrowed from the line is kept by its range in the
+        // block; one serde_json had to unescape is pooled instead.
+        let surface_text = match &info.surface_text {
+            Some(Cow::Borrowed(text)) => {
+                let offset = (text.as_ptr() as usize).wrapping_sub(line.as_ptr() as usize);
+                (offset + text.len() <= line.len()).then(|| {
+                    (
+                        (line_at + offset) as u32,
+                        (line_at + offset + text.len()) as u32,
+                    )
+                })
+            }
+            _ => None,
+        };
+        let pooled_surface = if surface_text.is_some() {
+            NONE
+        } else {
+            self.pooled.push_optional(info.surface_text.as_deref())
+        };
+        Ok(ParsedEdge {
+            relation: self.relation(a.relation)?,
+            start: self.concept(&a.start),
+            end: self.concept(&a.end),
             start_pos: a.start.pos,
             end_pos: a.end.pos,
             weight: a.weight,
-            strings,
-        });
+            pooled: [
+                self.name(info.dataset.as_deref())?,
+                self.name(info.license.as_deref())?,
+                self.pooled.push_optional(info.sources),
+                pooled_surface,
+                self.pooled.push_optional(info.surface_start.as_deref()),
+                self.pooled.push_optional(info.surface_end.as_deref()),
+            ],
+            surface_text,
+        })
     }
-    parsed
+
+    /// Interns the block's queued strings and puts their ids in its edges.
+    fn intern_queued(&mut self, edges: &mut [ParsedEdge]) -> Result<(), CommonsenseError> {
+        let Batch {
+            texts,
+            requests,
+            ids,
+        } = &mut self.concepts;
+        self.tables.concepts().intern_batch(texts, requests, ids)?;
+        let Batch {
+            texts,
+            requests,
+            ids,
+        } = &mut self.pooled;
+        self.tables.pool().intern_batch(texts, requests, ids)?;
+        for edge in edges {
+            edge.start = self.concepts.id(edge.start);
+            edge.end = self.concepts.id(edge.end);
+            for queued in &mut edge.pooled[2..] {
+                *queued = self.pooled.id(*queued);
+            }
+        }
+        Ok(())
+    }
+
+    fn parse_block(&mut self, block: Block) -> ParsedBlock {
+        let mut parsed = ParsedBlock {
+            seq: block.seq,
+            ..ParsedBlock::default()
+        };
+        self.concepts.clear();
+        self.pooled.clear();
+        let bytes = &block.bytes;
+        // One UTF-8 check for the whole block; lines are checked one by one
+        // only when it fails.
+        let whole = std::str::from_utf8(bytes).ok();
+        let mut at = 0usize;
+        while at < bytes.len() {
+            let end = memchr::memchr(b'\n', &bytes[at..]).map_or(bytes.len(), |i| at + i);
+            let line_at = at;
+            at = end + 1;
+            parsed.lines += 1;
+            let line_no = parsed.lines;
+            let piece = &bytes[line_at..end];
+            let piece = piece.strip_suffix(b"\r").unwrap_or(piece);
+            if piece.is_empty() {
+                continue;
+            }
+            let line = match whole {
+                Some(text) => text.get(line_at..line_at + piece.len()),
+                None => None,
+            };
+            let line = match line.map_or_else(|| std::str::from_utf8(piece), Ok) {
+                Ok(line) => line,
+                Err(e) => {
+                    parsed.problem(line_no, format!("not UTF-8 (byte {})", e.valid_up_to()));
+                    continue;
+                }
+            };
+            let a = match parse_assertion(line) {
+                Ok(assertion) => assertion,
+                Err(message) => {
+                    parsed.problem(line_no, message);
+                    continue;
+                }
+            };
+            if !self.languages.keeps(&a.start) || !self.languages.keeps(&a.end) {
+                parsed.other_languages += 1;
+                continue;
+            }
+            match self.prepare(&a, line, line_at) {
+                Ok(edge) => parsed.edges.push(edge),
+                Err(e) => {
+                    parsed.failure = Some(e);
+                    break;
+                }
+            }
+        }
+        if parsed.failure.is_none() {
+            if let Err(e) = self.intern_queued(&mut parsed.edges) {
+                parsed.edges.clear();
+                parsed.failure = Some(e);
+            }
+        }
+        parsed.bytes = block.bytes;
+        parsed
+    }
 }
 
 /// Reads whole-line blocks and hands them to `send`; returns why reading
@@ -434,6 +578,8 @@ fn import_lines(
         ..ImportSummary::default()
     };
     let languages = &options.languages;
+    let tables = builder.shared();
+    let tables = &*tables;
     let (block_tx, block_rx) = std::sync::mpsc::sync_channel::<Block>(parsers * 2);
     let block_rx = std::sync::Mutex::new(block_rx);
     let block_rx = &block_rx;
@@ -443,14 +589,17 @@ fn import_lines(
             scope.spawn(move || read_blocks(reader, |block| block_tx.send(block).is_ok()));
         for _ in 0..parsers {
             let parsed_tx = parsed_tx.clone();
-            scope.spawn(move || loop {
-                let block = match block_rx.lock() {
-                    Ok(rx) => rx.recv(),
-                    Err(_) => return,
-                };
-                let Ok(block) = block else { return };
-                if parsed_tx.send(parse_block(block, languages)).is_err() {
-                    return;
+            scope.spawn(move || {
+                let mut parser = Parser::new(tables, languages);
+                loop {
+                    let block = match block_rx.lock() {
+                        Ok(rx) => rx.recv(),
+                        Err(_) => return,
+                    };
+                    let Ok(block) = block else { return };
+                    if parsed_tx.send(parser.parse_block(block)).is_err() {
+                        return;
+                    }
                 }
             });
         }
@@ -462,11 +611,11 @@ fn import_lines(
         let mut failure = None;
         for parsed in parsed_rx {
             waiting.insert(parsed.seq, parsed);
-            while let Some(parsed) = waiting.remove(&next) {
+            while let Some(mut parsed) = waiting.remove(&next) {
                 next += 1;
                 progress.tick();
                 if failure.is_none() {
-                    if let Err(e) = add_block(&parsed, builder, &mut summary) {
+                    if let Err(e) = add_block(&mut parsed, builder, &mut summary) {
                         failure = Some(e);
                     }
                 }
@@ -483,7 +632,7 @@ fn import_lines(
 }
 
 fn add_block(
-    parsed: &ParsedBlock,
+    parsed: &mut ParsedBlock,
     builder: &mut IndexBuilder,
     summary: &mut ImportSummary,
 ) -> Result<(), CommonsenseError> {
@@ -498,22 +647,44 @@ fn add_block(
     summary.lines += parsed.lines;
     summary.malformed += parsed.malformed;
     summary.other_languages += parsed.other_languages;
+    let label = builder.label(CONCEPTNET_LABEL)?;
+    let shared = |id: u32| {
+        if id == NONE {
+            EdgeText::Absent
+        } else {
+            EdgeText::Shared(id)
+        }
+    };
     for edge in &parsed.edges {
-        let text = |span: Span| (parsed.text(span), span.2);
-        builder.add_prepared(&PreparedEdge {
-            relation: parsed.text(edge.relation),
-            start: text(edge.start),
-            end: text(edge.end),
+        let surface_text = match edge.surface_text {
+            Some((start, end)) => parsed
+                .bytes
+                .get(start as usize..end as usize)
+                .and_then(|text| std::str::from_utf8(text).ok())
+                .map_or(EdgeText::Absent, EdgeText::Own),
+            None => shared(edge.pooled[3]),
+        };
+        let [dataset, license, sources, _, surface_start, surface_end] = edge.pooled.map(shared);
+        builder.add_interned(&InternedEdge {
+            start: edge.start,
+            end: edge.end,
+            relation: edge.relation,
             start_pos: edge.start_pos,
             end_pos: edge.end_pos,
+            label,
             weight: edge.weight,
-            label: CONCEPTNET_LABEL,
-            strings: edge.strings.map(|s| s.map(text)),
-            surface_repeats: false,
+            strings: [
+                dataset,
+                license,
+                sources,
+                surface_text,
+                surface_start,
+                surface_end,
+            ],
         })?;
         summary.edges += 1;
     }
-    Ok(())
+    parsed.failure.take().map_or(Ok(()), Err)
 }
 
 #[cfg(test)]
@@ -532,7 +703,7 @@ mod tests {
         assert_eq!(a.weight, 2.0);
         assert_eq!(a.info.dataset.as_deref(), Some("/d/wordnet/3.1"));
         assert_eq!(
-            a.info.sources.map(RawValue::get),
+            a.info.sources,
             Some("[{\"contributor\": \"/s/resource/wordnet/rdf/3.1\"}]")
         );
         assert_eq!(

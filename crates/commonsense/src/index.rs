@@ -326,8 +326,20 @@ impl Index {
 
     /// The edges that start at `concept`, sorted by relation then end.
     pub fn out_edges(&self, concept: ConceptId) -> Result<Vec<EdgeRef>, CommonsenseError> {
+        self.out_edges_iter(concept)?.collect()
+    }
+
+    /// The edges that start at `concept`, sorted by relation then end, each
+    /// read from the file as the iterator reaches it (nothing allocated).
+    pub fn out_edges_iter(
+        &self,
+        concept: ConceptId,
+    ) -> Result<
+        impl ExactSizeIterator<Item = Result<EdgeRef, CommonsenseError>> + '_,
+        CommonsenseError,
+    > {
         let run = self.run(Section::OutOffsets, concept)?;
-        run.map(|id| self.edge(id)).collect()
+        Ok(run.map(|id| self.edge(id)))
     }
 
     /// The edges that end at `concept`, sorted by relation then start.

@@ -27,6 +27,7 @@
 mod builder;
 mod concept;
 mod conceptnet;
+mod edge_json;
 mod error;
 mod facts;
 mod format;
@@ -34,6 +35,7 @@ mod index;
 mod merge;
 mod progress;
 mod search;
+mod strings;
 mod wordnet;
 
 pub use builder::{IndexBuilder, IndexStats, NewEdge};
