@@ -131,18 +131,25 @@ struct Assertion<'a> {
 }
 
 fn parse_assertion(line: &str) -> Result<Assertion<'_>, String> {
-    let mut columns = line.split('\t');
-    let (Some(uri), Some(relation), Some(start), Some(end), Some(json), None) = (
-        columns.next(),
-        columns.next(),
-        columns.next(),
-        columns.next(),
-        columns.next(),
-        columns.next(),
+    let mut tabs = memchr::memchr_iter(b'\t', line.as_bytes());
+    let (Some(t1), Some(t2), Some(t3), Some(t4), None) = (
+        tabs.next(),
+        tabs.next(),
+        tabs.next(),
+        tabs.next(),
+        tabs.next(),
     ) else {
-        let found = line.split('\t').count();
+        let found = memchr::memchr_iter(b'\t', line.as_bytes()).count() + 1;
         return Err(format!("expected 5 tab-separated columns, found {found}"));
     };
+    // Tabs are ASCII, so these are character boundaries.
+    let (uri, relation, start, end, json) = (
+        &line[..t1],
+        &line[t1 + 1..t2],
+        &line[t2 + 1..t3],
+        &line[t3 + 1..t4],
+        &line[t4 + 1..],
+    );
     if !uri.starts_with("/a/") {
         return Err(format!("edge URI {uri:?} does not start with /a/"));
     }
@@ -186,21 +193,9 @@ pub fn import_conceptnet(
     let counted = CountingReader::new(file, progress.counter());
     let summary = if gzipped {
         let decoder = flate2::read::MultiGzDecoder::new(BufReader::with_capacity(1 << 16, counted));
-        import_lines(
-            BufReader::with_capacity(1 << 16, decoder),
-            &name,
-            builder,
-            options,
-            &progress,
-        )
+        import_lines(decoder, &name, builder, options, &progress)
     } else {
-        import_lines(
-            BufReader::with_capacity(1 << 16, counted),
-            &name,
-            builder,
-            options,
-            &progress,
-        )
+        import_lines(counted, &name, builder, options, &progress)
     };
     progress.finish();
     summary
@@ -447,9 +442,10 @@ impl<'t> Parser<'t> {
         Ok(())
     }
 
-    fn parse_block(&mut self, block: Block) -> ParsedBlock {
+    fn parse_block(&mut self, block: Block, spare: &Spare) -> ParsedBlock {
         let mut parsed = ParsedBlock {
             seq: block.seq,
+            edges: spare.edges(),
             ..ParsedBlock::default()
         };
         self.concepts.clear();
@@ -513,41 +509,43 @@ impl<'t> Parser<'t> {
 
 /// Reads whole-line blocks and hands them to `send`; returns why reading
 /// stopped early, if it did (the cut-off last line is then dropped).
-fn read_blocks(mut reader: impl BufRead, send: impl Fn(Block) -> bool) -> Option<String> {
+fn read_blocks(
+    mut reader: impl Read,
+    spare: &Spare,
+    send: impl Fn(Block) -> bool,
+) -> Option<String> {
     let mut seq = 0;
     let mut carry = Vec::new();
     loop {
-        let mut bytes = std::mem::take(&mut carry);
-        bytes.reserve(BLOCK_BYTES);
+        let mut bytes = spare.bytes();
+        bytes.extend_from_slice(&carry);
+        carry.clear();
         let mut stopped = None;
+        // Straight into the block, no buffer in between for a plain file;
+        // a line longer than a block makes the block longer.
         let at_end = loop {
-            match reader.fill_buf() {
-                Ok([]) => break true,
-                Ok(buf) => {
-                    let n = buf.len();
-                    bytes.extend_from_slice(buf);
-                    reader.consume(n);
-                    if bytes.len() >= BLOCK_BYTES {
-                        break false;
-                    }
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            let before = bytes.len();
+            let at_end = match (&mut reader)
+                .take(BLOCK_BYTES as u64)
+                .read_to_end(&mut bytes)
+            {
+                Ok(_) => bytes.len() - before < BLOCK_BYTES,
                 Err(e) => {
                     stopped = Some(e.to_string());
-                    let whole = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+                    let whole = memchr::memrchr(b'\n', &bytes).map_or(0, |i| i + 1);
                     bytes.truncate(whole);
-                    break true;
+                    true
                 }
+            };
+            // The carry holds no newline: a block ends at one found now.
+            if at_end || memchr::memrchr(b'\n', &bytes).is_some() {
+                break at_end;
             }
         };
         if !at_end {
-            match bytes.iter().rposition(|&b| b == b'\n') {
-                Some(i) => carry = bytes.split_off(i + 1),
-                None => {
-                    // A line longer than a block: keep reading it.
-                    carry = bytes;
-                    continue;
-                }
+            if let Some(i) = memchr::memrchr(b'\n', &bytes) {
+                carry.extend_from_slice(&bytes[i + 1..]);
+                bytes.truncate(i + 1);
             }
         }
         if !send(Block { seq, bytes }) {
@@ -560,11 +558,53 @@ fn read_blocks(mut reader: impl BufRead, send: impl Fn(Block) -> bool) -> Option
     }
 }
 
+/// How many spare buffers of each kind are kept for reuse.
+const SPARES: usize = 16;
+
+/// Buffers handed back once a block is added, so the next blocks reuse
+/// them instead of mapping and zeroing fresh memory (and unmapping it, which
+/// stops the other threads for a TLB flush) for every block.
+#[derive(Default)]
+struct Spare {
+    bytes: std::sync::Mutex<Vec<Vec<u8>>>,
+    edges: std::sync::Mutex<Vec<Vec<ParsedEdge>>>,
+}
+
+impl Spare {
+    fn bytes(&self) -> Vec<u8> {
+        let spare = self.bytes.lock().ok().and_then(|mut s| s.pop());
+        let mut bytes = spare.unwrap_or_default();
+        bytes.clear();
+        bytes.reserve(2 * BLOCK_BYTES);
+        bytes
+    }
+
+    fn edges(&self) -> Vec<ParsedEdge> {
+        let spare = self.edges.lock().ok().and_then(|mut s| s.pop());
+        let mut edges = spare.unwrap_or_default();
+        edges.clear();
+        edges
+    }
+
+    fn give(&self, parsed: ParsedBlock) {
+        if let Ok(mut spare) = self.bytes.lock() {
+            if spare.len() < SPARES {
+                spare.push(parsed.bytes);
+            }
+        }
+        if let Ok(mut spare) = self.edges.lock() {
+            if spare.len() < SPARES {
+                spare.push(parsed.edges);
+            }
+        }
+    }
+}
+
 /// Streams the input through parser threads (one reads, the others parse,
 /// this one adds to the index in input order), so memory holds a few blocks
 /// of text plus the kept edges, whatever the file's size.
 fn import_lines(
-    reader: impl BufRead + Send,
+    reader: impl Read + Send,
     name: &str,
     builder: &mut IndexBuilder,
     options: &ImportOptions,
@@ -583,10 +623,12 @@ fn import_lines(
     let (block_tx, block_rx) = std::sync::mpsc::sync_channel::<Block>(parsers * 2);
     let block_rx = std::sync::Mutex::new(block_rx);
     let block_rx = &block_rx;
+    let spare = Spare::default();
+    let spare = &spare;
     std::thread::scope(|scope| {
         let (parsed_tx, parsed_rx) = std::sync::mpsc::sync_channel::<ParsedBlock>(parsers * 2);
         let reading =
-            scope.spawn(move || read_blocks(reader, |block| block_tx.send(block).is_ok()));
+            scope.spawn(move || read_blocks(reader, spare, |block| block_tx.send(block).is_ok()));
         for _ in 0..parsers {
             let parsed_tx = parsed_tx.clone();
             scope.spawn(move || {
@@ -597,7 +639,7 @@ fn import_lines(
                         Err(_) => return,
                     };
                     let Ok(block) = block else { return };
-                    if parsed_tx.send(parser.parse_block(block)).is_err() {
+                    if parsed_tx.send(parser.parse_block(block, spare)).is_err() {
                         return;
                     }
                 }
@@ -619,6 +661,7 @@ fn import_lines(
                         failure = Some(e);
                     }
                 }
+                spare.give(parsed);
             }
             // After a failure keep draining, so the other threads can finish.
         }
@@ -710,6 +753,25 @@ mod tests {
             a.info.surface_text.as_deref(),
             Some("[[assay]] is a type of [[test]]")
         );
+    }
+
+    #[test]
+    fn blocks_end_at_line_ends_even_past_a_line_longer_than_a_block() {
+        let long = "x".repeat(BLOCK_BYTES + BLOCK_BYTES / 2);
+        let text = format!("first\n{long}\nlast line without an end");
+        let blocks = std::sync::Mutex::new(Vec::new());
+        let stopped = read_blocks(text.as_bytes(), &Spare::default(), |block| {
+            blocks.lock().unwrap().push(block);
+            true
+        });
+        assert_eq!(stopped, None);
+        let blocks = blocks.into_inner().unwrap();
+        let (last, whole) = blocks.split_last().unwrap();
+        assert!(whole.iter().all(|b| b.bytes.ends_with(b"\n")));
+        assert!(blocks.iter().enumerate().all(|(i, b)| b.seq == i as u64));
+        let joined: Vec<u8> = blocks.iter().flat_map(|b| b.bytes.clone()).collect();
+        assert_eq!(joined, text.as_bytes());
+        assert!(last.bytes.ends_with(b"without an end"));
     }
 
     #[test]

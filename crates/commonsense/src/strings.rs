@@ -182,17 +182,32 @@ impl Shard {
         Ok(local)
     }
 
-    /// Reads the first slot each of these hashes would try, so the cache
-    /// lines are on their way before the look-ups need them.
-    fn touch(&self, hashes: impl Iterator<Item = u64>) -> u32 {
+    /// Reads the first slot each of these (hash, length) would try, then
+    /// the bytes of long strings whose tag it holds, so the cache lines are
+    /// on their way before the look-ups need them.
+    fn touch(&self, strings: impl Iterator<Item = (u64, usize)> + Clone) -> u32 {
         let table = self.table.bytes();
         let mask = self.slots().wrapping_sub(1);
-        hashes
-            .map(|hash| {
-                let at = (hash as u32 as usize & mask) * SLOT_LEN;
-                table.get(at).copied().unwrap_or(0) as u32
+        let slot_of = |hash: u64| {
+            let at = (hash as u32 as usize & mask) * SLOT_LEN;
+            table.get(at..at + SLOT_LEN).unwrap_or(&[])
+        };
+        let slots = strings
+            .clone()
+            .map(|(hash, _)| slot_of(hash).first().copied().unwrap_or(0) as u32)
+            .fold(0, u32::wrapping_add);
+        let long = strings
+            .filter(|&(_, len)| len > INLINE)
+            .map(|(hash, _)| {
+                let slot = slot_of(hash);
+                if u32_at(slot, 0) != hash as u32 {
+                    return 0;
+                }
+                let start = u32_at(slot, 8) as usize;
+                self.bytes.get(start).copied().unwrap_or(0) as u32
             })
-            .fold(0, u32::wrapping_add)
+            .fold(0, u32::wrapping_add);
+        slots.wrapping_add(long)
     }
 
     /// Doubles the table, placing every string again by its tag.
@@ -281,7 +296,10 @@ impl ShardedStrings {
                 continue;
             }
             let mut guard = self.lock(shard);
-            std::hint::black_box(guard.touch(group.iter().map(|&i| requests[i as usize].0)));
+            std::hint::black_box(guard.touch(group.iter().map(|&i| {
+                let (hash, start, end) = requests[i as usize];
+                (hash, (end - start) as usize)
+            })));
             for &i in group {
                 let (hash, start, end) = requests[i as usize];
                 let text = texts.get(start as usize..end as usize).unwrap_or(&[]);
