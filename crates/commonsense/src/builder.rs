@@ -132,6 +132,10 @@ pub(crate) enum EdgeText<'a> {
     /// A string stored as it is, without looking for an earlier copy
     /// (ConceptNet's surface sentences are nearly all distinct).
     Own(&'a str),
+    /// A concept's key without its first `skip` bytes (its language and
+    /// slash): the surface words of most edges, pooled once per concept
+    /// without a look-up of their own.
+    ConceptText { concept: u32, skip: u8 },
 }
 
 /// An edge whose concepts, relation and strings are interned in the
@@ -154,6 +158,7 @@ pub(crate) struct InternedEdge<'a> {
 enum PoolEntry {
     Shared(u32),
     Own(usize, usize),
+    ConceptText(u32, u8),
 }
 
 /// The index's pooled strings, numbered in the order edges (added in input
@@ -162,6 +167,8 @@ enum PoolEntry {
 struct PoolOrder {
     /// Per shard of the shared pool, each string's number in the index (NONE until used).
     numbers: Vec<Vec<u32>>,
+    /// The same for concept texts, per shard of the concept table.
+    concept_numbers: Vec<Vec<u32>>,
     /// For each number: the shared string, or a range of `own`.
     entries: Vec<PoolEntry>,
     own: Vec<u8>,
@@ -171,6 +178,7 @@ impl PoolOrder {
     fn new() -> PoolOrder {
         PoolOrder {
             numbers: vec![Vec::new(); SHARDS],
+            concept_numbers: vec![Vec::new(); SHARDS],
             entries: Vec::new(),
             own: Vec::new(),
         }
@@ -183,23 +191,36 @@ impl PoolOrder {
             .ok_or_else(|| CommonsenseError::TooLarge(format!("more than {NONE} pooled strings")))
     }
 
+    /// The number of a string that is stored once: its first use numbers it.
+    fn number_once(&mut self, id: u32, entry: PoolEntry) -> Result<u32, CommonsenseError> {
+        let (shard, local) = split_id(id);
+        let local = local as usize;
+        let table = match entry {
+            PoolEntry::ConceptText(..) => &self.concept_numbers,
+            _ => &self.numbers,
+        };
+        if let Some(&number) = table[shard].get(local).filter(|&&n| n != NONE) {
+            return Ok(number);
+        }
+        let number = self.next_number()?;
+        let numbers = match entry {
+            PoolEntry::ConceptText(..) => &mut self.concept_numbers[shard],
+            _ => &mut self.numbers[shard],
+        };
+        if numbers.len() <= local {
+            numbers.resize(local + 1, NONE);
+        }
+        numbers[local] = number;
+        self.entries.push(entry);
+        Ok(number)
+    }
+
     fn number(&mut self, text: EdgeText<'_>) -> Result<u32, CommonsenseError> {
         match text {
             EdgeText::Absent => Ok(NONE),
-            EdgeText::Shared(id) => {
-                let (shard, local) = split_id(id);
-                let local = local as usize;
-                if let Some(&number) = self.numbers[shard].get(local).filter(|&&n| n != NONE) {
-                    return Ok(number);
-                }
-                let number = self.next_number()?;
-                let numbers = &mut self.numbers[shard];
-                if numbers.len() <= local {
-                    numbers.resize(local + 1, NONE);
-                }
-                numbers[local] = number;
-                self.entries.push(PoolEntry::Shared(id));
-                Ok(number)
+            EdgeText::Shared(id) => self.number_once(id, PoolEntry::Shared(id)),
+            EdgeText::ConceptText { concept, skip } => {
+                self.number_once(concept, PoolEntry::ConceptText(concept, skip))
             }
             EdgeText::Own(text) => {
                 let number = self.next_number()?;
@@ -367,7 +388,6 @@ impl IndexBuilder {
         }
         let (key_offsets, key_bytes) = string_table(keys.iter().map(|k| k.1));
         drop(keys);
-        drop(concept_shards);
         let rank_of = |id: u32| {
             let (shard, local) = split_id(id);
             rank[shard][local as usize]
@@ -379,7 +399,8 @@ impl IndexBuilder {
         drop(rank);
 
         std::thread::scope(|scope| {
-            // The fst is built while the edge tables are sorted.
+            // The fst is built while the edge tables are sorted and written,
+            // so it goes into the file after them.
             let fst = scope.spawn(|| concept_fst(&key_offsets, &key_bytes));
             let out_offsets = bucket_offsets(concept_count, edges.iter().map(|e| e.start));
             let edges = sorted_edges(edges, &out_offsets);
@@ -403,13 +424,8 @@ impl IndexBuilder {
             }
             drop(relation);
 
-            let fst = fst
-                .join()
-                .map_err(|_| CommonsenseError::TooLarge("concept map: builder failed".into()))??;
             let file = File::create(path).map_err(|e| CommonsenseError::io(path, e))?;
             let mut out = SectionWriter::new(file, path)?;
-            out.section(Section::ConceptFst, |w| w.bytes(&fst))?;
-            drop(fst);
             out.section(Section::ConceptOffsets, |w| w.u64s(&key_offsets))?;
             out.section(Section::ConceptBytes, |w| w.bytes(&key_bytes))?;
             let relations = shared
@@ -442,6 +458,13 @@ impl IndexBuilder {
                     pool_shards[shard].get(local)
                 }
                 PoolEntry::Own(start, end) => pool.own.get(start..end).unwrap_or(&[]),
+                PoolEntry::ConceptText(id, skip) => {
+                    let (shard, local) = split_id(id);
+                    concept_shards[shard]
+                        .get(local)
+                        .get(skip as usize..)
+                        .unwrap_or(&[])
+                }
             };
             out.section(Section::PoolOffsets, |w| {
                 let mut at = 0u64;
@@ -451,6 +474,11 @@ impl IndexBuilder {
                     w.bytes(&at.to_le_bytes())
                 })
             })?;
+            let fst = fst
+                .join()
+                .map_err(|_| CommonsenseError::TooLarge("concept map: builder failed".into()))??;
+            out.section(Section::ConceptFst, |w| w.bytes(&fst))?;
+            drop(fst);
             out.section(Section::PoolBytes, |w| {
                 pool.entries
                     .iter()

@@ -249,6 +249,10 @@ struct ParsedEdge {
     /// until the block is interned, `start`, `end` and the last four of these
     /// are request numbers of the parser's batches.
     pooled: [u32; 6],
+    /// For surface start and end: the length of the start's (end's) key
+    /// prefix to skip when the words are that concept's text, which is then
+    /// pooled as the concept's text instead of looked up (`pooled` is NONE).
+    concept_text: [Option<u8>; 2],
     /// The surface text's byte range in the block, stored as it is.
     surface_text: Option<(u32, u32)>,
 }
@@ -370,6 +374,21 @@ impl<'t> Parser<'t> {
         self.concepts.push(self.key.as_bytes())
     }
 
+    /// Queues surface words, unless they are the text of the concept just
+    /// queued (still in `self.key`): then `concept_text` says what to skip.
+    fn surface_words(&mut self, words: Option<&str>, uri: &ConceptUri<'_>) -> (u32, Option<u8>) {
+        let skip = uri.language.map_or(0, |language| language.len() + 1);
+        match words {
+            Some(words) if self.key.as_bytes().get(skip..) == Some(words.as_bytes()) => {
+                match u8::try_from(skip) {
+                    Ok(skip) => (NONE, Some(skip)),
+                    Err(_) => (self.pooled.push(words.as_bytes()), None),
+                }
+            }
+            words => (self.pooled.push_optional(words), None),
+        }
+    }
+
     /// What the index keeps of one assertion, its concepts and pooled
     /// strings queued (as request numbers) for `intern_queued`; `line_at` is
     /// where the line starts in the block.
@@ -399,10 +418,15 @@ impl<'t> Parser<'t> {
         } else {
             self.pooled.push_optional(info.surface_text.as_deref())
         };
+        let start = self.concept(&a.start);
+        let (surface_start, start_text) =
+            self.surface_words(info.surface_start.as_deref(), &a.start);
+        let end = self.concept(&a.end);
+        let (surface_end, end_text) = self.surface_words(info.surface_end.as_deref(), &a.end);
         Ok(ParsedEdge {
             relation: self.relation(a.relation)?,
-            start: self.concept(&a.start),
-            end: self.concept(&a.end),
+            start,
+            end,
             start_pos: a.start.pos,
             end_pos: a.end.pos,
             weight: a.weight,
@@ -411,9 +435,10 @@ impl<'t> Parser<'t> {
                 self.name(info.license.as_deref())?,
                 self.pooled.push_optional(info.sources),
                 pooled_surface,
-                self.pooled.push_optional(info.surface_start.as_deref()),
-                self.pooled.push_optional(info.surface_end.as_deref()),
+                surface_start,
+                surface_end,
             ],
+            concept_text: [start_text, end_text],
             surface_text,
         })
     }
@@ -708,6 +733,12 @@ fn add_block(
             None => shared(edge.pooled[3]),
         };
         let [dataset, license, sources, _, surface_start, surface_end] = edge.pooled.map(shared);
+        let words = |pooled: EdgeText<'static>, concept: u32, skip: Option<u8>| match skip {
+            Some(skip) => EdgeText::ConceptText { concept, skip },
+            None => pooled,
+        };
+        let surface_start = words(surface_start, edge.start, edge.concept_text[0]);
+        let surface_end = words(surface_end, edge.end, edge.concept_text[1]);
         builder.add_interned(&InternedEdge {
             start: edge.start,
             end: edge.end,

@@ -6,8 +6,12 @@
 //!   16 file length u64         24 data crc32 u32     28 header crc32 u32
 //!   32 concepts u32  36 relations u32  40 labels u32  44 edges u32  48 pool strings u32
 //!   56 SECTION_COUNT x (offset u64, length u64)
-//! sections, each 8-byte aligned, in `Section` order
+//! sections, each 8-byte aligned, where the section table says
 //! ```
+//! Readers take every section from the table, in whatever order. The writer
+//! puts them in `Section` order except the concept map, which it builds
+//! while the edge tables are written and so places just before the string
+//! pool's bytes.
 //! The header crc covers the header with its own crc field zeroed; the data
 //! crc covers every byte after the header. String tables are `u64` offsets
 //! (count + 1 of them) into a byte section. An edge record is EDGE_LEN bytes:
