@@ -274,6 +274,13 @@ impl IndexBuilder {
         self.edges.len()
     }
 
+    /// Makes room for `more` edges at once if the system grants it, so the
+    /// edge table is not copied (or remapped, which stops every thread for a
+    /// TLB flush) as it grows; without the room it simply grows as needed.
+    pub(crate) fn reserve_edges(&mut self, more: usize) {
+        let _ = self.edges.try_reserve(more);
+    }
+
     /// The tables parser threads intern into before handing edges to `add_interned`.
     pub(crate) fn shared(&self) -> Arc<SharedTables> {
         Arc::clone(&self.shared)

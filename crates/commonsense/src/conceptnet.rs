@@ -195,6 +195,9 @@ pub fn import_conceptnet(
         let decoder = flate2::read::MultiGzDecoder::new(BufReader::with_capacity(1 << 16, counted));
         import_lines(decoder, &name, builder, options, &progress)
     } else {
+        // Dump lines are a few hundred bytes; room for one edge per 128
+        // bytes is virtual memory that costs nothing until it is used.
+        builder.reserve_edges(usize::try_from(total / 128).unwrap_or(0));
         import_lines(counted, &name, builder, options, &progress)
     };
     progress.finish();

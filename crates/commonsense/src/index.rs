@@ -420,17 +420,14 @@ impl Index {
             .ok_or_else(|| self.corrupt(format!("{} has no entry {i}", section.name())))
     }
 
-    fn u64_at(&self, section: Section, i: usize) -> Result<u64, CommonsenseError> {
-        self.section(section)
-            .get(i * 8..i * 8 + 8)
-            .and_then(|b| b.try_into().ok())
-            .map(u64::from_le_bytes)
-            .ok_or_else(|| self.corrupt(format!("{} has no entry {i}", section.name())))
-    }
-
     fn string(&self, offsets: Section, bytes: Section, i: usize) -> Result<&str, CommonsenseError> {
-        let start = self.u64_at(offsets, i)?;
-        let end = self.u64_at(offsets, i + 1)?;
+        // Both offsets from one read: this runs for every edge a look-up returns.
+        let (start, end) = self
+            .section(offsets)
+            .get(i * 8..i * 8 + 16)
+            .map(|pair| pair.split_at(8))
+            .map(|(start, end)| (le_u64(start), le_u64(end)))
+            .ok_or_else(|| self.corrupt(format!("{} has no entry {}", offsets.name(), i + 1)))?;
         let text = usize::try_from(start)
             .ok()
             .zip(usize::try_from(end).ok())
@@ -524,4 +521,9 @@ impl Index {
         let id = self.u32_at(Section::InEdges, slot)?;
         self.edge(id as usize)
     }
+}
+
+/// A little-endian u64 from exactly eight bytes (0 from any other length).
+fn le_u64(bytes: &[u8]) -> u64 {
+    bytes.try_into().map_or(0, u64::from_le_bytes)
 }
