@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Times the commonsense index against SQLite on a synthetic ConceptNet file:
-# import (edges/s) and random out-edge look-ups (p50/p99), printing the ratios.
+# import (edges/s, wall and per CPU second, up to the index synced to disk)
+# and random out-edge look-ups (p50/p99; one look-up = concept key -> edges ->
+# each edge's relation, end concept key and weight), printing the ratios and
+# the load average around the run (2 cores: a busy machine halves the wall figures).
 #   bench/commonsense.sh [EDGES] [LOOKUPS]     (defaults: 5000000 edges, 1000000 look-ups)
 set -euo pipefail
 edges="${1:-5000000}"

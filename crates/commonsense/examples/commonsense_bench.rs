@@ -1,7 +1,10 @@
 //! The look-up benchmark behind `bench/commonsense.sh`: imports a ConceptNet
 //! file into the index and into a SQLite table (indexes on start and end, as
 //! conceptnet-lite stores ConceptNet), then runs the same random look-ups
-//! (a concept's out-edges with relation, end and weight) against both.
+//! against both. One timed look-up is: the concept's key to its edges (the
+//! fst, or SQLite's index on `start`), then for every out-edge its relation
+//! name, its end concept's key and its weight, read as borrowed strings. The
+//! import is timed from opening the file to the index file synced to disk.
 //! `cargo run --release --features sqlite-bench --example commonsense_bench -- FILE WORKDIR [LOOKUPS]`
 
 use std::error::Error;
@@ -39,6 +42,14 @@ fn cpu_seconds() -> f64 {
     };
     // utime and stime are the 14th and 15th fields; 11 and 12 after the name.
     (ticks(11) + ticks(12)) / 100.0
+}
+
+/// The machine's load average (1, 5, 15 minutes), so a figure taken while
+/// something else ran can be told apart.
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
 }
 
 /// Latency percentiles of one peer, in nanoseconds.
@@ -115,6 +126,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         .unwrap_or(1_000_000);
     let (input, work) = (Path::new(&input), Path::new(&work));
     std::fs::create_dir_all(work)?;
+    println!("load average at start: {}", load_average());
 
     // Import into the index.
     let index_path = work.join("bench.idx");
@@ -212,7 +224,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         return Err(format!("peers disagree: index {found_index}, sqlite {found_sqlite}").into());
     }
 
-    println!("{lookups} random out-edge look-ups (same concepts, same answers):");
+    println!("{lookups} random out-edge look-ups (same concepts, same answers; each: key -> edges -> relation, end key, weight):");
     println!(
         "  index : p50 {:.2} us  p99 {:.2} us  mean {:.2} us",
         ours.p50 / 1e3,
@@ -236,5 +248,6 @@ fn main() -> Result<(), Box<dyn Error>> {
         sqlite_time.as_secs_f64() / import_time.as_secs_f64(),
         sqlite_cpu / import_cpu.max(0.01)
     );
+    println!("load average at end: {}", load_average());
     Ok(())
 }
