@@ -694,3 +694,70 @@ impl<'p> SectionWriter<'p> {
         Ok(header.file_len)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::index::Index;
+
+    fn edge<'a>(start: &'a str, end: &'a str, surface: Option<&'a str>) -> NewEdge<'a> {
+        NewEdge {
+            relation: "IsA",
+            start: ConceptUri::parse(start).unwrap(),
+            end: ConceptUri::parse(end).unwrap(),
+            weight: 1.0,
+            label: "ConceptNet",
+            dataset: Some("/d/test"),
+            license: None,
+            sources: None,
+            surface_text: surface,
+            surface_start: None,
+            surface_end: None,
+        }
+    }
+
+    #[test]
+    fn an_empty_builder_writes_an_index_with_nothing_in_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("empty.idx");
+        let stats = IndexBuilder::new().write(&path).unwrap();
+        assert_eq!((stats.concepts, stats.edges), (0, 0));
+        let index = Index::open(&path).unwrap();
+        index.verify().unwrap();
+        assert_eq!(index.concept_count(), 0);
+        assert_eq!(index.concept_by_key("en/pill"), None);
+    }
+
+    #[test]
+    fn equal_edges_keep_the_order_they_were_added_in() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("ties.idx");
+        let mut builder = IndexBuilder::new();
+        for surface in ["first", "second", "third"] {
+            builder
+                .add(&edge("/c/en/pill/n", "/c/en/medicine/n", Some(surface)))
+                .unwrap();
+        }
+        builder
+            .add(&edge("/c/en/pill/n", "/c/en/capsule/n", None))
+            .unwrap();
+        builder.write(&path).unwrap();
+        let index = Index::open(&path).unwrap();
+        let pill = index.concept_by_key("en/pill").unwrap();
+        let surfaces: Vec<Option<String>> = index
+            .out_edges(pill)
+            .unwrap()
+            .iter()
+            .map(|e| index.details(e).unwrap().surface_text.map(str::to_string))
+            .collect();
+        assert_eq!(
+            surfaces,
+            [
+                None,
+                Some("first".into()),
+                Some("second".into()),
+                Some("third".into())
+            ]
+        );
+    }
+}

@@ -407,12 +407,9 @@ impl<'t> Parser<'t> {
         let surface_text = match &info.surface_text {
             Some(Cow::Borrowed(text)) => {
                 let offset = (text.as_ptr() as usize).wrapping_sub(line.as_ptr() as usize);
-                (offset + text.len() <= line.len()).then(|| {
-                    (
-                        (line_at + offset) as u32,
-                        (line_at + offset + text.len()) as u32,
-                    )
-                })
+                let start = u32::try_from(line_at + offset).ok();
+                let end = u32::try_from(line_at + offset + text.len()).ok();
+                start.zip(end).filter(|_| offset + text.len() <= line.len())
             }
             _ => None,
         };
