@@ -1,6 +1,12 @@
 //! The ConceptNet 5 assertion importer: five tab-separated columns per line
-//! (edge URI, relation, start, end, JSON), plain or gzipped, streamed line by
-//! line so memory grows with the kept edges, not with the file.
+//! (edge URI, relation, start, end, JSON), plain or gzipped, streamed in
+//! blocks of whole lines so memory grows with the kept edges, not with the file.
+//!
+//! One thread reads (or decompresses) blocks; parser threads read their
+//! lines (the JSON column through `edge_json`'s scanner) and intern each
+//! block's concepts and strings into the builder's shared tables in one
+//! batch; this thread adds the blocks' edges in input order, so line numbers
+//! and the index file are the same on every run.
 
 use std::borrow::Cow;
 use std::fmt;
