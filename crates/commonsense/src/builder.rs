@@ -191,6 +191,22 @@ impl PoolOrder {
             .ok_or_else(|| CommonsenseError::TooLarge(format!("more than {NONE} pooled strings")))
     }
 
+    /// Reads the number slots of these strings, so that numbering a block's
+    /// edges finds them in cache instead of waiting for each in turn.
+    fn touch(&self, texts: impl Iterator<Item = EdgeText<'static>>) -> u32 {
+        texts
+            .filter_map(|text| {
+                let (table, id) = match text {
+                    EdgeText::Shared(id) => (&self.numbers, id),
+                    EdgeText::ConceptText { concept, .. } => (&self.concept_numbers, concept),
+                    _ => return None,
+                };
+                let (shard, local) = split_id(id);
+                table[shard].get(local as usize).copied()
+            })
+            .fold(0, u32::wrapping_add)
+    }
+
     /// The number of a string that is stored once: its first use numbers it.
     fn number_once(&mut self, id: u32, entry: PoolEntry) -> Result<u32, CommonsenseError> {
         let (shard, local) = split_id(id);
@@ -326,6 +342,11 @@ impl IndexBuilder {
             weight: edge.weight,
             strings,
         })
+    }
+
+    /// Prepares to add edges with these strings (see `PoolOrder::touch`).
+    pub(crate) fn touch_strings(&self, texts: impl Iterator<Item = EdgeText<'static>>) {
+        std::hint::black_box(self.pool.touch(texts));
     }
 
     /// Adds one edge whose strings are already in the shared tables.

@@ -100,13 +100,23 @@ impl<'a> ConceptUri<'a> {
                 pos: None,
             });
         };
-        let mut parts = rest.splitn(4, '/');
-        let language = parts.next().filter(|l| is_language_code(l));
-        let text = parts.next().filter(|t| !t.is_empty());
+        let mut rest = Some(rest);
+        let mut next_part = || {
+            let part = rest?;
+            match memchr::memchr(b'/', part.as_bytes()) {
+                Some(slash) => {
+                    rest = part.get(slash + 1..);
+                    part.get(..slash)
+                }
+                None => rest.take(),
+            }
+        };
+        let language = next_part().filter(|l| is_language_code(l));
+        let text = next_part().filter(|t| !t.is_empty());
         let (Some(language), Some(text)) = (language, text) else {
             return Err(format!("{node:?} is not a concept URI /c/LANG/TEXT"));
         };
-        let pos = match parts.next() {
+        let pos = match next_part() {
             None | Some("") => None,
             Some(code) => Some(
                 PartOfSpeech::from_code(code)
@@ -127,12 +137,13 @@ impl<'a> ConceptUri<'a> {
             Some(language) => {
                 key.push_str(language);
                 key.push('/');
-                let mut words = self.text.split('_');
-                key.push_str(words.next().unwrap_or(""));
-                for word in words {
+                let mut from = 0;
+                for underscore in memchr::memchr_iter(b'_', self.text.as_bytes()) {
+                    key.push_str(self.text.get(from..underscore).unwrap_or(""));
                     key.push(' ');
-                    key.push_str(word);
+                    from = underscore + 1;
                 }
+                key.push_str(self.text.get(from..).unwrap_or(""));
             }
             None => key.push_str(self.text),
         }

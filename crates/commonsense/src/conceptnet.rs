@@ -729,6 +729,17 @@ fn add_block(
             EdgeText::Shared(id)
         }
     };
+    builder.touch_strings(parsed.edges.iter().flat_map(|edge| {
+        let words = |slot: usize, concept: u32| match edge.concept_text[slot - 4] {
+            Some(skip) => EdgeText::ConceptText { concept, skip },
+            None => shared(edge.pooled[slot]),
+        };
+        [
+            shared(edge.pooled[2]),
+            words(4, edge.start),
+            words(5, edge.end),
+        ]
+    }));
     for edge in &parsed.edges {
         let surface_text = match edge.surface_text {
             Some((start, end)) => parsed
