@@ -295,8 +295,12 @@ impl ParsedBlock {
 /// and relations on nearly every line do not each take a shared lock.
 const CACHED_NAMES: usize = 4096;
 
-/// Strings of one block waiting to be interned: their bytes, and for each
-/// its hash and range.
+/// The flag on a batch request's range that says it lies in the block's
+/// own bytes rather than in the batch's copies.
+const IN_BLOCK: u32 = 1 << 31;
+
+/// Strings of one block waiting to be interned: for each its hash and
+/// range, in the block when it is a slice of it, else in copies made here.
 #[derive(Default)]
 struct Batch {
     texts: Vec<u8>,
@@ -319,8 +323,35 @@ impl Batch {
         (self.requests.len() - 1) as u32
     }
 
-    fn push_optional(&mut self, text: Option<&str>) -> u32 {
-        text.map_or(NONE, |text| self.push(text.as_bytes()))
+    /// Queues `text`, by its range in `block` when it lies there (no copy).
+    fn push_from(&mut self, text: &[u8], block: &[u8]) -> u32 {
+        let offset = (text.as_ptr() as usize).wrapping_sub(block.as_ptr() as usize);
+        let end = offset.checked_add(text.len());
+        match end.filter(|&end| end <= block.len() && end < IN_BLOCK as usize) {
+            Some(end) => {
+                self.requests.push((
+                    text_hash(text),
+                    offset as u32 | IN_BLOCK,
+                    end as u32 | IN_BLOCK,
+                ));
+                (self.requests.len() - 1) as u32
+            }
+            None => self.push(text),
+        }
+    }
+
+    fn push_optional(&mut self, text: Option<&str>, block: &[u8]) -> u32 {
+        text.map_or(NONE, |text| self.push_from(text.as_bytes(), block))
+    }
+
+    /// The bytes of a request's range.
+    fn text<'a>(&'a self, block: &'a [u8], start: u32, end: u32) -> &'a [u8] {
+        let (bytes, start, end) = if start & IN_BLOCK != 0 {
+            (block, start & !IN_BLOCK, end & !IN_BLOCK)
+        } else {
+            (&self.texts[..], start, end)
+        };
+        bytes.get(start as usize..end as usize).unwrap_or(&[])
     }
 
     /// The id request `n` got (NONE stays NONE).
@@ -385,16 +416,21 @@ impl<'t> Parser<'t> {
 
     /// Queues surface words, unless they are the text of the concept just
     /// queued (still in `self.key`): then `concept_text` says what to skip.
-    fn surface_words(&mut self, words: Option<&str>, uri: &ConceptUri<'_>) -> (u32, Option<u8>) {
+    fn surface_words(
+        &mut self,
+        words: Option<&str>,
+        uri: &ConceptUri<'_>,
+        block: &[u8],
+    ) -> (u32, Option<u8>) {
         let skip = uri.language.map_or(0, |language| language.len() + 1);
         match words {
             Some(words) if self.key.as_bytes().get(skip..) == Some(words.as_bytes()) => {
                 match u8::try_from(skip) {
                     Ok(skip) => (NONE, Some(skip)),
-                    Err(_) => (self.pooled.push(words.as_bytes()), None),
+                    Err(_) => (self.pooled.push_from(words.as_bytes(), block), None),
                 }
             }
-            words => (self.pooled.push_optional(words), None),
+            words => (self.pooled.push_optional(words, block), None),
         }
     }
 
@@ -406,6 +442,7 @@ impl<'t> Parser<'t> {
         a: &Assertion<'_>,
         line: &str,
         line_at: usize,
+        block: &[u8],
     ) -> Result<ParsedEdge, CommonsenseError> {
         let info = &a.info;
         // A surface text borrowed from the line is kept by its range in the
@@ -422,13 +459,15 @@ impl<'t> Parser<'t> {
         let pooled_surface = if surface_text.is_some() {
             NONE
         } else {
-            self.pooled.push_optional(info.surface_text.as_deref())
+            self.pooled
+                .push_optional(info.surface_text.as_deref(), block)
         };
         let start = self.concept(&a.start);
         let (surface_start, start_text) =
-            self.surface_words(info.surface_start.as_deref(), &a.start);
+            self.surface_words(info.surface_start.as_deref(), &a.start, block);
         let end = self.concept(&a.end);
-        let (surface_end, end_text) = self.surface_words(info.surface_end.as_deref(), &a.end);
+        let (surface_end, end_text) =
+            self.surface_words(info.surface_end.as_deref(), &a.end, block);
         Ok(ParsedEdge {
             relation: self.relation(a.relation)?,
             start,
@@ -439,7 +478,7 @@ impl<'t> Parser<'t> {
             pooled: [
                 self.name(info.dataset.as_deref())?,
                 self.name(info.license.as_deref())?,
-                self.pooled.push_optional(info.sources),
+                self.pooled.push_optional(info.sources, block),
                 pooled_surface,
                 surface_start,
                 surface_end,
@@ -450,19 +489,28 @@ impl<'t> Parser<'t> {
     }
 
     /// Interns the block's queued strings and puts their ids in its edges.
-    fn intern_queued(&mut self, edges: &mut [ParsedEdge]) -> Result<(), CommonsenseError> {
-        let Batch {
-            texts,
-            requests,
-            ids,
-        } = &mut self.concepts;
-        self.tables.concepts().intern_batch(texts, requests, ids)?;
-        let Batch {
-            texts,
-            requests,
-            ids,
-        } = &mut self.pooled;
-        self.tables.pool().intern_batch(texts, requests, ids)?;
+    fn intern_queued(
+        &mut self,
+        edges: &mut [ParsedEdge],
+        block: &[u8],
+    ) -> Result<(), CommonsenseError> {
+        let (concepts, pooled) = (&mut self.concepts, &mut self.pooled);
+        let mut ids = std::mem::take(&mut concepts.ids);
+        let result = self.tables.concepts().intern_batch(
+            |start, end| concepts.text(block, start, end),
+            &concepts.requests,
+            &mut ids,
+        );
+        concepts.ids = ids;
+        result?;
+        let mut ids = std::mem::take(&mut pooled.ids);
+        let result = self.tables.pool().intern_batch(
+            |start, end| pooled.text(block, start, end),
+            &pooled.requests,
+            &mut ids,
+        );
+        pooled.ids = ids;
+        result?;
         for edge in edges {
             edge.start = self.concepts.id(edge.start);
             edge.end = self.concepts.id(edge.end);
@@ -519,7 +567,7 @@ impl<'t> Parser<'t> {
                 parsed.other_languages += 1;
                 continue;
             }
-            match self.prepare(&a, line, line_at) {
+            match self.prepare(&a, line, line_at, bytes) {
                 Ok(edge) => parsed.edges.push(edge),
                 Err(e) => {
                     parsed.failure = Some(e);
@@ -528,7 +576,7 @@ impl<'t> Parser<'t> {
             }
         }
         if parsed.failure.is_none() {
-            if let Err(e) = self.intern_queued(&mut parsed.edges) {
+            if let Err(e) = self.intern_queued(&mut parsed.edges, bytes) {
                 parsed.edges.clear();
                 parsed.failure = Some(e);
             }

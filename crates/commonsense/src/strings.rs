@@ -264,13 +264,13 @@ impl ShardedStrings {
         Ok(join_id(shard, local))
     }
 
-    /// Interns a batch of strings (`(hash, start, end)` ranges of `texts`),
-    /// setting `ids[i]` for request `i`. Requests are grouped by shard, so
+    /// Interns a batch of strings (`(hash, start, end)`, the bytes given by
+    /// `text_of(start, end)`), setting `ids[i]` for request `i`. Requests are grouped by shard, so
     /// each shard is locked once, and each shard's slots are read before the
     /// look-ups, so that their cache misses overlap instead of queueing.
-    pub(crate) fn intern_batch(
+    pub(crate) fn intern_batch<'t>(
         &self,
-        texts: &[u8],
+        text_of: impl Fn(u32, u32) -> &'t [u8],
         requests: &[(u64, u32, u32)],
         ids: &mut Vec<u32>,
     ) -> Result<(), CommonsenseError> {
@@ -298,12 +298,13 @@ impl ShardedStrings {
             let mut guard = self.lock(shard);
             std::hint::black_box(guard.touch(group.iter().map(|&i| {
                 let (hash, start, end) = requests[i as usize];
-                (hash, (end - start) as usize)
+                (hash, text_of(start, end).len())
             })));
             for &i in group {
                 let (hash, start, end) = requests[i as usize];
-                let text = texts.get(start as usize..end as usize).unwrap_or(&[]);
-                let local = guard.intern(text, hash).map_err(|r| self.refusal(r))?;
+                let local = guard
+                    .intern(text_of(start, end), hash)
+                    .map_err(|r| self.refusal(r))?;
                 ids[i as usize] = join_id(shard, local);
             }
         }
