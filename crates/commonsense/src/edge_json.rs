@@ -77,7 +77,9 @@ impl<'a> Cursor<'a> {
         let start = self.at;
         let rest = bytes.get(start..)?;
         let len = memchr::memchr2(b'"', b'\\', rest)?;
-        if rest[len] != b'"' || rest[..len].iter().any(|&b| b < 0x20) {
+        // A fold rather than `any`: without the early exit it vectorizes.
+        let control = rest[..len].iter().fold(false, |seen, &b| seen | (b < 0x20));
+        if rest[len] != b'"' || control {
             return None;
         }
         self.at = start + len + 1;
