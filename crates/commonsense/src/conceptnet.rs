@@ -22,7 +22,7 @@ use crate::edge_json::{read_edge_info, EdgeInfo};
 use crate::error::CommonsenseError;
 use crate::format::NONE;
 use crate::progress::{CountingReader, Progress};
-use crate::strings::text_hash;
+use crate::strings::{text_hash, ShardedStrings};
 
 /// The source label of ConceptNet facts.
 pub const CONCEPTNET_LABEL: &str = "ConceptNet";
@@ -344,6 +344,18 @@ impl Batch {
         text.map_or(NONE, |text| self.push_from(text.as_bytes(), block))
     }
 
+    /// Interns every queued string into `table`, so `id` answers for each.
+    fn intern(&mut self, table: &ShardedStrings, block: &[u8]) -> Result<(), CommonsenseError> {
+        let mut ids = std::mem::take(&mut self.ids);
+        let result = table.intern_batch(
+            |start, end| self.text(block, start, end),
+            &self.requests,
+            &mut ids,
+        );
+        self.ids = ids;
+        result
+    }
+
     /// The bytes of a request's range.
     fn text<'a>(&'a self, block: &'a [u8], start: u32, end: u32) -> &'a [u8] {
         let (bytes, start, end) = if start & IN_BLOCK != 0 {
@@ -494,23 +506,8 @@ impl<'t> Parser<'t> {
         edges: &mut [ParsedEdge],
         block: &[u8],
     ) -> Result<(), CommonsenseError> {
-        let (concepts, pooled) = (&mut self.concepts, &mut self.pooled);
-        let mut ids = std::mem::take(&mut concepts.ids);
-        let result = self.tables.concepts().intern_batch(
-            |start, end| concepts.text(block, start, end),
-            &concepts.requests,
-            &mut ids,
-        );
-        concepts.ids = ids;
-        result?;
-        let mut ids = std::mem::take(&mut pooled.ids);
-        let result = self.tables.pool().intern_batch(
-            |start, end| pooled.text(block, start, end),
-            &pooled.requests,
-            &mut ids,
-        );
-        pooled.ids = ids;
-        result?;
+        self.concepts.intern(self.tables.concepts(), block)?;
+        self.pooled.intern(self.tables.pool(), block)?;
         for edge in edges {
             edge.start = self.concepts.id(edge.start);
             edge.end = self.concepts.id(edge.end);
