@@ -453,7 +453,7 @@ impl IndexBuilder {
             drop(relation);
 
             let file = File::create(path).map_err(|e| CommonsenseError::io(path, e))?;
-            let mut out = SectionWriter::new(file, path)?;
+            let mut out = SectionWriter::new(scope, file, path)?;
             out.section(Section::ConceptOffsets, |w| w.u64s(&key_offsets))?;
             out.section(Section::ConceptBytes, |w| w.bytes(&key_bytes))?;
             let relations = shared
@@ -628,55 +628,88 @@ fn string_table<'a>(names: impl Iterator<Item = &'a [u8]>) -> (Vec<u64>, Vec<u8>
     (offsets, bytes)
 }
 
-/// How many bytes the writer gathers before one write and one crc update.
+/// How many bytes the writer gathers before handing them to be written.
 const WRITE_BUFFER: usize = 1 << 22;
 
-/// Writes sections one after another, keeping the section table and the data crc.
-struct SectionWriter<'p> {
-    file: File,
+/// What the writing thread hands back: the file, the crc of every byte it
+/// wrote, and its first error.
+type Written = (File, crc32fast::Hasher, std::io::Result<()>);
+
+/// Writes sections one after another, keeping the section table. The bytes
+/// go in buffers to a thread of their own, which checksums and writes them,
+/// so copying them into the page cache overlaps with encoding the next ones.
+struct SectionWriter<'p, 'scope> {
+    full: Option<std::sync::mpsc::SyncSender<Vec<u8>>>,
+    empty: std::sync::mpsc::Receiver<Vec<u8>>,
+    writing: std::thread::ScopedJoinHandle<'scope, Written>,
     buffer: Vec<u8>,
     path: &'p Path,
     at: u64,
-    crc: crc32fast::Hasher,
     sections: [(u64, u64); SECTION_COUNT],
 }
 
-impl<'p> SectionWriter<'p> {
-    fn new(mut file: File, path: &'p Path) -> Result<SectionWriter<'p>, CommonsenseError> {
+impl<'p, 'scope> SectionWriter<'p, 'scope> {
+    fn new<'env>(
+        scope: &'scope std::thread::Scope<'scope, 'env>,
+        mut file: File,
+        path: &'p Path,
+    ) -> Result<SectionWriter<'p, 'scope>, CommonsenseError> {
         file.write_all(&[0u8; HEADER_LEN])
             .map_err(|e| CommonsenseError::io(path, e))?;
+        let (full, to_write) = std::sync::mpsc::sync_channel::<Vec<u8>>(2);
+        let (written, empty) = std::sync::mpsc::channel::<Vec<u8>>();
+        let writing = scope.spawn(move || {
+            let mut crc = crc32fast::Hasher::new();
+            let mut result = Ok(());
+            for mut buffer in to_write {
+                if result.is_ok() {
+                    crc.update(&buffer);
+                    result = file.write_all(&buffer);
+                }
+                buffer.clear();
+                let _ = written.send(buffer);
+            }
+            (file, crc, result)
+        });
         Ok(SectionWriter {
-            file,
+            full: Some(full),
+            empty,
+            writing,
             buffer: Vec::with_capacity(WRITE_BUFFER),
             path,
             at: HEADER_LEN as u64,
-            crc: crc32fast::Hasher::new(),
             sections: [(0, 0); SECTION_COUNT],
         })
     }
 
+    /// Hands the gathered bytes to the writing thread.
     fn flush(&mut self) -> Result<(), CommonsenseError> {
-        self.crc.update(&self.buffer);
-        self.file
-            .write_all(&self.buffer)
-            .map_err(|e| CommonsenseError::io(self.path, e))?;
-        self.buffer.clear();
-        Ok(())
+        if self.buffer.is_empty() {
+            return Ok(());
+        }
+        let next = self
+            .empty
+            .try_recv()
+            .unwrap_or_else(|_| Vec::with_capacity(WRITE_BUFFER));
+        let full = std::mem::replace(&mut self.buffer, next);
+        match &self.full {
+            Some(sender) if sender.send(full).is_ok() => Ok(()),
+            _ => Err(CommonsenseError::io(
+                self.path,
+                std::io::Error::other("the writing thread stopped"),
+            )),
+        }
     }
 
-    fn bytes(&mut self, bytes: &[u8]) -> Result<(), CommonsenseError> {
-        if self.buffer.len() + bytes.len() > WRITE_BUFFER {
-            self.flush()?;
-        }
-        if bytes.len() >= WRITE_BUFFER {
-            self.crc.update(bytes);
-            self.file
-                .write_all(bytes)
-                .map_err(|e| CommonsenseError::io(self.path, e))?;
-        } else {
-            self.buffer.extend_from_slice(bytes);
-        }
+    fn bytes(&mut self, mut bytes: &[u8]) -> Result<(), CommonsenseError> {
         self.at += bytes.len() as u64;
+        while self.buffer.len() + bytes.len() > WRITE_BUFFER {
+            let (now, later) = bytes.split_at(WRITE_BUFFER - self.buffer.len());
+            self.buffer.extend_from_slice(now);
+            self.flush()?;
+            bytes = later;
+        }
+        self.buffer.extend_from_slice(bytes);
         Ok(())
     }
 
@@ -703,15 +736,27 @@ impl<'p> SectionWriter<'p> {
 
     fn finish(mut self, header: &mut Header) -> Result<u64, CommonsenseError> {
         self.flush()?;
-        header.file_len = self.at;
-        header.data_crc = self.crc.clone().finalize();
-        header.sections = self.sections;
-        header.header_crc = header.compute_crc();
-        let path = self.path;
+        let SectionWriter {
+            full,
+            writing,
+            path,
+            at,
+            sections,
+            ..
+        } = self;
+        drop(full);
         let io = |e| CommonsenseError::io(path, e);
-        self.file.seek(SeekFrom::Start(0)).map_err(io)?;
-        self.file.write_all(&header.encode()).map_err(io)?;
-        self.file.sync_all().map_err(io)?;
+        let (mut file, crc, result) = writing
+            .join()
+            .map_err(|_| io(std::io::Error::other("the writing thread failed")))?;
+        result.map_err(io)?;
+        header.file_len = at;
+        header.data_crc = crc.finalize();
+        header.sections = sections;
+        header.header_crc = header.compute_crc();
+        file.seek(SeekFrom::Start(0)).map_err(io)?;
+        file.write_all(&header.encode()).map_err(io)?;
+        file.sync_all().map_err(io)?;
         Ok(header.file_len)
     }
 }
