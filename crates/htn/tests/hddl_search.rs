@@ -6,33 +6,20 @@
 use candor_htn::check::check_plan;
 use candor_htn::hddl::read_hddl_domain;
 use candor_htn::plan::NodeKind;
-use candor_htn::{plan, Domain, Options, Outcome, Problem, State};
+use candor_htn::{Domain, Options, Outcome, Problem};
 use candor_kb::{Symbol, Term};
+
+mod common;
+use common::first as actions;
+
+fn run(domain: &Domain, problem: &Problem) -> Outcome {
+    common::run(domain, problem, &Options::default())
+}
 
 fn read(domain: &str, problem: &str) -> (Domain, Problem) {
     let d = read_hddl_domain(domain, "domain.hddl").unwrap();
     let p = d.read_problem(problem, "problem.hddl").unwrap();
     (d.domain, p)
-}
-
-fn run(domain: &Domain, problem: &Problem) -> Outcome {
-    let state = State::new(
-        problem
-            .facts
-            .iter()
-            .map(|f| (f.clone(), Symbol::new("Given"))),
-    );
-    plan(domain, problem, state, &Options::default())
-}
-
-fn actions(domain: &Domain, problem: &Problem) -> Vec<String> {
-    let out = run(domain, problem);
-    let p = out
-        .plans
-        .first()
-        .unwrap_or_else(|| panic!("{:?}", out.failure_message()));
-    check_plan(domain, problem, p).unwrap();
-    p.actions().iter().map(|a| a.to_string()).collect()
 }
 
 const DEPOT: &str = "

@@ -9,8 +9,10 @@ use candor_htn::check::check_plan;
 use candor_htn::hddl::read_hddl_domain;
 use candor_htn::sexpr::Case;
 use candor_htn::shop::read_shop;
-use candor_htn::{plan, Domain, Mode, Options, Outcome, Problem, State};
-use candor_kb::Symbol;
+use candor_htn::{Domain, Mode, Options, Problem};
+
+mod common;
+use common::{first, run};
 
 fn data(rel: &str) -> String {
     std::fs::read_to_string(
@@ -24,26 +26,6 @@ fn data(rel: &str) -> String {
 fn shop(rel: &str) -> (Domain, Vec<Problem>) {
     let mut f = read_shop(&data(rel), rel, Case::Fold).unwrap();
     (f.domains.remove(0), f.problems)
-}
-
-fn run(domain: &Domain, problem: &Problem, options: &Options) -> Outcome {
-    let state = State::new(
-        problem
-            .facts
-            .iter()
-            .map(|f| (f.clone(), Symbol::new("Given"))),
-    );
-    plan(domain, problem, state, options)
-}
-
-fn first(domain: &Domain, problem: &Problem) -> Vec<String> {
-    let out = run(domain, problem, &Options::default());
-    let p = out
-        .plans
-        .first()
-        .unwrap_or_else(|| panic!("{:?}", out.failure_message()));
-    check_plan(domain, problem, p).unwrap();
-    p.actions().iter().map(|a| a.to_string()).collect()
 }
 
 #[test]
