@@ -153,6 +153,9 @@ pub(crate) struct InternedEdge<'a> {
     pub(crate) strings: [EdgeText<'a>; 6],
 }
 
+/// Room reserved for an edge's own pooled strings, in bytes.
+const POOLED_BYTES_PER_EDGE: usize = 32;
+
 /// Where one pooled string of the index comes from.
 #[derive(Clone, Copy)]
 enum PoolEntry {
@@ -293,8 +296,16 @@ impl IndexBuilder {
     /// Makes room for `more` edges at once if the system grants it, so the
     /// edge table is not copied (or remapped, which stops every thread for a
     /// TLB flush) as it grows; without the room it simply grows as needed.
+    /// The same goes for the pooled strings they bring: about one (a
+    /// surface text) per edge, of some tens of bytes. (mimalloc, which the
+    /// `candor` binary uses, copies a large block to grow it.)
     pub(crate) fn reserve_edges(&mut self, more: usize) {
         let _ = self.edges.try_reserve(more);
+        let _ = self.pool.entries.try_reserve(more);
+        let _ = self
+            .pool
+            .own
+            .try_reserve(more.saturating_mul(POOLED_BYTES_PER_EDGE));
     }
 
     /// The tables parser threads intern into before handing edges to `add_interned`.
