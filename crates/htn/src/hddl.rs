@@ -20,6 +20,8 @@ pub const TYPE_PRED: &str = ":type";
 pub struct HddlDomain {
     /// The compiled domain.
     pub domain: Domain,
+    /// The declared argument types of each task and action.
+    call_types: FxHashMap<Symbol, Vec<Symbol>>,
     /// Each type's supertypes (itself included).
     supertypes: FxHashMap<Symbol, Vec<Symbol>>,
     /// The constants, with their types.
@@ -387,9 +389,10 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     let mut constants = Vec::new();
     let mut op_types = FxHashMap::default();
     let mut method_types = FxHashMap::default();
-    // Declared argument types of predicates and tasks, and the typed
-    // parameters of each action and method.
+    // Declared argument types of predicates, and of tasks and actions (what
+    // can be called), and the typed parameters of each action and method.
     let mut signatures: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
+    let mut call_types: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
     let mut op_params: FxHashMap<Symbol, Vec<(u32, Symbol)>> = FxHashMap::default();
     let mut method_params: FxHashMap<(Symbol, usize), Vec<(u32, Symbol)>> = FxHashMap::default();
     let mut dom = Domain {
@@ -441,7 +444,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     None => Vec::new(),
                 };
                 dom.task_arity.insert(Symbol::new(n), types.len());
-                signatures.insert(Symbol::new(n), types);
+                call_types.insert(Symbol::new(n), types);
             }
             ":requirements" | ":method" | ":action" => {}
             ":functions" => return Err(s.unsupported("numeric fluents (:functions)")),
@@ -660,6 +663,17 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     }
     for op in dom.operators.values_mut() {
         let typed = op_params.remove(&op.name).unwrap_or_default();
+        let declared: Option<Vec<Symbol>> = op
+            .params
+            .iter()
+            .map(|p| match p {
+                Pat::Var(v) => typed.iter().find(|(w, _)| w == v).map(|(_, t)| *t),
+                _ => None,
+            })
+            .collect();
+        call_types
+            .entry(op.name)
+            .or_insert(declared.unwrap_or_default());
         let known = op_checked.get(&op.name);
         let arriving: Vec<(u32, bool)> = op
             .params
@@ -674,7 +688,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
         op.pre = typing.arrange(written, Vec::new(), &arriving, &typed);
     }
     for (task, methods) in dom.methods.iter_mut() {
-        let declared = signatures.get(task);
+        let declared = call_types.get(task);
         for (at, m) in methods.iter_mut().enumerate() {
             let key = (*task, at);
             let typed = method_params.remove(&key).unwrap_or_default();
@@ -710,22 +724,27 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     }
     Ok(HddlDomain {
         domain: dom,
+        call_types,
         supertypes,
         constants,
     })
 }
 
+/// True when every object of type `a` is of type `b`.
+fn within(supertypes: &FxHashMap<Symbol, Vec<Symbol>>, a: Symbol, b: Symbol) -> bool {
+    a == b || b.as_str() == "object" || supertypes.get(&a).is_some_and(|s| s.contains(&b))
+}
+
 /// What arranging a precondition needs to know of the domain's types.
 struct Arranging<'a> {
     supertypes: &'a FxHashMap<Symbol, Vec<Symbol>>,
-    /// Declared argument types of predicates and tasks.
+    /// Declared argument types of predicates.
     signatures: &'a FxHashMap<Symbol, Vec<Symbol>>,
 }
 
 impl Arranging<'_> {
-    /// True when every object of type `a` is of type `b`.
     fn within(&self, a: Symbol, b: Symbol) -> bool {
-        a == b || self.supertypes.get(&a).is_some_and(|s| s.contains(&b))
+        within(self.supertypes, a, b)
     }
 
     /// A precondition as one conjunction in an order the left-to-right
@@ -812,6 +831,35 @@ impl Arranging<'_> {
 }
 
 impl HddlDomain {
+    /// Every initial task's arguments are objects of the types its task or
+    /// action declares: the planner relies on declared types.
+    fn check_argument_types(&self, tasks: &TaskTree, objects: &[(Symbol, Symbol)]) -> Result<()> {
+        let type_of: FxHashMap<Symbol, Symbol> = objects.iter().copied().collect();
+        let mut problem = Ok(());
+        tasks.visit_tasks(&mut |pat, span| {
+            let (Pat::Const(task), Ok(())) = (pat, &problem) else {
+                return;
+            };
+            let Some(declared) = task.functor().and_then(|n| self.call_types.get(&n)) else {
+                return;
+            };
+            for (arg, want) in task.args().iter().zip(declared) {
+                let message = match arg.as_sym().map(|o| (o, type_of.get(&o))) {
+                    Some((_, Some(&have))) if within(&self.supertypes, have, *want) => continue,
+                    Some((o, Some(have))) => format!("in {task}, {o} is a {have}, not a {want}"),
+                    Some((o, None)) => format!("in {task}, {o} is not an object of the problem"),
+                    None => format!("in {task}, {arg} is not an object"),
+                };
+                problem = Err(HtnError::Invalid {
+                    at: span.clone(),
+                    message,
+                });
+                return;
+            }
+        });
+        problem
+    }
+
     fn type_facts(
         &self,
         object: Symbol,
@@ -930,6 +978,7 @@ impl HddlDomain {
             }
         }
         validate_tasks(&self.domain, &tasks)?;
+        self.check_argument_types(&tasks, &objects)?;
         let mut typed = Vec::new();
         let mut seen = FxHashSet::default();
         for (o, t) in objects {

@@ -260,3 +260,24 @@ fn a_plan_decomposed_thousands_deep_is_checked_and_printed() {
         .join()
         .unwrap();
 }
+
+#[test]
+fn an_initial_task_with_an_argument_of_the_wrong_type_is_an_error() {
+    let d = read_hddl_domain(DEPOT, "domain.hddl").unwrap();
+    let error = |tasks: &str| {
+        d.read_problem(&depot_problem(tasks), "problem.hddl")
+            .unwrap_err()
+            .to_string()
+    };
+    let e = error("(t1 (operate crate1))");
+    assert!(e.contains("crate1 is a crate, not a place"), "{e}");
+    assert!(e.contains("problem.hddl:3:"), "{e}");
+    let e = error("(t1 (work crate1))");
+    assert!(e.contains("crate1 is a crate, not a hoist"), "{e}");
+    let e = error("(t1 (work hoist9))");
+    assert!(e.contains("hoist9 is not an object of the problem"), "{e}");
+    // A subtype is of its supertypes' types.
+    assert!(d
+        .read_problem(&depot_problem("(t1 (handle hoist1))"), "problem.hddl")
+        .is_ok());
+}
