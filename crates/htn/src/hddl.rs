@@ -8,6 +8,7 @@ use rustc_hash::{FxHashMap, FxHashSet};
 use crate::compile::{cond_vars, unbound_in_effects};
 use crate::domain::{Branch, Cond, Domain, Effect, Expr, Method, Operator, Problem, TaskTree};
 use crate::error::{HtnError, Result, Span};
+use crate::lift::VarTypes;
 use crate::pattern::{Pat, VarTable};
 use crate::sexpr::{read_all, Case, Sx};
 use crate::validate::validate_tasks;
@@ -387,14 +388,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     let mut predicates: FxHashMap<Symbol, usize> = FxHashMap::default();
     let mut parents: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
     let mut constants = Vec::new();
-    let mut op_types = FxHashMap::default();
-    let mut method_types = FxHashMap::default();
-    // Declared argument types of predicates, and of tasks and actions (what
-    // can be called), and the typed parameters of each action and method.
-    let mut signatures: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
-    let mut call_types: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
-    let mut op_params: FxHashMap<Symbol, Vec<(u32, Symbol)>> = FxHashMap::default();
-    let mut method_params: FxHashMap<(Symbol, usize), Vec<(u32, Symbol)>> = FxHashMap::default();
+    let mut declared = Declarations::default();
     let mut dom = Domain {
         name,
         ..Domain::default()
@@ -426,7 +420,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                         let types: Vec<Symbol> =
                             typed_list(&pi[1..])?.into_iter().map(|(_, t)| t).collect();
                         predicates.insert(Symbol::new(n), types.len());
-                        signatures.insert(Symbol::new(n), types);
+                        declared.predicates.insert(Symbol::new(n), types);
                     }
                 }
             }
@@ -444,7 +438,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     None => Vec::new(),
                 };
                 dom.task_arity.insert(Symbol::new(n), types.len());
-                call_types.insert(Symbol::new(n), types);
+                declared.calls.insert(Symbol::new(n), types);
             }
             ":requirements" | ":method" | ":action" => {}
             ":functions" => return Err(s.unsupported("numeric fluents (:functions)")),
@@ -496,8 +490,8 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     });
                 }
                 let name = Symbol::new(n);
-                op_params.insert(name, f.typed(&params));
-                op_types.insert(name, std::mem::take(&mut f.types));
+                declared.op_params.insert(name, f.typed(&params));
+                declared.op_vars.insert(name, std::mem::take(&mut f.types));
                 dom.operators.insert(
                     name,
                     Operator {
@@ -572,8 +566,10 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 }
                 let name = Symbol::new(n);
                 let methods = dom.methods.entry(tsym).or_default();
-                method_params.insert((tsym, methods.len()), typed);
-                method_types.insert((tsym, methods.len()), std::mem::take(&mut f.types));
+                declared.method_params.insert((tsym, methods.len()), typed);
+                declared
+                    .method_vars
+                    .insert((tsym, methods.len()), std::mem::take(&mut f.types));
                 methods.push(Method {
                     task: tsym,
                     name,
@@ -614,120 +610,152 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
         }
         supertypes.insert(t, seen);
     }
-    let mut lifted = crate::lift::lifted_atoms(
-        &dom,
-        &crate::lift::Typing {
-            supertypes: &supertypes,
-            operators: &op_types,
-            methods: &method_types,
-        },
-    );
-    let typing = Arranging {
-        supertypes: &supertypes,
-        signatures: &signatures,
-    };
-    // An action's parameter needs no check when every method calling it
-    // passes a variable declared of its type or narrower.
-    let mut op_checked: FxHashMap<Symbol, Vec<bool>> = FxHashMap::default();
-    for (task, methods) in &dom.methods {
-        for (at, m) in methods.iter().enumerate() {
-            let types = method_types.get(&(*task, at));
-            m.branches[0].tasks.visit_tasks(&mut |call, _| {
-                let Some(op) = call.functor().and_then(|n| dom.operators.get(&n)) else {
-                    return;
-                };
-                let typed = op_params.get(&op.name);
-                let args = crate::lift::atom_parts(call)
-                    .map(|(_, a)| a)
-                    .unwrap_or_default();
-                let known = op_checked
-                    .entry(op.name)
-                    .or_insert_with(|| vec![true; op.params.len()]);
-                for (i, ok) in known.iter_mut().enumerate() {
-                    let want = op.params.get(i).and_then(|p| match p {
-                        Pat::Var(v) => typed?.iter().find(|(w, _)| w == v).map(|(_, t)| *t),
-                        _ => None,
-                    });
-                    let given = match args.get(i) {
-                        Some(Pat::Var(w)) => types.and_then(|t| t.get(w)).copied(),
-                        _ => None,
-                    };
-                    *ok &= match (given, want) {
-                        (Some(g), Some(w)) => typing.within(g, w),
-                        (_, None) => true,
-                        (None, Some(_)) => false,
-                    };
-                }
-            });
-        }
-    }
-    for op in dom.operators.values_mut() {
-        let typed = op_params.remove(&op.name).unwrap_or_default();
-        let declared: Option<Vec<Symbol>> = op
-            .params
-            .iter()
-            .map(|p| match p {
-                Pat::Var(v) => typed.iter().find(|(w, _)| w == v).map(|(_, t)| *t),
-                _ => None,
-            })
-            .collect();
-        call_types
-            .entry(op.name)
-            .or_insert(declared.unwrap_or_default());
-        let known = op_checked.get(&op.name);
-        let arriving: Vec<(u32, bool)> = op
-            .params
-            .iter()
-            .enumerate()
-            .filter_map(|(i, p)| match p {
-                Pat::Var(v) => Some((*v, known.is_some_and(|k| k[i]))),
-                _ => None,
-            })
-            .collect();
-        let written = std::mem::replace(&mut op.pre, Cond::True);
-        op.pre = typing.arrange(written, Vec::new(), &arriving, &typed);
-    }
-    for (task, methods) in dom.methods.iter_mut() {
-        let declared = call_types.get(task);
-        for (at, m) in methods.iter_mut().enumerate() {
-            let key = (*task, at);
-            let typed = method_params.remove(&key).unwrap_or_default();
-            let arriving: Vec<(u32, bool)> = m
-                .params
-                .iter()
-                .enumerate()
-                .filter_map(|(i, p)| match p {
-                    Pat::Var(v) => {
-                        let mine = typed.iter().find(|(w, _)| w == v).map(|(_, t)| *t);
-                        let theirs = declared.and_then(|d| d.get(i)).copied();
-                        Some((
-                            *v,
-                            match (theirs, mine) {
-                                (Some(t), Some(m)) => typing.within(t, m),
-                                (_, None) => true,
-                                (None, Some(_)) => false,
-                            },
-                        ))
-                    }
-                    _ => None,
-                })
-                .collect();
-            let branch = &mut m.branches[0];
-            let written = std::mem::replace(&mut branch.pre, Cond::True);
-            branch.pre = typing.arrange(
-                written,
-                lifted.remove(&key).unwrap_or_default(),
-                &arriving,
-                &typed,
-            );
-        }
-    }
+    let call_types = declared.finish_preconditions(&mut dom, &supertypes);
     Ok(HddlDomain {
         domain: dom,
         call_types,
         supertypes,
         constants,
     })
+}
+
+/// What an HDDL domain declares about types, gathered while it is read.
+#[derive(Default)]
+struct Declarations {
+    /// Argument types of each predicate.
+    predicates: FxHashMap<Symbol, Vec<Symbol>>,
+    /// Argument types of each task, and (once finished) each action.
+    calls: FxHashMap<Symbol, Vec<Symbol>>,
+    /// Every variable's type, per action.
+    op_vars: FxHashMap<Symbol, VarTypes>,
+    /// Every variable's type, per method (task, position among its methods).
+    method_vars: FxHashMap<(Symbol, usize), VarTypes>,
+    /// The typed parameters of each action.
+    op_params: FxHashMap<Symbol, Vec<(u32, Symbol)>>,
+    /// The typed parameters of each method.
+    method_params: FxHashMap<(Symbol, usize), Vec<(u32, Symbol)>>,
+}
+
+impl Declarations {
+    /// Gives every action and method its final precondition: the atoms
+    /// lifted into it from its subtasks, and the type checks its
+    /// declarations do not already guarantee, in the order `arrange` sets.
+    /// Returns the argument types of every task and action.
+    fn finish_preconditions(
+        mut self,
+        dom: &mut Domain,
+        supertypes: &FxHashMap<Symbol, Vec<Symbol>>,
+    ) -> FxHashMap<Symbol, Vec<Symbol>> {
+        let mut lifted = crate::lift::lifted_atoms(
+            dom,
+            &crate::lift::Typing {
+                supertypes,
+                operators: &self.op_vars,
+                methods: &self.method_vars,
+            },
+        );
+        let typing = Arranging {
+            supertypes,
+            signatures: &self.predicates,
+        };
+        // An action's parameter needs no check when every method calling it
+        // passes a variable declared of its type or narrower.
+        let mut op_checked: FxHashMap<Symbol, Vec<bool>> = FxHashMap::default();
+        for (task, methods) in &dom.methods {
+            for (at, m) in methods.iter().enumerate() {
+                let types = self.method_vars.get(&(*task, at));
+                m.branches[0].tasks.visit_tasks(&mut |call, _| {
+                    let Some(op) = call.functor().and_then(|n| dom.operators.get(&n)) else {
+                        return;
+                    };
+                    let typed = self.op_params.get(&op.name);
+                    let args = crate::lift::atom_parts(call)
+                        .map(|(_, a)| a)
+                        .unwrap_or_default();
+                    let known = op_checked
+                        .entry(op.name)
+                        .or_insert_with(|| vec![true; op.params.len()]);
+                    for (i, ok) in known.iter_mut().enumerate() {
+                        let want = op.params.get(i).and_then(|p| match p {
+                            Pat::Var(v) => typed?.iter().find(|(w, _)| w == v).map(|(_, t)| *t),
+                            _ => None,
+                        });
+                        let given = match args.get(i) {
+                            Some(Pat::Var(w)) => types.and_then(|t| t.get(w)).copied(),
+                            _ => None,
+                        };
+                        *ok &= match (given, want) {
+                            (Some(g), Some(w)) => typing.within(g, w),
+                            (_, None) => true,
+                            (None, Some(_)) => false,
+                        };
+                    }
+                });
+            }
+        }
+        for op in dom.operators.values_mut() {
+            let typed = self.op_params.remove(&op.name).unwrap_or_default();
+            let declared: Option<Vec<Symbol>> = op
+                .params
+                .iter()
+                .map(|p| match p {
+                    Pat::Var(v) => typed.iter().find(|(w, _)| w == v).map(|(_, t)| *t),
+                    _ => None,
+                })
+                .collect();
+            self.calls
+                .entry(op.name)
+                .or_insert(declared.unwrap_or_default());
+            let known = op_checked.get(&op.name);
+            let arriving: Vec<(u32, bool)> = op
+                .params
+                .iter()
+                .enumerate()
+                .filter_map(|(i, p)| match p {
+                    Pat::Var(v) => Some((*v, known.is_some_and(|k| k[i]))),
+                    _ => None,
+                })
+                .collect();
+            let written = std::mem::replace(&mut op.pre, Cond::True);
+            op.pre = typing.arrange(written, Vec::new(), &arriving, &typed);
+        }
+        for (task, methods) in dom.methods.iter_mut() {
+            let declared = self.calls.get(task);
+            for (at, m) in methods.iter_mut().enumerate() {
+                let key = (*task, at);
+                let typed = self.method_params.remove(&key).unwrap_or_default();
+                let arriving: Vec<(u32, bool)> = m
+                    .params
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, p)| match p {
+                        Pat::Var(v) => {
+                            let mine = typed.iter().find(|(w, _)| w == v).map(|(_, t)| *t);
+                            let theirs = declared.and_then(|d| d.get(i)).copied();
+                            Some((
+                                *v,
+                                match (theirs, mine) {
+                                    (Some(t), Some(m)) => typing.within(t, m),
+                                    (_, None) => true,
+                                    (None, Some(_)) => false,
+                                },
+                            ))
+                        }
+                        _ => None,
+                    })
+                    .collect();
+                let branch = &mut m.branches[0];
+                let written = std::mem::replace(&mut branch.pre, Cond::True);
+                branch.pre = typing.arrange(
+                    written,
+                    lifted.remove(&key).unwrap_or_default(),
+                    &arriving,
+                    &typed,
+                );
+            }
+        }
+        self.calls
+    }
 }
 
 /// True when every object of type `a` is of type `b`.
