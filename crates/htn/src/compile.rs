@@ -5,7 +5,7 @@ use candor_kb::{Goal, Pred, Symbol, Term};
 use rustc_hash::FxHashSet;
 
 use crate::domain::{builtin_named, Cond, Effect, Expr, Fun, TaskTree};
-use crate::error::{HtnError, Result};
+use crate::error::{HtnError, Result, Span};
 use crate::pattern::{Pat, VarTable};
 use crate::sexpr::{Sx, SxKind};
 
@@ -292,8 +292,35 @@ impl<'a> Compiler<'a> {
     }
 }
 
+/// An operator's effects may use only the variables its parameters or its
+/// precondition bind: the first one neither binds is an error.
+pub fn check_effect_vars(
+    operator: &str,
+    params: &[Pat],
+    pre: &Cond,
+    effects: &[Effect],
+    vars: &VarTable,
+    at: &Span,
+) -> Result<()> {
+    let mut bound = FxHashSet::default();
+    params.iter().for_each(|p| {
+        p.visit_vars(&mut |v| {
+            bound.insert(v);
+        })
+    });
+    cond_vars(pre, &mut bound);
+    match unbound_in_effects(effects, &bound) {
+        Some(v) => Err(HtnError::UnboundEffect {
+            at: at.clone(),
+            operator: operator.into(),
+            var: vars.name(v).to_string(),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// The variables a condition can bind, approximately: every variable in it.
-pub fn cond_vars(cond: &Cond, out: &mut FxHashSet<u32>) {
+fn cond_vars(cond: &Cond, out: &mut FxHashSet<u32>) {
     match cond {
         Cond::True => {}
         Cond::Atom { args, .. } | Cond::Builtin(_, args) => args.iter().for_each(|p| {
@@ -319,7 +346,7 @@ pub fn cond_vars(cond: &Cond, out: &mut FxHashSet<u32>) {
 }
 
 /// The variables of effects that neither the head nor the precondition binds.
-pub fn unbound_in_effects(effects: &[Effect], bound: &FxHashSet<u32>) -> Option<u32> {
+fn unbound_in_effects(effects: &[Effect], bound: &FxHashSet<u32>) -> Option<u32> {
     for e in effects {
         let found = match e {
             Effect::Add(p)

@@ -5,7 +5,7 @@
 use candor_kb::{Builtin, Pred, Symbol, Term};
 use rustc_hash::{FxHashMap, FxHashSet};
 
-use crate::compile::{cond_vars, unbound_in_effects};
+use crate::compile::check_effect_vars;
 use crate::domain::{Branch, Cond, Domain, Effect, Expr, Method, Operator, Problem, TaskTree};
 use crate::error::{HtnError, Result, Span};
 use crate::lift::VarTypes;
@@ -360,9 +360,8 @@ fn subtasks(
     Ok(TaskTree::Ordered(out))
 }
 
-/// Reads an HDDL domain.
-pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
-    let forms = read_all(text, file, Case::Fold)?;
+/// The `(define (KIND name) …)` form of a file: its name and its items.
+fn define_form<'f>(forms: &'f [Sx], file: &str, kind: &str) -> Result<(String, &'f [Sx])> {
     let define = forms
         .iter()
         .find(|f| {
@@ -375,7 +374,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 line: 1,
                 column: 1,
             },
-            message: "no (define (domain …)) in the file".into(),
+            message: format!("no (define ({kind} …)) in the file"),
         })?;
     let items = define.list().unwrap_or_default();
     let name = items
@@ -383,8 +382,15 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
         .and_then(|d| d.list())
         .and_then(|d| d.get(1))
         .and_then(Sx::sym)
-        .unwrap_or("domain")
+        .unwrap_or(kind)
         .to_string();
+    Ok((name, items))
+}
+
+/// Reads an HDDL domain.
+pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
+    let forms = read_all(text, file, Case::Fold)?;
+    let (name, items) = define_form(&forms, file, "domain")?;
     let mut predicates: FxHashMap<Symbol, usize> = FxHashMap::default();
     let mut parents: FxHashMap<Symbol, Vec<Symbol>> = FxHashMap::default();
     let mut constants = Vec::new();
@@ -475,20 +481,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 }
                 // Deletions first, so that an atom both deleted and added holds.
                 effects.sort_by_key(|e| !matches!(e, Effect::Del(_)));
-                let mut bound = FxHashSet::default();
-                params.iter().for_each(|p| {
-                    p.visit_vars(&mut |v| {
-                        bound.insert(v);
-                    })
-                });
-                cond_vars(&pre, &mut bound);
-                if let Some(v) = unbound_in_effects(&effects, &bound) {
-                    return Err(HtnError::UnboundEffect {
-                        at: s.span.clone(),
-                        operator: n.into(),
-                        var: f.vars.name(v).to_string(),
-                    });
-                }
+                check_effect_vars(n, &params, &pre, &effects, &f.vars, &s.span)?;
                 let name = Symbol::new(n);
                 declared.op_params.insert(name, f.typed(&params));
                 declared.op_vars.insert(name, std::mem::take(&mut f.types));
@@ -911,28 +904,7 @@ impl HddlDomain {
     /// Reads an HDDL problem for this domain.
     pub fn read_problem(&self, text: &str, file: &str) -> Result<Problem> {
         let forms = read_all(text, file, Case::Fold)?;
-        let define = forms
-            .iter()
-            .find(|f| {
-                f.list()
-                    .is_some_and(|i| i.first().is_some_and(|h| h.is("define")))
-            })
-            .ok_or_else(|| HtnError::Invalid {
-                at: Span {
-                    file: file.into(),
-                    line: 1,
-                    column: 1,
-                },
-                message: "no (define (problem …)) in the file".into(),
-            })?;
-        let items = define.list().unwrap_or_default();
-        let name = items
-            .get(1)
-            .and_then(|d| d.list())
-            .and_then(|d| d.get(1))
-            .and_then(Sx::sym)
-            .unwrap_or("problem")
-            .to_string();
+        let (name, items) = define_form(&forms, file, "problem")?;
         let mut facts = Vec::new();
         let mut objects: Vec<(Symbol, Symbol)> = self.constants.clone();
         let mut tasks = TaskTree::Ordered(Vec::new());

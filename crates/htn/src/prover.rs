@@ -77,23 +77,7 @@ impl<'a> Prover<'a> {
 
     /// Every answer of `cond` in the frame at `base`, in order; stops after `limit`.
     pub fn answers(&mut self, cond: &Cond, base: u32, limit: usize) -> Vec<Answer> {
-        let mark = self.env.mark();
-        let sup = self.support.len();
-        let mut out = Vec::new();
-        let _ = self.prove(cond, base, &mut |p| {
-            out.push(Answer {
-                bindings: p.env.since(mark),
-                support: p.support[sup..].to_vec(),
-            });
-            if out.len() >= limit {
-                Flow::Break(())
-            } else {
-                Flow::Continue(())
-            }
-        });
-        self.env.undo(mark);
-        self.support.truncate(sup);
-        out
+        self.answers_after(cond, base, 0, limit)
     }
 
     /// Answers of `cond` after the first `skip`, at most `limit` of them.
@@ -104,11 +88,42 @@ impl<'a> Prover<'a> {
         skip: usize,
         limit: usize,
     ) -> Vec<Answer> {
+        self.collect(skip, limit, |p, k| p.prove(cond, base, k))
+    }
+
+    /// Every answer of `cond`; when it has none and is a conjunction, also
+    /// the index of the first conjunct that no answer got past.
+    pub fn answers_or_blocker(
+        &mut self,
+        cond: &Cond,
+        base: u32,
+        limit: usize,
+    ) -> (Vec<Answer>, Option<usize>) {
+        let Cond::And(cs) = cond else {
+            let a = self.answers(cond, base, limit);
+            let blocked = a.is_empty().then_some(0);
+            return (a, blocked);
+        };
+        let mut reached = 0;
+        let out = self.collect(0, limit, |p, k| p.chain(cs, 0, base, &mut reached, k));
+        let blocked = out.is_empty().then_some(reached);
+        (out, blocked)
+    }
+
+    /// The answers `search` reaches (each with the bindings and facts it
+    /// added), after the first `skip`, at most `limit`; the prover is left
+    /// as it was.
+    fn collect(
+        &mut self,
+        skip: usize,
+        limit: usize,
+        search: impl FnOnce(&mut Prover<'a>, &mut dyn FnMut(&mut Prover<'a>) -> Flow) -> Flow,
+    ) -> Vec<Answer> {
         let mark = self.env.mark();
         let sup = self.support.len();
         let mut out = Vec::new();
         let mut seen = 0usize;
-        let _ = self.prove(cond, base, &mut |p| {
+        let _ = search(self, &mut |p| {
             seen += 1;
             if seen <= skip {
                 return Flow::Continue(());
@@ -126,40 +141,6 @@ impl<'a> Prover<'a> {
         self.env.undo(mark);
         self.support.truncate(sup);
         out
-    }
-
-    /// Every answer of `cond`; when it has none and is a conjunction, also
-    /// the index of the first conjunct that no answer got past.
-    pub fn answers_or_blocker(
-        &mut self,
-        cond: &Cond,
-        base: u32,
-        limit: usize,
-    ) -> (Vec<Answer>, Option<usize>) {
-        let Cond::And(cs) = cond else {
-            let a = self.answers(cond, base, limit);
-            let blocked = a.is_empty().then_some(0);
-            return (a, blocked);
-        };
-        let mark = self.env.mark();
-        let sup = self.support.len();
-        let mut out = Vec::new();
-        let mut reached = 0;
-        let _ = self.chain(cs, 0, base, &mut reached, &mut |p| {
-            out.push(Answer {
-                bindings: p.env.since(mark),
-                support: p.support[sup..].to_vec(),
-            });
-            if out.len() >= limit {
-                Flow::Break(())
-            } else {
-                Flow::Continue(())
-            }
-        });
-        self.env.undo(mark);
-        self.support.truncate(sup);
-        let blocked = out.is_empty().then_some(reached);
-        (out, blocked)
     }
 
     fn chain(

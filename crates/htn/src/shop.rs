@@ -4,7 +4,7 @@
 use candor_kb::{Pred, Symbol, Term};
 use rustc_hash::FxHashSet;
 
-use crate::compile::{cond_vars, unbound_in_effects, Compiler};
+use crate::compile::{check_effect_vars, Compiler};
 use crate::domain::{Axiom, Branch, Cond, Domain, Expr, Method, Operator, Problem, TaskTree};
 use crate::error::{HtnError, Result};
 use crate::pattern::Pat;
@@ -169,20 +169,7 @@ fn operator(item: &Sx, parts: &[Sx], defined: &FxHashSet<Pred>) -> Result<Operat
         Some(sx) => c.expr(sx)?,
         None => Expr::Pat(Pat::Const(Term::Int(1))),
     };
-    let mut bound = FxHashSet::default();
-    params.iter().for_each(|p| {
-        p.visit_vars(&mut |v| {
-            bound.insert(v);
-        })
-    });
-    cond_vars(&pre, &mut bound);
-    if let Some(v) = unbound_in_effects(&effects, &bound) {
-        return Err(HtnError::UnboundEffect {
-            at: item.span.clone(),
-            operator: name.to_string(),
-            var: c.vars.name(v).to_string(),
-        });
-    }
+    check_effect_vars(name.as_str(), &params, &pre, &effects, &c.vars, &item.span)?;
     Ok(Operator {
         internal: name.as_str().starts_with("!!"),
         name,
