@@ -10,14 +10,16 @@
 
 use std::sync::Arc;
 
-use candor_kb::{read_term, Context, Symbol};
-use candor_prefs::{
-    Activity, Episode, EpisodeKind, FileStore, Medication, PrefsKnowledge, Reasoner, Situation,
-    DOMAIN_FILES,
-};
+use candor_kb::Context;
+use candor_prefs::{Episode, FileStore, PrefsKnowledge, Reasoner, Situation, DOMAIN_FILES};
 
 const DOMAIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
 const WEEK: f64 = 7.0 * 86_400.0;
+/// The paper's correction, as the reasoner stores it.
+const CORRECTION: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../scenarios/correction/levodopa-right-before.episode.krf"
+);
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args()
@@ -35,28 +37,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         PrefsKnowledge::from_context(kb.clone())?,
         FileStore::open(&path)?,
     );
-    reasoner.learn(&Episode {
-        name: "ann-last-week-correction".into(),
-        person: "ann".into(),
-        kind: EpisodeKind::Correction,
-        at: now - WEEK - 3600.0,
-        medication: Medication {
-            name: Symbol::new("Levodopa"),
-            constraints: vec![Symbol::new("takenBeforeActivity")],
-        },
-        activity: Activity {
-            name: Symbol::new("appt"),
-            kind: Symbol::new("PhysicalTherapy"),
-            day: Symbol::new("Wednesday"),
-            slot: Symbol::new("noon"),
-        },
-        slots_before: 0,
-        refused_slots_before: Some(1),
-        preference: read_term(
-            "(prefers user (medicationBeforeActivityBy Levodopa 0))",
-            "<example>",
-        )?,
-    })?;
+    let mut correction = Episode::parse_krf(&std::fs::read_to_string(CORRECTION)?, CORRECTION)?;
+    correction.at = now - WEEK - 3600.0;
+    reasoner.learn(&correction)?;
     let mut week = Context::child(&kb);
     week.load_str(
         r#"(isa Ropinirole Medication) (takenBeforeActivity Ropinirole)

@@ -486,29 +486,11 @@ mod tests {
     use super::*;
 
     fn levodopa_correction() -> Episode {
-        Episode {
-            name: "ann-1".into(),
-            person: "ann".into(),
-            kind: EpisodeKind::Correction,
-            at: 1_765_000_000.0,
-            medication: Medication {
-                name: Symbol::new("Levodopa"),
-                constraints: vec![Symbol::new("takenBeforeActivity")],
-            },
-            activity: Activity {
-                name: Symbol::new("appt"),
-                kind: Symbol::new("PhysicalTherapy"),
-                day: Symbol::new("Wednesday"),
-                slot: Symbol::new("noon"),
-            },
-            slots_before: 0,
-            refused_slots_before: Some(1),
-            preference: read_term(
-                "(prefers user (medicationBeforeActivityBy Levodopa 0))",
-                "t",
-            )
-            .unwrap(),
-        }
+        Episode::parse_krf(
+            include_str!("../../../scenarios/correction/levodopa-right-before.episode.krf"),
+            "levodopa-right-before.episode.krf",
+        )
+        .unwrap()
     }
 
     #[test]

@@ -3,8 +3,8 @@
 
 #![allow(dead_code)]
 
-use candor_kb::{read_term, Symbol, Term};
-use candor_prefs::{Activity, Episode, EpisodeKind, Medication};
+use candor_kb::{read_term, Term};
+use candor_prefs::Episode;
 
 /// The pill-sorting knowledge folder.
 pub const DOMAIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
@@ -19,25 +19,18 @@ pub fn term(text: &str) -> Term {
 }
 
 /// Last week's correction: Levodopa immediately before physical therapy,
-/// not one slot before.
+/// not one slot before (scenarios/correction/levodopa-right-before.episode.krf).
 pub fn levodopa_correction(person: &str) -> Episode {
-    Episode {
-        name: format!("{person}-week1-correction"),
-        person: person.into(),
-        kind: EpisodeKind::Correction,
-        at: WEEK1,
-        medication: Medication {
-            name: Symbol::new("Levodopa"),
-            constraints: vec![Symbol::new("takenBeforeActivity")],
-        },
-        activity: Activity {
-            name: Symbol::new("appt"),
-            kind: Symbol::new("PhysicalTherapy"),
-            day: Symbol::new("Wednesday"),
-            slot: Symbol::new("noon"),
-        },
-        slots_before: 0,
-        refused_slots_before: Some(1),
-        preference: term("(prefers user (medicationBeforeActivityBy Levodopa 0))"),
-    }
+    let mut e =
+        Episode::parse_krf(LEVODOPA_CORRECTION, "levodopa-right-before.episode.krf").unwrap();
+    e.name = format!("{person}-week1-correction");
+    e.person = person.into();
+    e.at = WEEK1;
+    e
 }
+
+/// The paper's correction, as stored.
+const LEVODOPA_CORRECTION: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../scenarios/correction/levodopa-right-before.episode.krf"
+));
