@@ -273,6 +273,21 @@ fn atom_pat(pred: Pred, args: &[Pat]) -> Pat {
     }
 }
 
+/// The task network of a method or of a problem's `:htn`: its
+/// `:ordered-subtasks`, or its `:subtasks` ordered by `:ordering`.
+fn network_of(vars: &mut VarTable, owner: &Sx, kw: &FxHashMap<String, &Sx>) -> Result<TaskTree> {
+    match kw.get(":ordered-subtasks").or(kw.get(":ordered-tasks")) {
+        Some(t) => subtasks(vars, owner, Some(t), None, true),
+        None => subtasks(
+            vars,
+            owner,
+            kw.get(":subtasks").or(kw.get(":tasks")),
+            kw.get(":ordering"),
+            false,
+        ),
+    }
+}
+
 /// The subtasks of `:ordered-subtasks`, or of `:subtasks` ordered by
 /// `:ordering`, in their one total order.
 fn subtasks(
@@ -525,17 +540,7 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     Some(p) => f.cond(p)?,
                     None => Cond::True,
                 };
-                let (tasks, ordering, ordered) =
-                    if let Some(t) = kw.get(":ordered-subtasks").or(kw.get(":ordered-tasks")) {
-                        (Some(t), None, true)
-                    } else {
-                        (
-                            kw.get(":subtasks").or(kw.get(":tasks")),
-                            kw.get(":ordering"),
-                            false,
-                        )
-                    };
-                let tree = subtasks(&mut f.vars, s, tasks, ordering, ordered)?;
+                let tree = network_of(&mut f.vars, s, &kw)?;
                 // Typed when its precondition is arranged, once atoms are
                 // lifted into it from its subtasks.
                 let typed = f.typed(&params);
@@ -944,17 +949,7 @@ impl HddlDomain {
                         return Err(s.unsupported("parameters of the initial task network"));
                     }
                     let mut vars = VarTable::default();
-                    let (t, o, ordered) =
-                        if let Some(t) = kw.get(":ordered-subtasks").or(kw.get(":ordered-tasks")) {
-                            (Some(t), None, true)
-                        } else {
-                            (
-                                kw.get(":subtasks").or(kw.get(":tasks")),
-                                kw.get(":ordering"),
-                                false,
-                            )
-                        };
-                    tasks = subtasks(&mut vars, s, t, o, ordered)?;
+                    tasks = network_of(&mut vars, s, &kw)?;
                     if !vars.is_empty() {
                         return Err(bad(s, "the initial tasks must be ground"));
                     }
