@@ -15,6 +15,10 @@ use candor_commonsense::{
     import_conceptnet, ConceptId, ConceptUri, ImportOptions, Index, IndexBuilder,
 };
 
+// The allocator of the `candor` binary, whose import this times.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// A seeded generator, so both peers see the same concepts in the same order.
 struct XorShift(u64);
 
@@ -193,6 +197,34 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     let ours = percentiles(samples);
 
+    // The look-up's parts, to show where its time goes: each dependent read
+    // of a random place in a file larger than the caches costs a cache and
+    // a TLB miss, and each part below is a chain of such reads.
+    let ids: Vec<ConceptId> = keys
+        .iter()
+        .map(|key| index.concept_by_key(key).ok_or("concept vanished"))
+        .collect::<Result<_, _>>()?;
+    let part = |read: &dyn Fn(usize) -> Result<usize, Box<dyn Error>>| {
+        let mut samples = Vec::with_capacity(ids.len());
+        let mut sink = 0usize;
+        for i in 0..ids.len() {
+            let t = Instant::now();
+            sink = sink.wrapping_add(read(i)?);
+            samples.push(t.elapsed().as_nanos() as u64);
+        }
+        std::hint::black_box(sink);
+        Ok::<_, Box<dyn Error>>(percentiles(samples))
+    };
+    let key_to_concept = part(&|i| Ok(index.concept_by_key(&keys[i]).map_or(0, |c| c.0 as usize)))?;
+    let concept_to_key = part(&|i| Ok(index.concept_key(ids[i])?.len()))?;
+    let edge_records = part(&|i| {
+        let mut sum = 0;
+        for edge in index.out_edges_iter(ids[i])? {
+            sum += edge?.end.0 as usize;
+        }
+        Ok(sum)
+    })?;
+
     let db = work.join("bench.sqlite");
     let cpu_before = cpu_seconds();
     let (rows, sqlite_time) = build_sqlite(input, &db)?;
@@ -236,6 +268,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         theirs.p50 / 1e3,
         theirs.p99 / 1e3,
         theirs.mean / 1e3
+    );
+    println!(
+        "  index parts, p50: key -> concept (fst) {:.2} us; concept -> key (2 reads) {:.2} us; concept -> out-edge records {:.2} us",
+        key_to_concept.p50 / 1e3,
+        concept_to_key.p50 / 1e3,
+        edge_records.p50 / 1e3
     );
     println!(
         "  ratio (sqlite / index): p50 {:.1}x  p99 {:.1}x  mean {:.1}x",

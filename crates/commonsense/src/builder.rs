@@ -11,6 +11,7 @@ use crate::concept::{ConceptUri, PartOfSpeech};
 use crate::error::CommonsenseError;
 use crate::format::{EdgeRecord, Header, Section, HEADER_LEN, NONE, SECTION_COUNT, VERSION};
 use crate::strings::{join_id, split_id, text_hash, Shard, ShardedStrings, SHARDS};
+use crate::writeback;
 
 /// An edge to add to the index, borrowed from whatever the importer read.
 #[derive(Clone, Copy, Debug)]
@@ -672,10 +673,13 @@ impl<'p, 'scope> SectionWriter<'p, 'scope> {
         let writing = scope.spawn(move || {
             let mut crc = crc32fast::Hasher::new();
             let mut result = Ok(());
+            let mut written_to = HEADER_LEN as u64;
             for mut buffer in to_write {
                 if result.is_ok() {
                     crc.update(&buffer);
                     result = file.write_all(&buffer);
+                    writeback::start(&file, written_to, buffer.len());
+                    written_to += buffer.len() as u64;
                 }
                 buffer.clear();
                 let _ = written.send(buffer);

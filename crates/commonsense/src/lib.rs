@@ -37,6 +37,7 @@ mod progress;
 mod search;
 mod strings;
 mod wordnet;
+mod writeback;
 
 pub use builder::{IndexBuilder, IndexStats, NewEdge};
 pub use concept::{concept_key, split_key, ConceptUri, PartOfSpeech};
