@@ -121,6 +121,10 @@ impl PreferenceStore for UserStore {
             .collect())
     }
 
+    fn forget_case(&mut self, name: &str, at: f64) -> Result<bool, PrefsError> {
+        UserStore::forget_case(self, name, at).map_err(store_error)
+    }
+
     fn save_pool(&mut self, name: &str, krf: &str) -> Result<(), PrefsError> {
         UserStore::save_pool(self, name, krf).map_err(store_error)
     }

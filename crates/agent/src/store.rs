@@ -54,11 +54,12 @@ CREATE TABLE IF NOT EXISTS log (
     body    TEXT NOT NULL
 );
 CREATE TABLE IF NOT EXISTS cases (
-    id      INTEGER PRIMARY KEY,
-    person  INTEGER REFERENCES people(id),
-    name    TEXT NOT NULL,
-    krf     TEXT NOT NULL,
-    created REAL NOT NULL
+    id        INTEGER PRIMARY KEY,
+    person    INTEGER REFERENCES people(id),
+    name      TEXT NOT NULL,
+    krf       TEXT NOT NULL,
+    created   REAL NOT NULL,
+    forgotten REAL
 );
 CREATE TABLE IF NOT EXISTS pools (
     id      INTEGER PRIMARY KEY,
@@ -221,7 +222,10 @@ impl UserStore {
         // preference commits switch to FULL so they also survive power loss.
         self.conn
             .execute_batch("PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON; BEGIN IMMEDIATE;")?;
-        let created = self.conn.execute_batch(SCHEMA);
+        let created = self
+            .conn
+            .execute_batch(SCHEMA)
+            .and_then(|()| self.add_forgotten_column());
         match created {
             Ok(()) => self.conn.execute_batch("COMMIT"),
             Err(e) => {
@@ -229,6 +233,21 @@ impl UserStore {
                 Err(e)
             }
         }
+    }
+
+    /// A database made before cases could be forgotten gains the column;
+    /// its cases are all in use.
+    fn add_forgotten_column(&self) -> rusqlite::Result<()> {
+        let has_it: bool = self.conn.query_row(
+            "SELECT count(*) FROM pragma_table_info('cases') WHERE name = 'forgotten'",
+            [],
+            |r| r.get::<_, i64>(0).map(|n| n > 0),
+        )?;
+        if has_it {
+            return Ok(());
+        }
+        self.conn
+            .execute_batch("ALTER TABLE cases ADD COLUMN forgotten REAL")
     }
 
     /// The database file.
@@ -498,13 +517,15 @@ impl UserStore {
         Ok(())
     }
 
-    /// Every stored case as (person's name if any, case name, `.krf` text), oldest first.
+    /// Every case in use as (person's name if any, case name, `.krf` text),
+    /// oldest first; forgotten ones stay in the table but are left out.
     pub fn cases(&self) -> Result<Vec<(Option<String>, String, String)>, AgentError> {
         let mut stmt = self
             .conn
             .prepare(
                 "SELECT people.name, cases.name, cases.krf FROM cases
-                 LEFT JOIN people ON people.id = cases.person ORDER BY cases.id",
+                 LEFT JOIN people ON people.id = cases.person
+                 WHERE cases.forgotten IS NULL ORDER BY cases.id",
             )
             .map_err(|e| self.fail(e))?;
         let rows = stmt
@@ -512,6 +533,18 @@ impl UserStore {
             .map_err(|e| self.fail(e))?;
         rows.collect::<rusqlite::Result<Vec<_>>>()
             .map_err(|e| self.fail(e))
+    }
+
+    /// Marks the case `name` forgotten at `at`; false when no case in use has that name.
+    pub fn forget_case(&mut self, name: &str, at: f64) -> Result<bool, AgentError> {
+        let changed = self
+            .conn
+            .execute(
+                "UPDATE cases SET forgotten = ?2 WHERE name = ?1 AND forgotten IS NULL",
+                params![name, at],
+            )
+            .map_err(|e| self.fail(e))?;
+        Ok(changed > 0)
     }
 
     /// Stores (or replaces) a SAGE generalization pool as `.krf` text.
@@ -764,6 +797,50 @@ mod tests {
         );
         assert_eq!(store.pool("prefs").unwrap().as_deref(), Some("(pool b)"));
         assert_eq!(store.pool("none").unwrap(), None);
+    }
+
+    #[test]
+    fn a_forgotten_case_stays_in_the_table_but_out_of_use() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("u.db");
+        let mut store = UserStore::open(&path).unwrap();
+        store.add_case(None, "a", "(caseName a)").unwrap();
+        store.add_case(None, "b", "(caseName b)").unwrap();
+        assert!(store.forget_case("a", 5.0).unwrap());
+        assert!(!store.forget_case("a", 6.0).unwrap());
+        drop(store);
+        let store = UserStore::open(&path).unwrap();
+        let names: Vec<String> = store.cases().unwrap().into_iter().map(|c| c.1).collect();
+        assert_eq!(names, ["b"]);
+        let kept: i64 = store
+            .conn
+            .query_row(
+                "SELECT count(*) FROM cases WHERE forgotten = 5.0",
+                [],
+                |r| r.get(0),
+            )
+            .unwrap();
+        assert_eq!(kept, 1);
+    }
+
+    #[test]
+    fn a_database_from_before_forgetting_gains_the_column_and_keeps_its_cases() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("old.db");
+        let old = Connection::open(&path).unwrap();
+        old.execute_batch(
+            "PRAGMA journal_mode=WAL;
+             CREATE TABLE people (id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, created REAL NOT NULL);
+             CREATE TABLE cases (id INTEGER PRIMARY KEY, person INTEGER REFERENCES people(id),
+                                 name TEXT NOT NULL, krf TEXT NOT NULL, created REAL NOT NULL);
+             INSERT INTO cases (person, name, krf, created) VALUES (NULL, 'old', '(caseName old)', 1.0);",
+        )
+        .unwrap();
+        drop(old);
+        let mut store = UserStore::open(&path).unwrap();
+        assert_eq!(store.cases().unwrap().len(), 1);
+        assert!(store.forget_case("old", 2.0).unwrap());
+        assert!(store.cases().unwrap().is_empty());
     }
 
     #[test]

@@ -33,7 +33,8 @@ pub enum PrefsCommand {
         #[arg(long)]
         history: bool,
     },
-    /// Forget one preference; print what was withdrawn with it and must be re-planned.
+    /// Forget one preference, the cases that showed it and what was inferred
+    /// from them; print all that, what was withdrawn with it and what must be re-planned.
     Forget {
         /// The person.
         #[arg(long)]
@@ -210,6 +211,12 @@ pub fn run(cmd: PrefsCommand) -> Result<(), Box<dyn std::error::Error>> {
                     Ok(reasoner.forget_pref(&user, &preference, &facts, now())?)
                 })?;
             println!("forgot {preference}");
+            for case in &forgetting.cases {
+                println!("forgot case {case}");
+            }
+            for inferred in &forgetting.inferred {
+                println!("forgot inferred {inferred}");
+            }
             for fact in &forgetting.withdrawn {
                 println!("withdrawn {fact}");
             }

@@ -59,6 +59,14 @@ impl FileStore {
                         krf: krf.to_string(),
                     })?;
                 }
+                (Some("forgottenCase"), [Term::Str(name), at]) => {
+                    let at = at
+                        .as_number()
+                        .ok_or_else(|| bad("malformed forgotten case"))?;
+                    if !store.memory.forget_case(name, at)? {
+                        return Err(bad(&format!("no stored case {name} to forget")));
+                    }
+                }
                 (Some("storedPool"), [Term::Str(name), Term::Str(krf)]) => {
                     store.pools.push(name.to_string());
                     store.memory.save_pool(name, krf)?;
@@ -93,7 +101,7 @@ impl FileStore {
                 out.push('\n');
             }
         }
-        for case in self.memory.cases()? {
+        for (case, forgotten) in self.memory.all_cases() {
             let fact = Term::app(
                 "storedCase",
                 [
@@ -104,6 +112,11 @@ impl FileStore {
             );
             out.push_str(&fact.to_string());
             out.push('\n');
+            if let Some(at) = forgotten {
+                let fact = Term::app("forgottenCase", [Term::string(&case.name), number(*at)]);
+                out.push_str(&fact.to_string());
+                out.push('\n');
+            }
         }
         for name in &self.pools {
             if let Some(krf) = self.memory.pool(name)? {
@@ -148,6 +161,14 @@ impl PreferenceStore for FileStore {
 
     fn cases(&self) -> Result<Vec<StoredCase>, PrefsError> {
         self.memory.cases()
+    }
+
+    fn forget_case(&mut self, name: &str, at: f64) -> Result<bool, PrefsError> {
+        let forgot = self.memory.forget_case(name, at)?;
+        if forgot {
+            self.write()?;
+        }
+        Ok(forgot)
     }
 
     fn save_pool(&mut self, name: &str, krf: &str) -> Result<(), PrefsError> {
@@ -296,6 +317,30 @@ mod tests {
             Some("(casePartition \"x\" y)")
         );
         assert_eq!(back.people(), ["ann"]);
+    }
+
+    #[test]
+    fn a_forgotten_case_stays_on_record_but_out_of_use_after_reopening() {
+        let path = temp("forgotten");
+        let mut store = FileStore::open(&path).unwrap();
+        for name in ["ann-1", "ann-2"] {
+            store
+                .add_case(&StoredCase {
+                    person: "ann".into(),
+                    name: name.into(),
+                    krf: format!("(caseName {name})"),
+                })
+                .unwrap();
+        }
+        assert!(store.forget_case("ann-1", 20.0).unwrap());
+        assert!(!store.forget_case("ann-1", 21.0).unwrap());
+        let back = FileStore::open(&path).unwrap();
+        let names = |s: &FileStore| -> Vec<String> {
+            s.cases().unwrap().into_iter().map(|c| c.name).collect()
+        };
+        assert_eq!(names(&back), ["ann-2"]);
+        assert_eq!(back.memory.all_cases()[0].1, Some(20.0));
+        assert_eq!(back.memory.all_cases().len(), 2);
     }
 
     #[test]

@@ -7,6 +7,9 @@
 //! Mind): every episode becomes a case in SAGE pools (one per person plus a
 //! population pool), and MAC/FAC retrieval over them turns a probe of the
 //! new situation into `prefers` candidate inferences with scores.
+//! Forgetting a preference also forgets the cases that showed it and
+//! retires what analogy inferred from them; nothing is deleted, only
+//! taken out of use.
 //!
 //! It owns none of the words or thresholds: contradiction
 //! (`exclusivePreference`), the confidence threshold, the sorting-order

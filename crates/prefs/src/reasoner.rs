@@ -62,7 +62,13 @@ pub struct Hypothesis {
 /// What forgetting a preference withdrew.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Forgetting {
-    /// The facts truth maintenance withdrew with it.
+    /// The person's cases that showed the preference, now forgotten: they
+    /// leave the person's and the population's pools.
+    pub cases: Vec<String>,
+    /// The person's preferences inferred by analogy from those cases,
+    /// retired with it.
+    pub inferred: Vec<Term>,
+    /// The facts truth maintenance withdrew with them.
     pub withdrawn: Vec<Term>,
     /// The withdrawn facts whose predicates the plan rests on (`replanWhenWithdrawn`): re-plan these.
     pub replan: Vec<Term>,
@@ -626,12 +632,16 @@ impl<S: PreferenceStore> Reasoner<S> {
         Ok(SourceExplanation { text, label, case })
     }
 
-    /// Forgets a preference through truth maintenance: the week's context
-    /// (`week` holds the domain rules and the week's facts) with the
-    /// person's preferences is forward-chained, the preference is
-    /// retracted, and every fact derived from it that has no other support
-    /// is withdrawn. The withdrawn facts of the `replanWhenWithdrawn`
-    /// predicates are what must be re-planned. The store retires the preference.
+    /// Forgets a preference, and what was learned from it, through truth
+    /// maintenance. The person's cases that showed the preference are
+    /// forgotten, so analogy no longer draws on them, and the preferences
+    /// inferred from those cases go with it. The week's context (`week`
+    /// holds the domain rules and the week's facts) with the person's
+    /// preferences is forward-chained, those preferences are retracted,
+    /// and every fact derived from them that has no other support is
+    /// withdrawn. The withdrawn facts of the `replanWhenWithdrawn`
+    /// predicates are what must be re-planned. The store retires the
+    /// preferences and forgets the cases; both stay on record.
     pub fn forget(
         &mut self,
         person: &str,
@@ -639,13 +649,25 @@ impl<S: PreferenceStore> Reasoner<S> {
         week: &Arc<Context>,
         at: f64,
     ) -> Result<Forgetting, PrefsError> {
-        if !self
-            .preferences(person)?
-            .iter()
-            .any(|r| &r.term == preference)
-        {
+        let held = self.preferences(person)?;
+        if !held.iter().any(|r| &r.term == preference) {
             return Err(not_held(person, preference));
         }
+        let cases: Vec<String> = self
+            .episode_index()?
+            .episodes
+            .iter()
+            .filter(|e| e.person == person && &e.preference == preference)
+            .map(|e| e.name.clone())
+            .collect();
+        let inferred: Vec<Term> = held
+            .iter()
+            .filter(|r| {
+                &r.term != preference
+                    && matches!(&r.provenance, Provenance::Analogy { case, .. } if cases.contains(case))
+            })
+            .map(|r| r.term.clone())
+            .collect();
         let mut context = self.context(person, week)?;
         context.derive()?;
         let derived: Vec<Term> = context
@@ -653,7 +675,9 @@ impl<S: PreferenceStore> Reasoner<S> {
             .into_iter()
             .map(|(t, _)| t)
             .collect();
-        context.retract(preference);
+        for term in std::iter::once(preference).chain(&inferred) {
+            context.retract(term);
+        }
         let withdrawn: Vec<Term> = derived
             .into_iter()
             .filter(|t| !context.contains(t))
@@ -669,8 +693,44 @@ impl<S: PreferenceStore> Reasoner<S> {
             .filter(|t| t.functor().is_some_and(|f| replan_preds.contains(&f)))
             .cloned()
             .collect();
-        self.store.retire(person, preference, at)?;
-        Ok(Forgetting { withdrawn, replan })
+        for term in std::iter::once(preference).chain(&inferred) {
+            self.store.retire(person, term, at)?;
+        }
+        if !cases.is_empty() {
+            for name in &cases {
+                self.store.forget_case(name, at)?;
+            }
+            self.rebuild_pools(person)?;
+        }
+        Ok(Forgetting {
+            cases,
+            inferred,
+            withdrawn,
+            replan,
+        })
+    }
+
+    /// Builds the pools of `person` and of the population again from the
+    /// cases still in use, in the order they were learned, so that they
+    /// are what they would be had the forgotten cases never been learned.
+    fn rebuild_pools(&mut self, person: &str) -> Result<(), PrefsError> {
+        self.episodes = OnceCell::new();
+        let episodes = self.episode_index()?.episodes.clone();
+        for (owner, whose) in [
+            (person_pool(person), Some(person)),
+            (person_pool(POPULATION), None),
+        ] {
+            let mut pools = OwnerPools::new(&owner);
+            for episode in episodes
+                .iter()
+                .filter(|e| whose.is_none_or(|p| e.person == p))
+            {
+                pools.add(episode, &self.sage, &self.vocabulary)?;
+            }
+            pools.save(&mut self.store)?;
+            self.pools.insert(owner, pools);
+        }
+        Ok(())
     }
 }
 

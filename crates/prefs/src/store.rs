@@ -19,7 +19,8 @@ pub struct StoredCase {
     pub krf: String,
 }
 
-/// Storage for preference records (never deleted: retired), cases and SAGE pools as `.krf` text.
+/// Storage for preference records (never deleted: retired), cases (never
+/// deleted: forgotten) and SAGE pools as `.krf` text.
 pub trait PreferenceStore {
     /// Every record of `person`, oldest first, retired ones included.
     fn history(&self, person: &str) -> Result<Vec<PreferenceRecord>, PrefsError>;
@@ -29,8 +30,11 @@ pub trait PreferenceStore {
     fn retire(&mut self, person: &str, term: &Term, at: f64) -> Result<bool, PrefsError>;
     /// Stores a case.
     fn add_case(&mut self, case: &StoredCase) -> Result<(), PrefsError>;
-    /// Every stored case, oldest first.
+    /// Every case in use (not forgotten), oldest first.
     fn cases(&self) -> Result<Vec<StoredCase>, PrefsError>;
+    /// Marks the case `name` forgotten at `at`: kept for the record, but no
+    /// longer given by `cases`; false when no case in use has that name.
+    fn forget_case(&mut self, name: &str, at: f64) -> Result<bool, PrefsError>;
     /// Stores (or replaces) a pool's `.krf` text.
     fn save_pool(&mut self, name: &str, krf: &str) -> Result<(), PrefsError>;
     /// The pool named `name`, if stored.
@@ -41,7 +45,8 @@ pub trait PreferenceStore {
 #[derive(Clone, Debug, Default)]
 pub struct MemoryStore {
     records: FxHashMap<String, Vec<PreferenceRecord>>,
-    cases: Vec<StoredCase>,
+    /// Each case with when it was forgotten, if it was.
+    cases: Vec<(StoredCase, Option<f64>)>,
     pools: FxHashMap<String, String>,
 }
 
@@ -49,6 +54,11 @@ impl MemoryStore {
     /// An empty store.
     pub fn new() -> MemoryStore {
         MemoryStore::default()
+    }
+
+    /// Every case ever stored, oldest first, with when it was forgotten.
+    pub fn all_cases(&self) -> &[(StoredCase, Option<f64>)] {
+        &self.cases
     }
 }
 
@@ -81,12 +91,30 @@ impl PreferenceStore for MemoryStore {
     }
 
     fn add_case(&mut self, case: &StoredCase) -> Result<(), PrefsError> {
-        self.cases.push(case.clone());
+        self.cases.push((case.clone(), None));
         Ok(())
     }
 
     fn cases(&self) -> Result<Vec<StoredCase>, PrefsError> {
-        Ok(self.cases.clone())
+        Ok(self
+            .cases
+            .iter()
+            .filter(|(_, forgotten)| forgotten.is_none())
+            .map(|(case, _)| case.clone())
+            .collect())
+    }
+
+    fn forget_case(&mut self, name: &str, at: f64) -> Result<bool, PrefsError> {
+        let mut forgot = false;
+        for (_, forgotten) in self
+            .cases
+            .iter_mut()
+            .filter(|(case, forgotten)| case.name == name && forgotten.is_none())
+        {
+            *forgotten = Some(at);
+            forgot = true;
+        }
+        Ok(forgot)
     }
 
     fn save_pool(&mut self, name: &str, krf: &str) -> Result<(), PrefsError> {

@@ -9,7 +9,8 @@ use std::sync::Arc;
 
 use candor_kb::{Context, Symbol, Term};
 use candor_prefs::{
-    Episode, EpisodeKind, MemoryStore, PrefsKnowledge, Reasoner, Situation, INFERRED_BY_ANALOGY,
+    Episode, EpisodeKind, MemoryStore, PreferenceStore, PrefsKnowledge, Reasoner, Situation,
+    INFERRED_BY_ANALOGY,
 };
 
 fn domain() -> Arc<Context> {
@@ -224,6 +225,72 @@ fn forgetting_a_preference_withdraws_what_rested_on_it() {
         .unwrap_err()
         .to_string()
         .contains("holds no such preference"));
+}
+
+#[test]
+fn forgetting_a_corrected_preference_forgets_its_case_and_what_analogy_drew_from_it() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let week2 = week(&domain, WEEK2);
+    let situation = Situation::from_context(&week2).unwrap();
+    let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    assert!(
+        hypotheses
+            .iter()
+            .any(|h| h.used && h.preference == inferred),
+        "{hypotheses:?}"
+    );
+
+    let corrected = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
+    let forgetting = reasoner
+        .forget("ann", &corrected, &week2, WEEK1 + WEEK + 60.0)
+        .unwrap();
+    assert_eq!(forgetting.cases, ["ann-week1-correction"]);
+    assert_eq!(forgetting.inferred, std::slice::from_ref(&inferred));
+    // The inferred preference's consequences in the new week go with it.
+    assert!(
+        forgetting
+            .replan
+            .contains(&term("(requiredAt Ropinirole Friday evening)")),
+        "{:?}",
+        forgetting.replan
+    );
+    assert!(reasoner.preferences("ann").unwrap().is_empty());
+    assert!(reasoner.store().cases().unwrap().is_empty());
+    // Analogy has nothing left to draw on, in this session or a later one.
+    let again = reasoner
+        .infer("ann", &situation, WEEK1 + WEEK + 120.0)
+        .unwrap();
+    assert!(again.is_empty(), "{again:?}");
+    let store = reasoner.into_store();
+    let mut later = Reasoner::new(PrefsKnowledge::from_context(domain.clone()).unwrap(), store);
+    let later_guess = later.infer("ann", &situation, WEEK1 + 2.0 * WEEK).unwrap();
+    assert!(later_guess.is_empty(), "{later_guess:?}");
+    // Both preferences stay on record, retired.
+    let history = later.store().history("ann").unwrap();
+    assert_eq!(history.len(), 2);
+    assert!(history.iter().all(|r| !r.is_current()));
+}
+
+#[test]
+fn forgetting_one_persons_case_leaves_another_persons_in_the_population() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    reasoner.learn(&levodopa_correction("bob")).unwrap();
+    let corrected = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
+    let week2 = week(&domain, WEEK2);
+    let forgetting = reasoner
+        .forget("ann", &corrected, &week2, WEEK1 + 60.0)
+        .unwrap();
+    assert_eq!(forgetting.cases, ["ann-week1-correction"]);
+    let situation = Situation::from_context(&week2).unwrap();
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    let h = &hypotheses[0];
+    assert_eq!(h.case.as_deref(), Some("bob-week1-correction"), "{h:?}");
+    assert!((h.confidence - 0.8).abs() < 1e-9, "{h:?}");
 }
 
 #[test]
