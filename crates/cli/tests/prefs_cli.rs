@@ -5,14 +5,17 @@ mod common;
 
 use common::candor;
 
-#[test]
-fn a_correction_is_remembered_inferred_from_and_forgotten() {
-    let dir = std::env::temp_dir().join(format!("candor-prefs-cli-{}", std::process::id()));
+/// A folder of its own for one test, and the user database's path in it.
+fn fresh_db(test: &str) -> (std::path::PathBuf, String) {
+    let dir = std::env::temp_dir().join(format!("candor-prefs-cli-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let db = dir.join("users.db");
-    let _ = std::fs::remove_file(&db);
-    let db = db.to_str().unwrap();
+    let db = dir.join("users.db").to_str().unwrap().to_owned();
+    (dir, db)
+}
 
+/// Week 1: the paper's Levodopa correction, confirmed, learned into `db`.
+fn learn_the_correction(db: &str) {
     let (ok, _, err) = candor(
         &[
             "run",
@@ -25,15 +28,27 @@ fn a_correction_is_remembered_inferred_from_and_forgotten() {
         "",
     );
     assert!(ok, "{err}");
+}
+
+/// Week 2: a new medication and activity; the person hesitates. What the robot said.
+fn new_week(db: &str) -> String {
     let (ok, out, err) = candor(
         &["run", "scenarios/analogy/new-week.krf", "--db", db],
         "{\"t\": 30, \"event\": \"hesitated\", \"seconds\": 16}\n",
     );
     assert!(ok, "{err}");
-    assert!(
-        out.contains("Try placing a Ropinirole pill in the evening on Friday."),
-        "{out}"
-    );
+    out
+}
+
+const ANALOGY_HINT: &str = "Try placing a Ropinirole pill in the evening on Friday.";
+
+#[test]
+fn a_correction_is_remembered_inferred_from_and_forgotten() {
+    let (dir, db) = fresh_db("inferred");
+    let db = db.as_str();
+    learn_the_correction(db);
+    let out = new_week(db);
+    assert!(out.contains(ANALOGY_HINT), "{out}");
 
     let (ok, out, err) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
     assert!(ok, "{err}");
@@ -74,37 +89,15 @@ fn a_correction_is_remembered_inferred_from_and_forgotten() {
     );
     let (_, out, _) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
     assert!(!out.contains("Ropinirole"), "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn forgetting_a_correction_forgets_what_the_next_week_learned_from_it() {
-    let dir = std::env::temp_dir().join(format!("candor-prefs-cli-forget-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let db = dir.join("users.db");
-    let _ = std::fs::remove_file(&db);
-    let db = db.to_str().unwrap();
-    let week2 = |db: &str| {
-        let (ok, out, err) = candor(
-            &["run", "scenarios/analogy/new-week.krf", "--db", db],
-            "{\"t\": 30, \"event\": \"hesitated\", \"seconds\": 16}\n",
-        );
-        assert!(ok, "{err}");
-        out
-    };
-    let (ok, _, err) = candor(
-        &[
-            "run",
-            "scenarios/correction/levodopa-closer.krf",
-            "--events",
-            "scenarios/correction/levodopa-closer.events.jsonl",
-            "--db",
-            db,
-        ],
-        "",
-    );
-    assert!(ok, "{err}");
-    let analogy_hint = "Try placing a Ropinirole pill in the evening on Friday.";
-    assert!(week2(db).contains(analogy_hint));
+    let (dir, db) = fresh_db("forget");
+    let db = db.as_str();
+    learn_the_correction(db);
+    assert!(new_week(db).contains(ANALOGY_HINT));
 
     let (ok, out, err) = candor(
         &[
@@ -133,9 +126,8 @@ fn forgetting_a_correction_forgets_what_the_next_week_learned_from_it() {
     let (_, out, _) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
     assert!(out.contains("user has no preferences"), "{out}");
     // The next week is as if the correction had never been made.
-    let out = week2(db);
-    assert!(!out.contains(analogy_hint), "{out}");
-    let fresh = dir.join("fresh.db");
-    assert_eq!(out, week2(fresh.to_str().unwrap()));
+    let out = new_week(db);
+    assert!(!out.contains(ANALOGY_HINT), "{out}");
+    assert_eq!(out, new_week(dir.join("fresh.db").to_str().unwrap()));
     let _ = std::fs::remove_dir_all(&dir);
 }
