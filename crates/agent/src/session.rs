@@ -13,7 +13,7 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use candor_dialogue::{say, understand, Act, DialogueContext, Level, Lexicon, Placement};
+use candor_dialogue::{say, understand, Act, DialogueContext, Lexicon, Placement};
 use candor_kb::{Context, Pred, Source, Symbol, Term};
 
 use crate::cues::CueTracker;
@@ -652,11 +652,8 @@ impl Session {
         if !asked && self.last_hint.as_ref() == Some(&(help.focus.clone(), help.level)) {
             return Ok(());
         }
-        // The realizer has no words of its own for a demonstration: the robot
-        // says the gesture's sentence while it shows the step.
-        let spoken_level = Level::from_name(help.level.as_str()).unwrap_or(Level::Gesture);
-        let utterance = say(&self.lexicon, &help.focus, spoken_level)?;
-        let points = matches!(help.robot_action.as_str(), "point" | "highlight");
+        let utterance = say(&self.lexicon, &help.focus, help.level)?;
+        let points = self.lexicon.hint_points(help.level);
         let point = utterance
             .point
             .or_else(|| points.then(|| self.position_of(&help.focus)).flatten())

@@ -350,3 +350,38 @@ fn a_confirmed_time_of_day_replaces_the_medication_knowledge() {
         plan.plan
     );
 }
+
+#[test]
+fn help_that_keeps_failing_ends_in_a_demonstration_that_points_at_the_step() {
+    let mut session = common::session("paper/state8.krf", None);
+    let script = [
+        r#"{"t": 20.0, "event": "hesitated", "seconds": 30}"#,
+        r#"{"t": 40.0, "event": "hesitated", "seconds": 40}"#,
+        r#"{"t": 60.0, "event": "said", "text": "I am stuck, show me"}"#,
+    ];
+    let mut hints = Vec::new();
+    for (n, line) in script.iter().enumerate() {
+        for action in session.handle_line(line, n + 1) {
+            if let Action::Say {
+                level, point, text, ..
+            } = action
+            {
+                hints.push((level.unwrap_or_default(), point, text));
+            }
+        }
+    }
+    let levels: Vec<&str> = hints.iter().map(|h| h.0.as_str()).collect();
+    assert_eq!(levels.last(), Some(&"demonstration"), "{hints:?}");
+    // The assistance model's top level is spoken from the lexicon's own
+    // demonstration templates, and points where the step is.
+    let (_, point, text) = hints.last().unwrap();
+    assert_eq!(
+        text,
+        "Try removing a Levodopa from here, at noon on Wednesday."
+    );
+    let point = point.as_ref().expect("a demonstration points");
+    assert_eq!(
+        (point.day.as_str(), point.slot.as_str()),
+        ("Wednesday", "noon")
+    );
+}

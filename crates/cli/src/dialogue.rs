@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use candor_dialogue::{confirm, say, understand, DialogueContext, Level, Lexicon};
+use candor_dialogue::{confirm, say, understand, DialogueContext, Lexicon};
 use candor_kb::read_term;
 
 /// Where the lexicon and vocabulary are looked for when `--knowledge` is not given.
@@ -14,7 +14,8 @@ pub struct SayArgs {
     /// The action term, such as '(addPill Levodopa 3 0)', or a (prefers user …)
     /// or (correction …) term to ask back as a confirmation question.
     pub term: String,
-    /// The assistance level: supportive, non-directive, directive or gesture.
+    /// The hint level, one the lexicon has templates for: supportive,
+    /// non-directive, directive, gesture or demonstration in the bundled one.
     #[arg(long, default_value = "directive")]
     pub level: String,
     /// The knowledge folder holding vocabulary.krf and lexicon.krf.
@@ -62,10 +63,12 @@ fn load_lexicon(path: Option<&Path>) -> Result<Lexicon, Box<dyn std::error::Erro
 /// Runs `candor say`.
 pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
     let lexicon = load_lexicon(args.knowledge.as_deref())?;
-    let level = Level::from_name(&args.level).ok_or_else(|| {
+    let level = lexicon.hint_level(&args.level).ok_or_else(|| {
+        let known: Vec<&str> = lexicon.hint_levels().iter().map(|l| l.as_str()).collect();
         format!(
-            "unknown level {:?}: use supportive, non-directive, directive or gesture",
-            args.level
+            "unknown level {:?}: the lexicon has {}",
+            args.level,
+            known.join(", ")
         )
     })?;
     let term = read_term(&args.term, "<term>")?;
@@ -88,7 +91,7 @@ pub fn run_say(args: SayArgs) -> Result<(), Box<dyn std::error::Error>> {
         let mut out = serde_json::json!({
             "action": "say",
             "text": said.text,
-            "level": said.level.name(),
+            "level": said.level.as_str(),
             "focus": said.focus.to_string(),
         });
         if let Some((day, slot)) = said.point {

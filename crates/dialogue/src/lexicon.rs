@@ -15,6 +15,11 @@ use crate::template::Template;
 /// The files of the pill-sorting knowledge folder the lexicon is read from.
 pub const KNOWLEDGE_FILES: [&str; 2] = ["vocabulary.krf", "lexicon.krf"];
 
+/// The largest day or slot index a lexicon may give: a grid is days by
+/// slots, and a typo such as `(dayIndex Monday 10000)` should be an error,
+/// not ten thousand missing days.
+const MAX_GRID_INDEX: usize = 365;
+
 /// What a word or phrase of the lexicon means.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Meaning {
@@ -84,6 +89,10 @@ pub struct Lexicon {
     pub(crate) activity_noun: FxHashMap<Symbol, String>,
     pub(crate) order_phrase: FxHashMap<Symbol, String>,
     pub(crate) hint_templates: FxHashMap<(Symbol, Symbol), Template>,
+    /// The levels with hint templates, in the order the lexicon first gives them.
+    pub(crate) hint_levels: Vec<Symbol>,
+    /// The levels whose hints point at the step's grid position.
+    pub(crate) hint_points: Vec<Symbol>,
     pub(crate) explanation_templates: FxHashMap<Symbol, Template>,
     pub(crate) confirm_templates: FxHashMap<Symbol, Template>,
     pub(crate) confirm_distance_phrase: BTreeMap<i64, String>,
@@ -189,8 +198,8 @@ impl Lexicon {
             Ok(())
         })?;
 
-        let days = facts.indexed("dayIndex", 7)?;
-        let slots = facts.indexed("slotIndex", 4)?;
+        let days = facts.indexed("dayIndex")?;
+        let slots = facts.indexed("slotIndex")?;
 
         let mut slot_starts = Vec::new();
         facts.each("slotStartsAt", 2, |fact, args| {
@@ -249,12 +258,23 @@ impl Lexicon {
         })?;
 
         let mut hint_templates = FxHashMap::default();
+        let mut hint_levels = Vec::new();
         facts.each("hintTemplate", 3, |fact, args| {
             let template = facts.template(fact, &args[2])?;
-            hint_templates.insert(
-                (facts.sym(fact, &args[0])?, facts.sym(fact, &args[1])?),
-                template,
-            );
+            let level = facts.sym(fact, &args[0])?;
+            if !hint_levels.contains(&level) {
+                hint_levels.push(level);
+            }
+            hint_templates.insert((level, facts.sym(fact, &args[1])?), template);
+            Ok(())
+        })?;
+        let mut hint_points = Vec::new();
+        facts.each("hintPoints", 1, |fact, args| {
+            let level = facts.sym(fact, &args[0])?;
+            if !hint_levels.contains(&level) {
+                return Err(facts.bad(fact, "the level has no hintTemplate"));
+            }
+            hint_points.push(level);
             Ok(())
         })?;
         let mut explanation_templates = FxHashMap::default();
@@ -298,10 +318,46 @@ impl Lexicon {
             activity_noun,
             order_phrase,
             hint_templates,
+            hint_levels,
+            hint_points,
             explanation_templates,
             confirm_templates,
             confirm_distance_phrase,
         })
+    }
+
+    /// The hint levels, in the order the lexicon first gives their templates.
+    pub fn hint_levels(&self) -> &[Symbol] {
+        &self.hint_levels
+    }
+
+    /// The hint level called `name`, compared without case or punctuation,
+    /// so that `non-directive` finds `nonDirective`.
+    pub fn hint_level(&self, name: &str) -> Option<Symbol> {
+        let folded = |text: &str| -> String {
+            text.chars()
+                .filter(|c| c.is_alphanumeric())
+                .flat_map(char::to_lowercase)
+                .collect()
+        };
+        let wanted = folded(name);
+        self.hint_levels
+            .iter()
+            .copied()
+            .find(|level| folded(level.as_str()) == wanted)
+    }
+
+    /// True when a hint at `level` points at the step's grid position.
+    pub fn hint_points(&self, level: Symbol) -> bool {
+        self.hint_points.contains(&level)
+    }
+
+    /// "days are 0 (Sunday) to 6", from the grid's own names.
+    pub(crate) fn index_range(&self, what: &str, names: &[Symbol]) -> String {
+        match names.first() {
+            Some(first) => format!("{what} are 0 ({}) to {}", first.as_str(), names.len() - 1),
+            None => format!("the lexicon has no {what}"),
+        }
     }
 
     /// The day with grid index `index` (Sunday = 0).
@@ -457,17 +513,29 @@ impl LexiconFacts<'_> {
     }
 
     /// The names at indexes 0..count of an index predicate such as `dayIndex`.
-    fn indexed(&self, name: &str, count: usize) -> Check<Vec<Symbol>> {
-        let mut out: Vec<Option<Symbol>> = vec![None; count];
+    /// The names of `name`'s `(NAME INDEX)` facts by index: the indexes
+    /// must run 0, 1, 2 … with none missing, however many there are (at
+    /// least one: a grid without days or slots holds nothing).
+    fn indexed(&self, name: &str) -> Check<Vec<Symbol>> {
+        let mut out: Vec<Option<Symbol>> = Vec::new();
         self.each(name, 2, |fact, args| {
             let index = self.int(fact, &args[1])?;
-            let slot = usize::try_from(index)
+            let at = usize::try_from(index)
                 .ok()
-                .and_then(|i| out.get_mut(i))
-                .ok_or_else(|| self.bad(fact, &format!("the index is 0 to {}", count - 1)))?;
-            *slot = Some(self.sym(fact, &args[0])?);
+                .filter(|&i| i <= MAX_GRID_INDEX)
+                .ok_or_else(|| self.bad(fact, &format!("the index is 0 to {MAX_GRID_INDEX}")))?;
+            if out.len() <= at {
+                out.resize(at + 1, None);
+            }
+            if out[at].is_some() {
+                return Err(self.bad(fact, "another name has this index"));
+            }
+            out[at] = Some(self.sym(fact, &args[0])?);
             Ok(())
         })?;
+        if out.is_empty() {
+            out.push(None);
+        }
         out.into_iter()
             .enumerate()
             .map(|(i, s)| {

@@ -45,18 +45,21 @@
 //! # Speaking
 //!
 //! [`say`] realizes `(addPill MED DAY SLOT)` and `(removePill MED DAY SLOT)`
-//! at a [`Level`]; [`explain()`] realizes an explanation's facts and its
+//! at a hint level; the levels are whatever the lexicon has `hintTemplate`
+//! facts for, and `hintPoints` says which of them point at the grid, so a
+//! new level is a few facts, not code. [`explain()`] realizes an explanation's facts and its
 //! conclusion (see the [`explain`](mod@explain) module for the facts it
 //! speaks); [`confirm`] asks a preference or correction back ("So you prefer
 //! to take Levodopa right before an activity?").
 //!
 //! ```
-//! use candor_dialogue::{say, understand, DialogueContext, Level, Lexicon, Act};
+//! use candor_dialogue::{say, understand, DialogueContext, Lexicon, Act};
 //! use candor_kb::read_term;
 //! let lexicon = Lexicon::load_knowledge_dir(concat!(env!("CARGO_MANIFEST_DIR"),
 //!     "/../../knowledge/pill-sorting")).unwrap();
 //! let hint = read_term("(removePill Levodopa 3 1)", "<doc>").unwrap();
-//! let said = say(&lexicon, &hint, Level::Directive).unwrap();
+//! let directive = lexicon.hint_level("directive").unwrap();
+//! let said = say(&lexicon, &hint, directive).unwrap();
 //! assert_eq!(said.text, "Try removing a Levodopa from Wednesday.");
 //! let context = DialogueContext::new().after_saying(&said.text, hint);
 //! let why = understand(&lexicon, "Why?", &context);
@@ -81,6 +84,6 @@ pub use error::DialogueError;
 pub use explain::{explain, Explanation};
 pub use lexicon::{Lexicon, Meaning, KNOWLEDGE_FILES};
 pub use reading::{ClockTime, MAX_TOKENS};
-pub use realize::{say, Level, Utterance, ALL_LEVELS};
+pub use realize::{say, Utterance};
 pub use template::Template;
 pub use understand::{understand, Act, Understanding, ALL_ACTS};

@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use candor_dialogue::{say, understand, Act, DialogueContext, Level, Lexicon, ALL_LEVELS};
-use candor_kb::Term;
+use candor_dialogue::{say, understand, Act, DialogueContext, Lexicon};
+use candor_kb::{Symbol, Term};
 
 fn lexicon() -> Lexicon {
     Lexicon::load_knowledge_dir(
@@ -52,12 +52,14 @@ fn actions() -> Vec<Term> {
 fn every_hint_template_reads_back_into_its_term() {
     let lexicon = lexicon();
     let none = DialogueContext::new();
-    for level in ALL_LEVELS {
+    let levels = lexicon.hint_levels().to_vec();
+    assert!(levels.len() >= 4, "{levels:?}");
+    for level in levels {
         for term in actions() {
             let said = say(&lexicon, &term, level).expect("every action can be said");
             let back = understand(&lexicon, &said.text, &none);
             assert_eq!(back.act, Act::Hint, "{:?} read as {}", said.text, back.act);
-            if level == Level::Supportive {
+            if level.as_str() == "supportive" {
                 assert_eq!(back.term.to_string(), "(encourage user)");
                 continue;
             }
@@ -67,8 +69,8 @@ fn every_hint_template_reads_back_into_its_term() {
                 said.text,
                 back.term
             );
-            let says_everything = matches!(level, Level::Gesture)
-                || (level == Level::Directive
+            let says_everything = lexicon.hint_points(level)
+                || (level.as_str() == "directive"
                     && term.functor().map(|f| f.as_str()) == Some("addPill"));
             if says_everything {
                 assert_eq!(back.term, term, "{level}: {:?}", said.text);
@@ -90,22 +92,22 @@ fn the_papers_hints_are_said_as_in_the_paper() {
     );
     let text = |term: &Term, level| say(&lexicon, term, level).unwrap().text;
     assert_eq!(
-        text(&add, Level::Directive),
+        text(&add, Symbol::new("directive")),
         "Try placing a Levodopa pill in the morning on Wednesday."
     );
     assert_eq!(
-        text(&remove, Level::Directive),
+        text(&remove, Symbol::new("directive")),
         "Try removing a Levodopa from Wednesday."
     );
     assert_eq!(
-        text(&add, Level::Supportive),
+        text(&add, Symbol::new("supportive")),
         "You're doing well. Keep going."
     );
     assert_eq!(
-        text(&add, Level::NonDirective),
+        text(&add, Symbol::new("nonDirective")),
         "Is anything missing on Wednesday?"
     );
-    let gesture = say(&lexicon, &add, Level::Gesture).unwrap();
+    let gesture = say(&lexicon, &add, Symbol::new("gesture")).unwrap();
     assert!(gesture.text.contains("here"), "{}", gesture.text);
     assert_eq!(
         gesture.point.map(|(d, s)| (d.as_str(), s.as_str())),
@@ -120,7 +122,7 @@ fn why_after_the_papers_hint_asks_the_papers_query() {
         "removePill",
         [Term::sym("Levodopa"), Term::Int(3), Term::Int(1)],
     );
-    let said = say(&lexicon, &remove, Level::Directive).unwrap();
+    let said = say(&lexicon, &remove, Symbol::new("directive")).unwrap();
     let context = DialogueContext::new().after_saying(&said.text, remove);
     let why = understand(&lexicon, "Why?", &context);
     assert_eq!(why.act, Act::Why);
@@ -138,7 +140,7 @@ fn terms_that_are_not_actions_are_refused_with_a_reason() {
         "(dance Levodopa 3 0)",
     ] {
         let term = candor_kb::read_term(bad, "<test>").unwrap();
-        let err = say(&lexicon, &term, Level::Directive).expect_err(bad);
+        let err = say(&lexicon, &term, Symbol::new("directive")).expect_err(bad);
         assert!(!err.to_string().is_empty());
     }
 }
