@@ -8,23 +8,24 @@ use candor_kb::{Symbol, Term};
 
 use crate::error::DialogueError;
 use crate::lexicon::Lexicon;
+use crate::roles::{fill_by_roles, Register};
 
-/// Asks back `term`: a `(prefers user (medicationBeforeActivityBy MED N))`,
-/// `(prefers user (takenAt MED SLOT))`, `(prefers user (sortOrder ORDER))`,
-/// `(prefers user (sortFirst MED-OR-DAY))` or a `(correction REJECTED
-/// (pillAt MED DAY SLOT))`.
+/// Asks back `term`: a `(prefers user (PRED …))` by PRED's `confirmTemplate`,
+/// or a `(correction REJECTED (pillAt MED DAY SLOT))` by the `correction`
+/// template; the arguments are said by their `argumentRoles`.
 pub fn confirm(lexicon: &Lexicon, term: &Term) -> Result<String, DialogueError> {
     let unspeakable = |why: &str| DialogueError::Unspeakable {
         term: term.to_string(),
         why: why.to_owned(),
     };
-    let (kind, args): (Symbol, &[Term]) = match (term.functor().map(Symbol::as_str), term.args()) {
+    // A correction is asked with its own template, its wanted placement's roles.
+    let (kind, said) = match (term.functor().map(Symbol::as_str), term.args()) {
         (Some("prefers"), [_, what]) => (
             what.functor()
                 .ok_or_else(|| unspeakable("a preference is a term such as (sortOrder byDay)"))?,
-            what.args(),
+            what,
         ),
-        (Some("correction"), [_, wanted]) => (Symbol::new("correction"), wanted.args()),
+        (Some("correction"), [_, wanted]) => (Symbol::new("correction"), wanted),
         _ => {
             return Err(unspeakable(
                 "only preferences and corrections are confirmed",
@@ -37,20 +38,15 @@ pub fn confirm(lexicon: &Lexicon, term: &Term) -> Result<String, DialogueError> 
         .ok_or_else(|| DialogueError::Missing {
             what: format!("confirmTemplate {}", kind.as_str()),
         })?;
-    let sym_at = |i: usize| args.get(i).and_then(Term::as_sym);
-    let spoken_at = |i: usize| sym_at(i).map(|s| lexicon.spoken(s));
-    let text = template.fill(&|name| match (kind.as_str(), name) {
-        (_, "med") => spoken_at(0),
-        ("medicationBeforeActivityBy", "distance") => match args.get(1) {
-            Some(Term::Int(n)) => lexicon.confirm_distance_words(*n).map(str::to_owned),
-            _ => None,
-        },
-        ("takenAt", "slot") => sym_at(1).and_then(|s| lexicon.slot_phrase.get(&s).cloned()),
-        ("sortOrder", "order") => sym_at(0).and_then(|o| lexicon.order_phrase.get(&o).cloned()),
-        ("sortFirst", "what") => spoken_at(0),
-        ("correction", "day") => spoken_at(1),
-        ("correction", "slot") => sym_at(2).and_then(|s| lexicon.slot_phrase.get(&s).cloned()),
-        _ => None,
+    let pred = said.functor().ok_or_else(|| {
+        unspeakable("a correction wants a placement such as (pillAt MED DAY SLOT)")
     })?;
+    let text = fill_by_roles(lexicon, template, pred, said.args(), Register::Conversation)
+        .ok_or_else(|| {
+            unspeakable(&format!(
+                "the lexicon cannot say its arguments by the argumentRoles of {}",
+                pred.as_str()
+            ))
+        })??;
     Ok(text)
 }

@@ -16,15 +16,13 @@
 //! prefer to take it a few hours before activity, you should take it in the
 //! morning."
 //!
-//! Facts it speaks, each by the template of the same name:
-//! `(takenBeforeActivity MED)`, `(takenAt MED SLOT)`, `(maxPerDay MED N)`,
-//! `(dosesPerDay MED N)`; an event, `(isa EV KIND)` with an `activityNoun`
+//! Facts it speaks: any fact whose predicate has an `explanationTemplate` of
+//! its name and `argumentRoles` (see the `roles` module), such as
+//! `(takenAt MED SLOT)`; an event, `(isa EV KIND)` with an `activityNoun`
 //! for KIND, together with `(atTime EV "TIME")` and `(onDay EV DAY)`
-//! (template `event`); preferences `(prefers user
-//! (medicationBeforeActivityBy MED N))` (distance words from
-//! `distancePhrase`), `(prefers user (takenAt MED SLOT))` (template
-//! `prefersTakenAt`) and `(prefers user (sortOrder ORDER))`. Every other
-//! fact comes back in [`Explanation::unspoken`].
+//! (template `event`); and any preference `(prefers user (PRED …))` whose
+//! PRED has a `preferenceTemplate` and roles. Every other fact comes back in
+//! [`Explanation::unspoken`].
 //!
 //! The conclusion is `(inSlot MED DAY SLOT)`, `(pillAt MED DAY SLOT)`,
 //! `(takenAt MED SLOT)` or an `(addPill MED DAY SLOT)` with indexes
@@ -37,6 +35,7 @@ use candor_kb::{Symbol, Term};
 
 use crate::error::DialogueError;
 use crate::lexicon::Lexicon;
+use crate::roles::{fill_by_roles, role_words, Register};
 
 /// An explanation in English, with the facts it did and did not put in words.
 #[derive(Clone, Debug, PartialEq)]
@@ -60,7 +59,7 @@ pub fn explain(
     let mut preferences = Vec::new();
 
     for (i, fact) in facts.iter().enumerate() {
-        if let Some(text) = medication_reason(lexicon, fact)? {
+        if let Some(text) = reason(lexicon, fact)? {
             reasons.push(text);
             spoken[i] = true;
         }
@@ -82,11 +81,12 @@ pub fn explain(
         let day_at = about("onDay");
         let text = template(lexicon, "event")?.fill(&|name| match name {
             "activity" => Some(noun.clone()),
-            "time" => time_at.and_then(|j| facts[j].args().get(1)).map(words_of),
+            "time" => time_at
+                .and_then(|j| facts[j].args().get(1))
+                .map(|t| words_of(lexicon, t)),
             "day" => day_at
                 .and_then(|j| facts[j].args().get(1))
-                .and_then(Term::as_sym)
-                .map(|d| lexicon.spoken(d)),
+                .and_then(|d| day_words(lexicon, d)),
             _ => None,
         })?;
         reasons.push(text);
@@ -136,79 +136,31 @@ fn template<'l>(
         })
 }
 
-/// A medication fact in words, if there is a template for it.
-fn medication_reason(lexicon: &Lexicon, fact: &Term) -> Result<Option<String>, DialogueError> {
+/// A fact in words: one with an `explanationTemplate` and `argumentRoles`
+/// of its predicate's name, such as `(takenAt Levodopa morning)`.
+fn reason(lexicon: &Lexicon, fact: &Term) -> Result<Option<String>, DialogueError> {
     let Some(pred) = fact.functor() else {
         return Ok(None);
     };
-    let args = fact.args();
-    let Some(med) = args.first().and_then(Term::as_sym) else {
+    let Some(template) = lexicon.explanation_templates.get(&pred) else {
         return Ok(None);
     };
-    let filled = match (pred.as_str(), args.get(1)) {
-        ("takenBeforeActivity", None) => template(lexicon, "takenBeforeActivity")?
-            .fill(&|n| (n == "med").then(|| lexicon.spoken(med)))?,
-        ("takenAt", Some(slot)) => {
-            let slot = slot_words(lexicon, slot);
-            template(lexicon, "takenAt")?.fill(&|n| match n {
-                "med" => Some(lexicon.spoken(med)),
-                "slot" => slot.clone(),
-                _ => None,
-            })?
-        }
-        (kind @ ("maxPerDay" | "dosesPerDay"), Some(Term::Int(n))) => template(lexicon, kind)?
-            .fill(&|p| match p {
-                "med" => Some(lexicon.spoken(med)),
-                "number" => Some(n.to_string()),
-                _ => None,
-            })?,
-        _ => return Ok(None),
-    };
-    Ok(Some(filled))
+    fill_by_roles(lexicon, template, pred, fact.args(), Register::Explanation).transpose()
 }
 
-/// A `(prefers user …)` fact in words.
+/// A `(prefers user (PRED …))` fact in words, by PRED's `preferenceTemplate`
+/// and `argumentRoles`.
 fn preference(lexicon: &Lexicon, fact: &Term) -> Result<Option<String>, DialogueError> {
-    if fact.functor().map(Symbol::as_str) != Some("prefers") {
-        return Ok(None);
-    }
-    let Some(what) = fact.args().get(1) else {
+    let (Some("prefers"), [_, what]) = (fact.functor().map(Symbol::as_str), fact.args()) else {
         return Ok(None);
     };
-    let args = what.args();
-    let filled = match (what.functor().map(Symbol::as_str), args) {
-        (Some("medicationBeforeActivityBy"), [_, Term::Int(n)]) => {
-            let Some(distance) = lexicon.distance_words(*n) else {
-                return Err(DialogueError::Missing {
-                    what: "distancePhrase facts".into(),
-                });
-            };
-            template(lexicon, "medicationBeforeActivityBy")?
-                .fill(&|p| (p == "distance").then(|| distance.to_owned()))?
-        }
-        (Some("takenAt"), [_, slot]) => {
-            let slot = slot_words(lexicon, slot);
-            template(lexicon, "prefersTakenAt")?.fill(&|p| {
-                if p == "slot" {
-                    slot.clone()
-                } else {
-                    None
-                }
-            })?
-        }
-        (Some("sortOrder"), [Term::Sym(order)]) => {
-            let order = lexicon.order_phrase.get(order).cloned();
-            template(lexicon, "sortOrder")?.fill(&|p| {
-                if p == "order" {
-                    order.clone()
-                } else {
-                    None
-                }
-            })?
-        }
-        _ => return Ok(None),
+    let Some(pred) = what.functor() else {
+        return Ok(None);
     };
-    Ok(Some(filled))
+    let Some(template) = lexicon.preference_templates.get(&pred) else {
+        return Ok(None);
+    };
+    fill_by_roles(lexicon, template, pred, what.args(), Register::Explanation).transpose()
 }
 
 fn conclusion_words(lexicon: &Lexicon, conclusion: &Term) -> Result<String, DialogueError> {
@@ -238,34 +190,17 @@ fn conclusion_words(lexicon: &Lexicon, conclusion: &Term) -> Result<String, Dial
     })
 }
 
-/// A slot (name or index) as explanations say it.
 fn slot_words(lexicon: &Lexicon, slot: &Term) -> Option<String> {
-    let slot = match slot {
-        Term::Int(i) => lexicon.slot(*i)?,
-        Term::Sym(s) => *s,
-        _ => return None,
-    };
-    lexicon
-        .explanation_slot_phrase
-        .get(&slot)
-        .or_else(|| lexicon.slot_phrase.get(&slot))
-        .cloned()
+    role_words(lexicon, "slot", slot, Register::Explanation)
 }
 
 fn day_words(lexicon: &Lexicon, day: &Term) -> Option<String> {
-    match day {
-        Term::Int(i) => lexicon.day(*i).map(|d| lexicon.spoken(d)),
-        Term::Sym(s) => Some(lexicon.spoken(*s)),
-        _ => None,
-    }
+    role_words(lexicon, "day", day, Register::Explanation)
 }
 
 /// A time or other value as it is said: strings without their quotes.
-fn words_of(term: &Term) -> String {
-    match term {
-        Term::Str(s) => s.to_string(),
-        other => other.to_string(),
-    }
+fn words_of(lexicon: &Lexicon, term: &Term) -> String {
+    role_words(lexicon, "time", term, Register::Explanation).unwrap_or_default()
 }
 
 fn join_reasons(reasons: &[String]) -> String {

@@ -94,6 +94,10 @@ pub struct Lexicon {
     /// The levels whose hints point at the step's grid position.
     pub(crate) hint_points: Vec<Symbol>,
     pub(crate) explanation_templates: FxHashMap<Symbol, Template>,
+    /// Templates for `(prefers user (PRED …))`, by PRED.
+    pub(crate) preference_templates: FxHashMap<Symbol, Template>,
+    /// What each argument of a predicate is (see the `roles` module).
+    pub(crate) argument_roles: FxHashMap<Symbol, Vec<Symbol>>,
     pub(crate) confirm_templates: FxHashMap<Symbol, Template>,
     pub(crate) confirm_distance_phrase: BTreeMap<i64, String>,
 }
@@ -277,19 +281,27 @@ impl Lexicon {
             hint_points.push(level);
             Ok(())
         })?;
-        let mut explanation_templates = FxHashMap::default();
-        facts.each("explanationTemplate", 2, |fact, args| {
-            let template = facts.template(fact, &args[1])?;
-            explanation_templates.insert(facts.sym(fact, &args[0])?, template);
+        let explanation_templates = facts.templates_by_sym("explanationTemplate")?;
+
+        let preference_templates = facts.templates_by_sym("preferenceTemplate")?;
+        let mut argument_roles = FxHashMap::default();
+        facts.each("argumentRoles", 2, |fact, args| {
+            let roles = args[1]
+                .items()
+                .ok_or_else(|| facts.bad(fact, "the roles are a list such as (med slot)"))?
+                .iter()
+                .map(|role| facts.sym(fact, role))
+                .collect::<Check<Vec<Symbol>>>()?;
+            if argument_roles
+                .insert(facts.sym(fact, &args[0])?, roles)
+                .is_some()
+            {
+                return Err(facts.bad(fact, "the predicate's roles are given twice"));
+            }
             Ok(())
         })?;
 
-        let mut confirm_templates = FxHashMap::default();
-        facts.each("confirmTemplate", 2, |fact, args| {
-            let template = facts.template(fact, &args[1])?;
-            confirm_templates.insert(facts.sym(fact, &args[0])?, template);
-            Ok(())
-        })?;
+        let confirm_templates = facts.templates_by_sym("confirmTemplate")?;
         let mut confirm_distance_phrase = BTreeMap::new();
         facts.each("confirmDistancePhrase", 2, |fact, args| {
             confirm_distance_phrase.insert(
@@ -321,6 +333,8 @@ impl Lexicon {
             hint_levels,
             hint_points,
             explanation_templates,
+            preference_templates,
+            argument_roles,
             confirm_templates,
             confirm_distance_phrase,
         })
@@ -498,6 +512,16 @@ impl LexiconFacts<'_> {
 
     fn template(&self, fact: &Term, arg: &Term) -> Check<Template> {
         Template::parse(self.string(fact, arg)?, "template").map_err(|why| self.bad(fact, &why))
+    }
+
+    /// `(NAME KEY "TEMPLATE")` facts, by KEY.
+    fn templates_by_sym(&self, name: &str) -> Check<FxHashMap<Symbol, Template>> {
+        let mut out = FxHashMap::default();
+        self.each(name, 2, |fact, args| {
+            out.insert(self.sym(fact, &args[0])?, self.template(fact, &args[1])?);
+            Ok(())
+        })?;
+        Ok(out)
     }
 
     fn strings_by_sym(&self, name: &str) -> Check<FxHashMap<Symbol, String>> {

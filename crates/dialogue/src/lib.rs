@@ -74,6 +74,7 @@ pub mod explain;
 mod lexicon;
 mod reading;
 mod realize;
+mod roles;
 mod spelling;
 mod template;
 mod understand;

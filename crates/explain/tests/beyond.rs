@@ -425,7 +425,7 @@ fn a_medication_taken_with_food_is_explained_through_the_cases_own_rule() {
         .contains("(takenAt Metformin evening)", "Rule fired"));
     assert_eq!(
         answers[0].english,
-        "Metformin is taken in the evening, so you should take it in the evening."
+        "Metformin is taken with food, you have your main meal in the evening, and Metformin is taken in the evening, so you should take it in the evening."
     );
     let verdict = explainer()
         .judge_placement(

@@ -1,7 +1,8 @@
-//! Hint levels and the grid's size are knowledge: a level added to the
-//! lexicon, or days added to the vocabulary, are spoken with no code change.
+//! Hint levels, the grid's size and what facts say are knowledge: a level
+//! or a kind of fact added to the lexicon, or days added to the vocabulary,
+//! are spoken with no code change.
 
-use candor_dialogue::{say, Lexicon, KNOWLEDGE_FILES};
+use candor_dialogue::{confirm, explain, say, Lexicon, KNOWLEDGE_FILES};
 use candor_kb::read_term;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
@@ -86,4 +87,50 @@ fn a_four_week_organizer_is_four_weeks_of_day_facts() {
     assert!(err.contains("days are 0 (Sunday) to 27"), "{err}");
     let gap = lexicon_with("(dayIndex Day9 8)").unwrap_err().to_string();
     assert!(gap.contains("dayIndex fact for index 7"), "{gap}");
+}
+
+#[test]
+fn a_new_kind_of_medication_fact_is_explained_from_its_roles_and_template() {
+    let fact = read_term("(takenWithWater Levodopa 2)", "t").unwrap();
+    let conclusion = read_term("(inSlot Levodopa Wednesday morning)", "t").unwrap();
+    let plain = lexicon_with("").unwrap();
+    let unsaid = explain(&plain, std::slice::from_ref(&fact), &conclusion).unwrap();
+    assert_eq!(unsaid.unspoken, std::slice::from_ref(&fact));
+
+    let taught = lexicon_with(
+        r#"(argumentRoles takenWithWater (med number))
+           (explanationTemplate takenWithWater "{med} is taken with {number} glasses of water")"#,
+    )
+    .unwrap();
+    let said = explain(&taught, std::slice::from_ref(&fact), &conclusion).unwrap();
+    assert_eq!(
+        said.text,
+        "Levodopa is taken with 2 glasses of water, so you should take it in the morning."
+    );
+    assert!(said.unspoken.is_empty());
+}
+
+#[test]
+fn a_new_kind_of_preference_is_explained_and_asked_back_from_facts() {
+    let preference = read_term("(prefers user (pillsWithBreakfast Levodopa))", "t").unwrap();
+    let lexicon = lexicon_with(
+        r#"(argumentRoles pillsWithBreakfast (med))
+           (preferenceTemplate pillsWithBreakfast "you like your pills with breakfast")
+           (confirmTemplate pillsWithBreakfast "So you like your {med} with breakfast?")"#,
+    )
+    .unwrap();
+    let conclusion = read_term("(inSlot Levodopa Wednesday morning)", "t").unwrap();
+    let said = explain(&lexicon, std::slice::from_ref(&preference), &conclusion).unwrap();
+    assert_eq!(
+        said.text,
+        "Since you like your pills with breakfast, you should take it in the morning."
+    );
+    assert_eq!(
+        confirm(&lexicon, &preference).unwrap(),
+        "So you like your Levodopa with breakfast?"
+    );
+    let twice = lexicon_with("(argumentRoles takenAt (med))")
+        .unwrap_err()
+        .to_string();
+    assert!(twice.contains("given twice"), "{twice}");
 }
