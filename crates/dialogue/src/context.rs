@@ -120,37 +120,37 @@ impl DialogueContext {
     }
 }
 
-/// The medication, day and slot a term of the robot's is about: an action
-/// or placement, or the placement or medication inside a preference or
-/// correction.
+/// The medication, day and slot a term of the robot's is about, by the
+/// `argumentRoles` of its predicate (an action, a placement, a
+/// medication's slot); for a term without roles, such as a preference or a
+/// correction, what the last of its inner terms that names any is about.
 fn about(lexicon: &Lexicon, term: &Term) -> (Option<Symbol>, Option<Symbol>, Option<Symbol>) {
     let args = term.args();
-    let med = || args.first().and_then(Term::as_sym);
-    let day = |i: usize| {
-        args.get(i).and_then(|t| match t {
-            Term::Int(n) => lexicon.day(*n),
-            Term::Sym(s) => Some(*s),
-            _ => None,
-        })
-    };
-    let slot = |i: usize| {
-        args.get(i).and_then(|t| match t {
-            Term::Int(n) => lexicon.slot(*n),
-            Term::Sym(s) => Some(*s),
-            _ => None,
-        })
-    };
-    match term.functor().map(Symbol::as_str) {
-        Some("addPill" | "removePill" | "pillAt" | "inSlot") => (med(), day(1), slot(2)),
-        Some("onDate") => (med(), day(1), None),
-        Some("takenAt") => (med(), None, slot(1)),
-        Some("medicationBeforeActivityBy") => (med(), None, None),
-        Some("prefers" | "correction") => args
+    let Some(roles) = term.functor().and_then(|f| lexicon.argument_roles.get(&f)) else {
+        return args
             .iter()
             .rev()
+            .filter(|inner| inner.functor().is_some())
             .map(|inner| about(lexicon, inner))
             .find(|found| *found != (None, None, None))
-            .unwrap_or_default(),
-        _ => (None, None, None),
-    }
+            .unwrap_or_default();
+    };
+    let at = |role: &str| {
+        roles
+            .iter()
+            .position(|r| r.as_str() == role)
+            .and_then(|i| args.get(i))
+    };
+    let med = at("med").and_then(Term::as_sym);
+    let day = at("day").and_then(|t| match t {
+        Term::Int(n) => lexicon.day(*n),
+        Term::Sym(s) => Some(*s),
+        _ => None,
+    });
+    let slot = at("slot").and_then(|t| match t {
+        Term::Int(n) => lexicon.slot(*n),
+        Term::Sym(s) => Some(*s),
+        _ => None,
+    });
+    (med, day, slot)
 }

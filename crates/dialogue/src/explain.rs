@@ -24,10 +24,10 @@
 //! PRED has a `preferenceTemplate` and roles. Every other fact comes back in
 //! [`Explanation::unspoken`].
 //!
-//! The conclusion is `(inSlot MED DAY SLOT)`, `(pillAt MED DAY SLOT)`,
-//! `(takenAt MED SLOT)` or an `(addPill MED DAY SLOT)` with indexes
-//! (template `conclusion`), or a `(removePill MED DAY SLOT)` (template
-//! `conclusionRemove`). Reasons are joined with ", and "; the frame
+//! The conclusion is any fact whose predicate has a `conclusionTemplate`
+//! and roles: `(inSlot MED DAY SLOT)`, `(pillAt MED DAY SLOT)`, `(takenAt
+//! MED SLOT)`, or an `(addPill MED DAY SLOT)` or `(removePill MED DAY SLOT)`
+//! with indexes, in the bundled lexicon. Reasons are joined with ", and "; the frame
 //! templates `withPreference`, `withoutPreference`, `onlyPreference` and
 //! `onlyConclusion` put reasons, preferences and conclusion in one sentence.
 
@@ -163,35 +163,27 @@ fn preference(lexicon: &Lexicon, fact: &Term) -> Result<Option<String>, Dialogue
     fill_by_roles(lexicon, template, pred, what.args(), Register::Explanation).transpose()
 }
 
+/// The conclusion in words, by its predicate's `conclusionTemplate` and roles.
 fn conclusion_words(lexicon: &Lexicon, conclusion: &Term) -> Result<String, DialogueError> {
-    let unspeakable = |why: &str| DialogueError::Unspeakable {
+    let unspeakable = || DialogueError::Unspeakable {
         term: conclusion.to_string(),
-        why: why.to_owned(),
+        why: "a conclusion needs a conclusionTemplate and argumentRoles for its predicate, \
+              and a medication, day and slot of the grid's, such as (inSlot MED DAY SLOT)"
+            .to_owned(),
     };
-    let args = conclusion.args();
-    let (kind, day, slot) = match (conclusion.functor().map(Symbol::as_str), args) {
-        (Some("inSlot" | "pillAt"), [_, day, slot]) => ("conclusion", Some(day), slot),
-        (Some("takenAt"), [_, slot]) => ("conclusion", None, slot),
-        (Some("addPill"), [_, day, slot]) => ("conclusion", Some(day), slot),
-        (Some("removePill"), [_, day, slot]) => ("conclusionRemove", Some(day), slot),
-        _ => {
-            return Err(unspeakable(
-                "a conclusion is (inSlot MED DAY SLOT), (takenAt MED SLOT), (addPill …) or (removePill …)",
-            ))
-        }
-    };
-    let slot = slot_words(lexicon, slot)
-        .ok_or_else(|| unspeakable("its slot is not one of the grid's"))?;
-    let day = day.and_then(|d| day_words(lexicon, d));
-    template(lexicon, kind)?.fill(&|p| match p {
-        "slot" => Some(slot.clone()),
-        "day" => day.clone(),
-        _ => None,
-    })
-}
-
-fn slot_words(lexicon: &Lexicon, slot: &Term) -> Option<String> {
-    role_words(lexicon, "slot", slot, Register::Explanation)
+    let pred = conclusion.functor().ok_or_else(unspeakable)?;
+    let template = lexicon
+        .conclusion_templates
+        .get(&pred)
+        .ok_or_else(unspeakable)?;
+    fill_by_roles(
+        lexicon,
+        template,
+        pred,
+        conclusion.args(),
+        Register::Explanation,
+    )
+    .ok_or_else(unspeakable)?
 }
 
 fn day_words(lexicon: &Lexicon, day: &Term) -> Option<String> {

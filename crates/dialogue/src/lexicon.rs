@@ -96,6 +96,8 @@ pub struct Lexicon {
     pub(crate) explanation_templates: FxHashMap<Symbol, Template>,
     /// Templates for `(prefers user (PRED …))`, by PRED.
     pub(crate) preference_templates: FxHashMap<Symbol, Template>,
+    /// Templates for an explanation's conclusion, by its predicate.
+    pub(crate) conclusion_templates: FxHashMap<Symbol, Template>,
     /// What each argument of a predicate is (see the `roles` module).
     pub(crate) argument_roles: FxHashMap<Symbol, Vec<Symbol>>,
     pub(crate) confirm_templates: FxHashMap<Symbol, Template>,
@@ -284,6 +286,7 @@ impl Lexicon {
         let explanation_templates = facts.templates_by_sym("explanationTemplate")?;
 
         let preference_templates = facts.templates_by_sym("preferenceTemplate")?;
+        let conclusion_templates = facts.templates_by_sym("conclusionTemplate")?;
         let mut argument_roles = FxHashMap::default();
         facts.each("argumentRoles", 2, |fact, args| {
             let roles = args[1]
@@ -334,6 +337,7 @@ impl Lexicon {
             hint_points,
             explanation_templates,
             preference_templates,
+            conclusion_templates,
             argument_roles,
             confirm_templates,
             confirm_distance_phrase,

@@ -108,6 +108,13 @@ fn a_new_kind_of_medication_fact_is_explained_from_its_roles_and_template() {
         "Levodopa is taken with 2 glasses of water, so you should take it in the morning."
     );
     assert!(said.unspoken.is_empty());
+
+    let odd = read_term("(swallowed Levodopa)", "t").unwrap();
+    let err = explain(&taught, &[], &odd).unwrap_err().to_string();
+    assert!(err.contains("conclusionTemplate"), "{err}");
+    let removal = read_term("(removePill Levodopa 3 1)", "t").unwrap();
+    let said = explain(&taught, &[], &removal).unwrap();
+    assert_eq!(said.text, "It should not be taken in the afternoon.");
 }
 
 #[test]
