@@ -1,7 +1,8 @@
-//! The Lisp S-expression reader for SHOP3 and HDDL files: `;` line comments,
-//! `#| |#` block comments, quotes, strings and `|symbols with spaces|`,
-//! with the line and column of every form.
+//! SHOP3 and HDDL forms: candor-kb's S-expression reader, with atoms read
+//! as SHOP3 and HDDL mean them (numbers, and symbols folded to lower case
+//! unless written between bars), and the line and column of every form.
 
+use candor_kb::sexpr::{read_sexprs, SExpr, SExprKind};
 use candor_kb::{Decimal, Term};
 
 use crate::error::{HtnError, Result, Span};
@@ -107,219 +108,31 @@ impl Sx {
 
 /// Reads every top-level form of `text`; `file` names it in errors.
 pub fn read_all(text: &str, file: &str, case: Case) -> Result<Vec<Sx>> {
-    let mut reader = Reader {
-        chars: text.chars().collect(),
-        pos: 0,
-        line: 1,
-        column: 1,
-        file,
-        case,
+    let data = read_sexprs(text, file).map_err(|e| HtnError::Syntax {
+        at: Span {
+            file: e.location.origin,
+            line: e.location.line,
+            column: e.location.column,
+        },
+        message: e.message,
+    })?;
+    Ok(data.into_iter().map(|d| form(d, case)).collect())
+}
+
+/// A datum as SHOP3 and HDDL read it: numbers are numbers, and symbols
+/// not written between bars fold to lower case when `case` says so.
+fn form(datum: SExpr, case: Case) -> Sx {
+    let span = Span {
+        file: datum.location.origin,
+        line: datum.location.line,
+        column: datum.location.column,
     };
-    let mut out = Vec::new();
-    loop {
-        reader.skip_blank()?;
-        if reader.peek().is_none() {
-            return Ok(out);
-        }
-        out.push(reader.form()?);
-    }
-}
-
-struct Reader<'a> {
-    chars: Vec<char>,
-    pos: usize,
-    line: usize,
-    column: usize,
-    file: &'a str,
-    case: Case,
-}
-
-impl Reader<'_> {
-    fn peek(&self) -> Option<char> {
-        self.chars.get(self.pos).copied()
-    }
-
-    fn peek_at(&self, ahead: usize) -> Option<char> {
-        self.chars.get(self.pos + ahead).copied()
-    }
-
-    fn bump(&mut self) -> Option<char> {
-        let c = self.peek()?;
-        self.pos += 1;
-        if c == '\n' {
-            self.line += 1;
-            self.column = 1;
-        } else {
-            self.column += 1;
-        }
-        Some(c)
-    }
-
-    fn span(&self) -> Span {
-        Span {
-            file: self.file.to_string(),
-            line: self.line,
-            column: self.column,
-        }
-    }
-
-    fn error(&self, at: Span, message: impl Into<String>) -> HtnError {
-        HtnError::Syntax {
-            at,
-            message: message.into(),
-        }
-    }
-
-    fn skip_blank(&mut self) -> Result<()> {
-        loop {
-            match self.peek() {
-                Some(c) if c.is_whitespace() => {
-                    self.bump();
-                }
-                Some(';') => {
-                    while self.peek().is_some_and(|c| c != '\n') {
-                        self.bump();
-                    }
-                }
-                Some('#') if self.peek_at(1) == Some('|') => {
-                    let start = self.span();
-                    self.bump();
-                    self.bump();
-                    let mut depth = 1;
-                    while depth > 0 {
-                        match (self.peek(), self.peek_at(1)) {
-                            (Some('|'), Some('#')) => {
-                                self.bump();
-                                self.bump();
-                                depth -= 1;
-                            }
-                            (Some('#'), Some('|')) => {
-                                self.bump();
-                                self.bump();
-                                depth += 1;
-                            }
-                            (Some(_), _) => {
-                                self.bump();
-                            }
-                            (None, _) => return Err(self.error(start, "unterminated #| comment")),
-                        }
-                    }
-                }
-                _ => return Ok(()),
-            }
-        }
-    }
-
-    fn form(&mut self) -> Result<Sx> {
-        self.skip_blank()?;
-        let span = self.span();
-        match self.peek() {
-            None => Err(self.error(span, "unexpected end of text")),
-            Some('(') => {
-                self.bump();
-                let mut items = Vec::new();
-                loop {
-                    self.skip_blank()?;
-                    match self.peek() {
-                        None => return Err(self.error(span, "unclosed parenthesis")),
-                        Some(')') => {
-                            self.bump();
-                            return Ok(Sx {
-                                kind: SxKind::List(items),
-                                span,
-                            });
-                        }
-                        Some('.') if self.peek_at(1).is_some_and(char::is_whitespace) => {
-                            let dot = self.span();
-                            self.bump();
-                            if items.is_empty() {
-                                return Err(
-                                    self.error(dot, "a dotted list needs items before the dot")
-                                );
-                            }
-                            let tail = self.form()?;
-                            self.skip_blank()?;
-                            if self.peek() != Some(')') {
-                                return Err(self.error(
-                                    self.span(),
-                                    "expected `)` after the tail of a dotted list",
-                                ));
-                            }
-                            self.bump();
-                            items.push(Sx {
-                                kind: SxKind::Sym(".".into()),
-                                span: dot,
-                            });
-                            items.push(tail);
-                            return Ok(Sx {
-                                kind: SxKind::List(items),
-                                span,
-                            });
-                        }
-                        _ => items.push(self.form()?),
-                    }
-                }
-            }
-            Some(')') => Err(self.error(span, "unexpected `)`")),
-            // Quotes and function quotes only matter to Lisp; the planner reads
-            // the quoted form itself.
-            Some('\'') | Some('`') => {
-                self.bump();
-                self.form()
-            }
-            Some('#') if self.peek_at(1) == Some('\'') => {
-                self.bump();
-                self.bump();
-                self.form()
-            }
-            Some('"') => {
-                self.bump();
-                let mut text = String::new();
-                loop {
-                    match self.bump() {
-                        None => return Err(self.error(span, "unterminated string")),
-                        Some('"') => break,
-                        Some('\\') => match self.bump() {
-                            Some(c) => text.push(c),
-                            None => return Err(self.error(span, "unterminated string")),
-                        },
-                        Some(c) => text.push(c),
-                    }
-                }
-                Ok(Sx {
-                    kind: SxKind::Str(text),
-                    span,
-                })
-            }
-            Some(_) => {
-                let mut token = String::new();
-                let mut verbatim = false;
-                while let Some(c) = self.peek() {
-                    if c == '|' {
-                        verbatim = true;
-                        self.bump();
-                        loop {
-                            match self.bump() {
-                                None => return Err(self.error(span, "unterminated |symbol|")),
-                                Some('|') => break,
-                                Some(c) => token.push(c),
-                            }
-                        }
-                        continue;
-                    }
-                    if c.is_whitespace() || matches!(c, '(' | ')' | '"' | ';') {
-                        break;
-                    }
-                    token.push(c);
-                    self.bump();
-                }
-                Ok(Sx {
-                    kind: atom(token, verbatim, self.case),
-                    span,
-                })
-            }
-        }
-    }
+    let kind = match datum.kind {
+        SExprKind::Atom { text, verbatim } => atom(text, verbatim, case),
+        SExprKind::Str(text) => SxKind::Str(text),
+        SExprKind::List(items) => SxKind::List(items.into_iter().map(|d| form(d, case)).collect()),
+    };
+    Sx { kind, span }
 }
 
 fn atom(token: String, verbatim: bool, case: Case) -> SxKind {

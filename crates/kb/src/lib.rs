@@ -1,7 +1,7 @@
 //! candor-kb: the knowledge base every part of Candor stands on.
 //!
 //! It owns terms and interned symbols, the `.krf` reader and the canonical
-//! printer, the fact store with its indexes and provenance, rules and
+//! printer, a plain S-expression reader for other systems' Lisp files, the fact store with its indexes and provenance, rules and
 //! built-ins, backward chaining with proof trees, forward chaining with
 //! justifications, truth maintenance, and layered contexts for
 //! hypothetical reasoning.
@@ -36,6 +36,7 @@ mod prove;
 mod provenance;
 mod reader;
 mod rule;
+pub mod sexpr;
 mod store;
 mod symbol;
 mod term;
