@@ -344,6 +344,20 @@ impl Lexicon {
         })
     }
 
+    /// The words an explanation says for the argument of `term` in `role`
+    /// (`distance` of `(medicationBeforeActivityBy Levodopa 1)` is "a few
+    /// hours before"), by its predicate's `argumentRoles`.
+    pub fn argument_words(&self, term: &Term, role: &str) -> Option<String> {
+        let roles = self.argument_roles.get(&term.functor()?)?;
+        let at = roles.iter().position(|r| r.as_str() == role)?;
+        crate::roles::role_words(
+            self,
+            role,
+            term.args().get(at)?,
+            crate::roles::Register::Explanation,
+        )
+    }
+
     /// The hint levels, in the order the lexicon first gives their templates.
     pub fn hint_levels(&self) -> &[Symbol] {
         &self.hint_levels

@@ -127,15 +127,12 @@ impl Explainer {
         conclusion: Option<String>,
     ) -> Result<String, ExplainError> {
         let conclusion = conclusion.unwrap_or_default();
-        let distance =
-            |preference: &Term| match preference.args().get(1).map(|w| (w.functor(), w.args())) {
-                Some((Some(f), [_, Term::Int(n)]))
-                    if f.as_str() == "medicationBeforeActivityBy" =>
-                {
-                    self.lexicon.distance_words(*n).map(str::to_string)
-                }
-                _ => None,
-            };
+        // Two preferences that differ in a distance before an activity are
+        // contrasted in words; any others by their terms.
+        let distance = |preference: &Term| {
+            let what = preference.args().get(1)?;
+            self.lexicon.argument_words(what, "distance")
+        };
         let filled = match (distance(alternative), distance(stated)) {
             (Some(alternative), Some(stated)) => {
                 self.rules.sentence("whyNot")?.fill(&|p| match p {
