@@ -263,9 +263,6 @@ pub fn planning_input(domain: &Domain, ctx: &Context) -> PlanningInput {
             continue;
         };
         domain.axioms.remove(&pred);
-        if std::env::var_os("PROF").is_some() {
-            eprintln!("S {} {}", pred.name, derived.len());
-        }
         for fact in derived {
             if known.insert(fact.clone()) {
                 facts.push((fact, Symbol::new(candor_kb::RULE_FIRED)));
