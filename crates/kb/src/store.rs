@@ -48,8 +48,10 @@ impl Entry {
 pub struct FactStore {
     entries: Vec<Entry>,
     /// Each entry's index, found by the hash of its term: the terms
-    /// themselves stay in `entries`, stored once.
-    by_term: hashbrown::HashTable<FactIndex>,
+    /// themselves stay in `entries`, stored once. The hash is kept beside
+    /// the index, so that growing the table never hashes a term again (it
+    /// was a seventh of forward chaining's time).
+    by_term: hashbrown::HashTable<(u64, FactIndex)>,
     by_pred: FxHashMap<Pred, Vec<FactIndex>>,
     by_arg: FxHashMap<(Pred, u32, Term), Vec<FactIndex>>,
 }
@@ -76,8 +78,8 @@ impl FactStore {
         let entries = &self.entries;
         let index = self
             .by_term
-            .find(hash, |&i| entries[i as usize].term == *fact)
-            .copied();
+            .find(hash, |&(h, i)| h == hash && entries[i as usize].term == *fact)
+            .map(|&(_, i)| i);
         Lookup { hash, index }
     }
 
@@ -105,9 +107,8 @@ impl FactStore {
             return (known, was_dead);
         }
         let index = self.entries.len() as FactIndex;
-        let entries = &self.entries;
         self.by_term
-            .insert_unique(looked.hash, index, |&i| hash_of(&entries[i as usize].term));
+            .insert_unique(looked.hash, (looked.hash, index), |&(h, _)| h);
         if let Some(pred) = Pred::of(&fact) {
             self.by_pred.entry(pred).or_default().push(index);
             for (pos, arg) in fact.args().iter().enumerate() {
@@ -134,7 +135,7 @@ impl FactStore {
         };
         if let Ok(slot) = self
             .by_term
-            .find_entry(hash_of(&entry.term), |&i| i == index)
+            .find_entry(hash_of(&entry.term), |&(_, i)| i == index)
         {
             slot.remove();
         }
