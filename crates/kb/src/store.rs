@@ -78,7 +78,9 @@ impl FactStore {
         let entries = &self.entries;
         let index = self
             .by_term
-            .find(hash, |&(h, i)| h == hash && entries[i as usize].term == *fact)
+            .find(hash, |&(h, i)| {
+                h == hash && entries[i as usize].term == *fact
+            })
             .map(|&(_, i)| i);
         Lookup { hash, index }
     }
