@@ -40,6 +40,26 @@ fn new_week(db: &str) -> String {
     out
 }
 
+/// `candor prefs forget` of `preference`, over the new week. What it printed.
+fn forget(db: &str, preference: &str) -> String {
+    let (ok, out, err) = candor(
+        &[
+            "prefs",
+            "forget",
+            "--user",
+            "user",
+            "--db",
+            db,
+            preference,
+            "--week",
+            "scenarios/analogy/new-week.krf",
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    out
+}
+
 const ANALOGY_HINT: &str = "Try placing a Ropinirole pill in the evening on Friday.";
 
 #[test]
@@ -64,21 +84,10 @@ fn a_correction_is_remembered_inferred_from_and_forgotten() {
         "{out}"
     );
 
-    let (ok, out, err) = candor(
-        &[
-            "prefs",
-            "forget",
-            "--user",
-            "user",
-            "--db",
-            db,
-            "(prefers user (medicationBeforeActivityBy Ropinirole 0))",
-            "--week",
-            "scenarios/analogy/new-week.krf",
-        ],
-        "",
+    let out = forget(
+        db,
+        "(prefers user (medicationBeforeActivityBy Ropinirole 0))",
     );
-    assert!(ok, "{err}");
     assert!(
         out.contains("withdrawn (beforeActivity Ropinirole Friday evening dance)"),
         "{out}"
@@ -99,21 +108,7 @@ fn forgetting_a_correction_forgets_what_the_next_week_learned_from_it() {
     learn_the_correction(db);
     assert!(new_week(db).contains(ANALOGY_HINT));
 
-    let (ok, out, err) = candor(
-        &[
-            "prefs",
-            "forget",
-            "--user",
-            "user",
-            "--db",
-            db,
-            "(prefers user (medicationBeforeActivityBy Levodopa 0))",
-            "--week",
-            "scenarios/analogy/new-week.krf",
-        ],
-        "",
-    );
-    assert!(ok, "{err}");
+    let out = forget(db, "(prefers user (medicationBeforeActivityBy Levodopa 0))");
     assert!(out.contains("forgot case user-correction-"), "{out}");
     assert!(
         out.contains("forgot inferred (prefers user (medicationBeforeActivityBy Ropinirole 0))"),
