@@ -50,6 +50,16 @@ proptest! {
         let _ = read_terms(&text, "<krf>");
         let _ = read_knowledge(&text, "<krf>");
     }
+
+    #[test]
+    fn the_lisp_reader_never_panics(text in "[()'`#|;\"\\\\ .a-z0-9\n]{0,120}") {
+        let _ = candor_kb::sexpr::read_sexprs(&text, "<lisp>");
+    }
+
+    #[test]
+    fn the_lisp_reader_never_panics_on_bytes(bytes in prop::collection::vec(any::<u8>(), 0..200)) {
+        let _ = candor_kb::sexpr::read_sexprs(&String::from_utf8_lossy(&bytes), "<bytes>");
+    }
 }
 
 /// Rules over `e/2` and `f/1`: recursion both ways, negation, a join.
