@@ -438,7 +438,15 @@ impl<S: PreferenceStore> Reasoner<S> {
         let given = current.iter().any(|r| {
             r.is_given() && (r.term == preference || self.contradicts(&r.term, &preference))
         });
-        let used = !given && confidence >= self.knowledge.confidence_threshold;
+        // An inference the person had the robot forget is asked about, not
+        // used again silently, however confident the analogy is.
+        let forgotten = !current.iter().any(|r| r.term == preference)
+            && self.store.history(person)?.iter().any(|r| {
+                r.term == preference
+                    && !r.is_current()
+                    && matches!(r.provenance, Provenance::Analogy { .. })
+            });
+        let used = !given && !forgotten && confidence >= self.knowledge.confidence_threshold;
         let question = if used || given {
             None
         } else {

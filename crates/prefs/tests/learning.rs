@@ -275,6 +275,38 @@ fn forgetting_a_corrected_preference_forgets_its_case_and_what_analogy_drew_from
 }
 
 #[test]
+fn an_inference_the_person_had_forgotten_is_asked_about_before_it_is_used_again() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let week2 = week(&domain, WEEK2);
+    let situation = Situation::from_context(&week2).unwrap();
+    reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
+    reasoner
+        .forget("ann", &inferred, &week2, WEEK1 + WEEK + 60.0)
+        .unwrap();
+    // The case that suggested it is still there, so analogy suggests it again.
+    let again = reasoner
+        .infer("ann", &situation, WEEK1 + 2.0 * WEEK)
+        .unwrap();
+    let h = again
+        .iter()
+        .find(|h| h.preference == inferred)
+        .unwrap_or_else(|| panic!("not suggested: {again:?}"));
+    assert!(!h.used, "{h:?}");
+    assert_eq!(
+        h.question.as_ref().map(|q| q.text.as_str()),
+        Some("So you prefer to take Ropinirole immediately before activity?")
+    );
+    assert!(reasoner
+        .preferences("ann")
+        .unwrap()
+        .iter()
+        .all(|r| r.term != inferred));
+}
+
+#[test]
 fn forgetting_one_persons_case_leaves_another_persons_in_the_population() {
     let domain = domain();
     let mut reasoner = reasoner(&domain);
