@@ -3,7 +3,7 @@
 # 525 and 1046 facts over 12 relations (target = renamed copy, 10 % noise)
 # and prints each time against SME v4's published figures under SBCL
 # (Forbus et al. 2017: 0.09, 1.27, 44 and 258 s), with whether every entity
-# pair was recovered. Run from the repository root.
+# pair was recovered.
 set -eu
-export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-/work/targets/analogy}"
+cd "$(dirname "$0")/.."
 cargo run --quiet --release -p candor-analogy --example scaling

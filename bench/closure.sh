@@ -41,7 +41,7 @@ measure() { # label, command...
   echo "$(echo "$end - $start" | bc)" >"$work/$label.time"
 }
 
-measure candor ./target/release/candor kb derive "$work/chain.krf" --summary
+measure candor "${CARGO_TARGET_DIR:-target}/release/candor" kb derive "$work/chain.krf" --summary
 measure clips clips -f2 "$work/chain.clp"
 
 ct=$(cat "$work/candor.time"); cm=$(cat "$work/candor.mem")
