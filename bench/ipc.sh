@@ -6,7 +6,7 @@
 # table of ../shared/data/htn/README.md (HyperTensioN, Lilotane, SHOP3 on
 # this kind of machine).
 #
-#   bench/ipc.sh /work/shared/data/htn/ipc2020-total-order [LIMIT_SECONDS]
+#   bench/ipc.sh ../shared/data/htn/ipc2020-total-order [LIMIT_SECONDS]
 set -euo pipefail
 dir=${1:?usage: bench/ipc.sh DIR [LIMIT_SECONDS]}
 limit=${2:-30}

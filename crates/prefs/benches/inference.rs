@@ -4,7 +4,7 @@
 //! (10,000 members each, the worst case for retrieval). Besides criterion's
 //! figures it prints the p50 and p99 of single inferences (target p99 ≤ 20 ms).
 //!
-//! `CARGO_TARGET_DIR=/work/targets/prefs cargo bench -p candor-prefs --bench inference`
+//! `cargo bench -p candor-prefs --bench inference`
 
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
