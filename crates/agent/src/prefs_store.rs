@@ -80,6 +80,10 @@ fn to_record(row: StoredPreference) -> Result<PreferenceRecord, PrefsError> {
 }
 
 impl PreferenceStore for UserStore {
+    fn people(&self) -> Result<Vec<String>, PrefsError> {
+        UserStore::people(self).map_err(store_error)
+    }
+
     fn history(&self, person: &str) -> Result<Vec<PreferenceRecord>, PrefsError> {
         let Some(id) = self.find_person(person).map_err(store_error)? else {
             return Ok(Vec::new());

@@ -339,6 +339,17 @@ impl UserStore {
         Ok(id)
     }
 
+    /// Everyone the database knows, in the order they were first seen.
+    pub fn people(&self) -> Result<Vec<String>, AgentError> {
+        let mut stmt = self
+            .conn
+            .prepare("SELECT name FROM people ORDER BY id")
+            .map_err(|e| self.fail(e))?;
+        let rows = stmt.query_map([], |r| r.get(0)).map_err(|e| self.fail(e))?;
+        rows.collect::<rusqlite::Result<Vec<String>>>()
+            .map_err(|e| self.fail(e))
+    }
+
     /// The person named `name`, if the database knows them.
     pub fn find_person(&self, name: &str) -> Result<Option<PersonId>, AgentError> {
         self.conn
@@ -797,6 +808,16 @@ mod tests {
         );
         assert_eq!(store.pool("prefs").unwrap().as_deref(), Some("(pool b)"));
         assert_eq!(store.pool("none").unwrap(), None);
+    }
+
+    #[test]
+    fn people_come_back_in_the_order_first_seen() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut store = UserStore::open(dir.path().join("u.db")).unwrap();
+        for name in ["bob", "ann", "bob"] {
+            store.person(name).unwrap();
+        }
+        assert_eq!(store.people().unwrap(), ["bob", "ann"]);
     }
 
     #[test]

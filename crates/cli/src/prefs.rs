@@ -217,6 +217,9 @@ pub fn run(cmd: PrefsCommand) -> Result<(), Box<dyn std::error::Error>> {
             for inferred in &forgetting.inferred {
                 println!("forgot inferred {inferred}");
             }
+            for (other, inferred) in &forgetting.inferred_for_others {
+                println!("forgot inferred for {other} {inferred}");
+            }
             for fact in &forgetting.withdrawn {
                 println!("withdrawn {fact}");
             }

@@ -140,6 +140,10 @@ impl PreferenceStore for FileStore {
         self.memory.history(person)
     }
 
+    fn people(&self) -> Result<Vec<String>, PrefsError> {
+        Ok(self.people.clone())
+    }
+
     fn commit(&mut self, person: &str, record: &PreferenceRecord) -> Result<(), PrefsError> {
         self.remember_person(person);
         self.memory.commit(person, record)?;

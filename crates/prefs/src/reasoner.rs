@@ -68,6 +68,10 @@ pub struct Forgetting {
     /// The person's preferences inferred by analogy from those cases,
     /// retired with it.
     pub inferred: Vec<Term>,
+    /// Other people's preferences inferred from those cases through the
+    /// population pool, as (person, preference): retired too, since the
+    /// person asked that their episode no longer teach anything.
+    pub inferred_for_others: Vec<(String, Term)>,
     /// The facts truth maintenance withdrew with them.
     pub withdrawn: Vec<Term>,
     /// The withdrawn facts whose predicates the plan rests on (`replanWhenWithdrawn`): re-plan these.
@@ -704,15 +708,29 @@ impl<S: PreferenceStore> Reasoner<S> {
         for term in std::iter::once(preference).chain(&inferred) {
             self.store.retire(person, term, at)?;
         }
+        let mut inferred_for_others = Vec::new();
         if !cases.is_empty() {
             for name in &cases {
                 self.store.forget_case(name, at)?;
             }
             self.rebuild_pools(person)?;
+            for other in self.store.people()? {
+                if other == person {
+                    continue;
+                }
+                for record in self.preferences(&other)? {
+                    if matches!(&record.provenance, Provenance::Analogy { case, .. } if cases.contains(case))
+                    {
+                        self.store.retire(&other, &record.term, at)?;
+                        inferred_for_others.push((other.clone(), record.term));
+                    }
+                }
+            }
         }
         Ok(Forgetting {
             cases,
             inferred,
+            inferred_for_others,
             withdrawn,
             replan,
         })

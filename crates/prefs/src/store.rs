@@ -24,6 +24,8 @@ pub struct StoredCase {
 pub trait PreferenceStore {
     /// Every record of `person`, oldest first, retired ones included.
     fn history(&self, person: &str) -> Result<Vec<PreferenceRecord>, PrefsError>;
+    /// The people with preference records, in the order first seen.
+    fn people(&self) -> Result<Vec<String>, PrefsError>;
     /// Appends a record.
     fn commit(&mut self, person: &str, record: &PreferenceRecord) -> Result<(), PrefsError>;
     /// Retires the current record of `person` for `term` at `at`; false when none holds.
@@ -45,6 +47,8 @@ pub trait PreferenceStore {
 #[derive(Clone, Debug, Default)]
 pub struct MemoryStore {
     records: FxHashMap<String, Vec<PreferenceRecord>>,
+    /// The keys of `records`, in the order first seen.
+    people: Vec<String>,
     /// Each case with when it was forgotten, if it was.
     cases: Vec<(StoredCase, Option<f64>)>,
     pools: FxHashMap<String, String>,
@@ -67,7 +71,14 @@ impl PreferenceStore for MemoryStore {
         Ok(self.records.get(person).cloned().unwrap_or_default())
     }
 
+    fn people(&self) -> Result<Vec<String>, PrefsError> {
+        Ok(self.people.clone())
+    }
+
     fn commit(&mut self, person: &str, record: &PreferenceRecord) -> Result<(), PrefsError> {
+        if !self.records.contains_key(person) {
+            self.people.push(person.to_owned());
+        }
         self.records
             .entry(person.to_owned())
             .or_default()

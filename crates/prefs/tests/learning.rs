@@ -227,13 +227,20 @@ fn forgetting_a_preference_withdraws_what_rested_on_it() {
         .contains("holds no such preference"));
 }
 
-#[test]
-fn forgetting_a_corrected_preference_forgets_its_case_and_what_analogy_drew_from_it() {
+/// A reasoner that has learned Ann's week-1 correction, with the domain, the
+/// new week and its situation.
+fn after_anns_correction() -> (Arc<Context>, Reasoner<MemoryStore>, Arc<Context>, Situation) {
     let domain = domain();
     let mut reasoner = reasoner(&domain);
     reasoner.learn(&levodopa_correction("ann")).unwrap();
     let week2 = week(&domain, WEEK2);
     let situation = Situation::from_context(&week2).unwrap();
+    (domain, reasoner, week2, situation)
+}
+
+#[test]
+fn forgetting_a_corrected_preference_forgets_its_case_and_what_analogy_drew_from_it() {
+    let (domain, mut reasoner, week2, situation) = after_anns_correction();
     let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
     let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
     assert!(
@@ -276,11 +283,7 @@ fn forgetting_a_corrected_preference_forgets_its_case_and_what_analogy_drew_from
 
 #[test]
 fn an_inference_the_person_had_forgotten_is_asked_about_before_it_is_used_again() {
-    let domain = domain();
-    let mut reasoner = reasoner(&domain);
-    reasoner.learn(&levodopa_correction("ann")).unwrap();
-    let week2 = week(&domain, WEEK2);
-    let situation = Situation::from_context(&week2).unwrap();
+    let (_, mut reasoner, week2, situation) = after_anns_correction();
     reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
     let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
     reasoner
@@ -304,6 +307,32 @@ fn an_inference_the_person_had_forgotten_is_asked_about_before_it_is_used_again(
         .unwrap()
         .iter()
         .all(|r| r.term != inferred));
+}
+
+#[test]
+fn what_others_learned_from_a_forgotten_case_is_forgotten_with_it() {
+    let (_, mut reasoner, week2, situation) = after_anns_correction();
+    // Bob has no case of his own: the population pool lends him Ann's.
+    let bobs = reasoner.infer("bob", &situation, WEEK1 + WEEK).unwrap();
+    let inferred = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
+    assert!(
+        bobs.iter().any(|h| h.used && h.preference == inferred),
+        "{bobs:?}"
+    );
+
+    let corrected = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
+    let forgetting = reasoner
+        .forget("ann", &corrected, &week2, WEEK1 + WEEK + 60.0)
+        .unwrap();
+    assert_eq!(
+        forgetting.inferred_for_others,
+        [("bob".to_string(), inferred.clone())]
+    );
+    assert!(reasoner.preferences("bob").unwrap().is_empty());
+    let again = reasoner
+        .infer("bob", &situation, WEEK1 + 2.0 * WEEK)
+        .unwrap();
+    assert!(again.is_empty(), "{again:?}");
 }
 
 #[test]
