@@ -60,6 +60,13 @@ fn forget(db: &str, preference: &str) -> String {
     out
 }
 
+/// What `candor prefs show` prints for the user.
+fn show(db: &str) -> String {
+    let (ok, out, err) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
+    assert!(ok, "{err}");
+    out
+}
+
 const ANALOGY_HINT: &str = "Try placing a Ropinirole pill in the evening on Friday.";
 
 #[test]
@@ -70,8 +77,7 @@ fn a_correction_is_remembered_inferred_from_and_forgotten() {
     let out = new_week(db);
     assert!(out.contains(ANALOGY_HINT), "{out}");
 
-    let (ok, out, err) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
-    assert!(ok, "{err}");
+    let out = show(db);
     assert!(
         out.contains(
             "(prefers user (medicationBeforeActivityBy Levodopa 0)) [Given preference] corrected"
@@ -96,7 +102,7 @@ fn a_correction_is_remembered_inferred_from_and_forgotten() {
         out.contains("re-plan (requiredAt Ropinirole Friday evening)"),
         "{out}"
     );
-    let (_, out, _) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
+    let out = show(db);
     assert!(!out.contains("Ropinirole"), "{out}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -118,7 +124,7 @@ fn forgetting_a_correction_forgets_what_the_next_week_learned_from_it() {
         out.contains("re-plan (requiredAt Ropinirole Friday evening)"),
         "{out}"
     );
-    let (_, out, _) = candor(&["prefs", "show", "--user", "user", "--db", db], "");
+    let out = show(db);
     assert!(out.contains("user has no preferences"), "{out}");
     // The next week is as if the correction had never been made.
     let out = new_week(db);
