@@ -5,19 +5,18 @@
 
 use std::path::PathBuf;
 
-use candor_agent::{Hooks, Session, SessionConfig};
+use candor_agent::{Mind, Session, SessionConfig};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 fn session(dir: &std::path::Path, n: usize) -> Session {
     let root = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     let knowledge = root.join("knowledge/pill-sorting");
     let config = SessionConfig {
-        knowledge_dir: knowledge.clone(),
         case: root.join("scenarios/paper/state8.krf"),
         db: Some(dir.join(format!("bench-{n}.db"))),
         person: "user".into(),
     };
-    Session::open(&config, Hooks::available(&knowledge).unwrap()).unwrap()
+    Session::open(&Mind::load(&knowledge).unwrap(), &config).unwrap()
 }
 
 fn bench(c: &mut Criterion) {

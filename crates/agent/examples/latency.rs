@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use candor_agent::{Action, Hooks, Session, SessionConfig};
+use candor_agent::{Action, Mind, Session, SessionConfig};
 
 const MEDICATIONS: [(&str, &str); 10] = [
     ("VitaminD", "morning"),
@@ -69,12 +69,11 @@ fn report(label: &str, mut times: Vec<f64>) {
 
 fn open(knowledge: &Path, case: &Path, db: PathBuf) -> Session {
     let config = SessionConfig {
-        knowledge_dir: knowledge.to_path_buf(),
         case: case.to_path_buf(),
         db: Some(db),
         person: "user".into(),
     };
-    Session::open(&config, Hooks::available(knowledge).unwrap()).unwrap()
+    Session::open(&Mind::load(knowledge).unwrap(), &config).unwrap()
 }
 
 fn is_hint(actions: &[Action]) -> bool {

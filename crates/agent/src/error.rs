@@ -1,7 +1,11 @@
 //! The agent's errors.
 
+use candor_assist::AssistError;
+use candor_commonsense::CommonsenseError;
 use candor_dialogue::DialogueError;
+use candor_explain::ExplainError;
 use candor_kb::KbError;
+use candor_prefs::PrefsError;
 
 /// Everything that can go wrong in the agent.
 #[derive(Debug, thiserror::Error)]
@@ -12,6 +16,18 @@ pub enum AgentError {
     /// The lexicon could not be read, or something could not be said.
     #[error(transparent)]
     Dialogue(#[from] DialogueError),
+    /// The Hint Engine (its models, the planner or the safety guard) failed.
+    #[error(transparent)]
+    Assist(#[from] AssistError),
+    /// The Explanation Synthesizer failed.
+    #[error(transparent)]
+    Explain(#[from] ExplainError),
+    /// The Preference Reasoner failed.
+    #[error(transparent)]
+    Prefs(#[from] PrefsError),
+    /// The bundled commonsense could not be indexed.
+    #[error(transparent)]
+    Commonsense(#[from] CommonsenseError),
     /// Another program holds the user database; nothing was written.
     #[error("user database {path} is locked by another program; nothing was written (close the other candor session and try again)")]
     Locked {
@@ -47,21 +63,5 @@ pub enum AgentError {
     Missing {
         /// What was looked for.
         what: String,
-    },
-    /// A component the session needs is not part of this build.
-    #[error("{hook} not available: {why}")]
-    Unavailable {
-        /// Which: `planner`, `hint engine` or `explainer`.
-        hook: &'static str,
-        /// Why, such as the crate that has not landed.
-        why: String,
-    },
-    /// A component failed on this input.
-    #[error("{hook}: {why}")]
-    Hook {
-        /// Which component.
-        hook: &'static str,
-        /// What went wrong.
-        why: String,
     },
 }

@@ -11,13 +11,6 @@ use candor_prefs::{Episode, Hypothesis, PrefsKnowledge, Reasoner, Situation};
 use crate::error::AgentError;
 use crate::store::UserStore;
 
-fn prefs_error(hook: &'static str) -> impl Fn(candor_prefs::PrefsError) -> AgentError {
-    move |e| AgentError::Hook {
-        hook,
-        why: e.to_string(),
-    }
-}
-
 /// Seconds since the Unix epoch: preferences and cases are dated by the
 /// wall clock, so that "you told me on Monday" names the right day.
 pub(crate) fn wall_clock() -> f64 {
@@ -36,12 +29,10 @@ pub(crate) struct Learning {
 impl Learning {
     /// Opens the reasoner on its own connection to the user database.
     pub(crate) fn open(
-        knowledge_dir: &Path,
+        knowledge: PrefsKnowledge,
         db: &Path,
         person: &str,
     ) -> Result<Learning, AgentError> {
-        let knowledge =
-            PrefsKnowledge::load_dir(knowledge_dir).map_err(prefs_error("preference reasoner"))?;
         Ok(Learning {
             reasoner: Reasoner::new(knowledge, UserStore::open(db)?),
             person: person.to_owned(),
@@ -58,7 +49,7 @@ impl Learning {
         kb: &Context,
         correction: &Term,
     ) -> Result<bool, AgentError> {
-        let situation = Situation::from_context(kb).map_err(prefs_error("preference reasoner"))?;
+        let situation = Situation::from_context(kb)?;
         let at = wall_clock();
         let name = format!("{}-correction-{}", self.person, at as u64);
         let episode = Episode::from_correction(
@@ -66,23 +57,20 @@ impl Learning {
             &situation,
             correction,
             (&name, &self.person, at),
-        )
-        .map_err(prefs_error("preference reasoner"))?;
+        )?;
         let Some(episode) = episode else {
             return Ok(false);
         };
-        self.reasoner
-            .learn(&episode)
-            .map_err(prefs_error("preference reasoner"))?;
+        self.reasoner.learn(&episode)?;
         Ok(true)
     }
 
     /// The preferences a week's situation suggests by analogy with the
     /// person's past cases (and the population's).
     pub(crate) fn infer(&mut self, kb: &Context) -> Result<Vec<Hypothesis>, AgentError> {
-        let situation = Situation::from_context(kb).map_err(prefs_error("preference reasoner"))?;
-        self.reasoner
-            .infer(&self.person, &situation, wall_clock())
-            .map_err(prefs_error("preference reasoner"))
+        let situation = Situation::from_context(kb)?;
+        Ok(self
+            .reasoner
+            .infer(&self.person, &situation, wall_clock())?)
     }
 }

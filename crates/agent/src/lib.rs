@@ -6,10 +6,11 @@
 //! every event and action, analogy cases and SAGE pools), which is also the
 //! Preference Reasoner's `PreferenceStore`.
 //!
-//! It does not plan, choose hint levels, word hints or explain: it asks the
-//! planner, the Hint Engine (candor-assist), candor-dialogue and the
-//! Explanation Synthesizer through the [`hooks`] traits, and a component
-//! missing from the build is reported as not available, never imitated.
+//! It does not plan, choose hint levels, word hints or explain: it
+//! composes the components that do, loaded once into a shared [`Mind`]: the
+//! Hint Engine (candor-assist, which owns the planner's binding to the
+//! knowledge base and the safety guard), candor-dialogue and the
+//! Explanation Synthesizer (candor-explain).
 //! Preferences are asked back with candor-dialogue's `confirm`; the agent's
 //! other sentences (calendar confirmations, acknowledgements, clarifying
 //! questions) are the `agentSays` templates of
@@ -17,15 +18,14 @@
 //! `feedback.krf`'s `correctionImplies` rules.
 //!
 //! ```no_run
-//! use candor_agent::{Hooks, Session, SessionConfig};
-//! let dir = std::path::Path::new("knowledge/pill-sorting");
+//! use candor_agent::{Mind, Session, SessionConfig};
+//! let mind = Mind::load("knowledge/pill-sorting")?;
 //! let config = SessionConfig {
-//!     knowledge_dir: dir.into(),
 //!     case: "scenarios/paper/state8.krf".into(),
 //!     db: None,
 //!     person: "user".into(),
 //! };
-//! let mut session = Session::open(&config, Hooks::available(dir)?)?;
+//! let mut session = Session::open(&mind, &config)?;
 //! for action in session.handle_line(r#"{"t": 45, "event": "hesitated", "seconds": 8}"#, 1) {
 //!     println!("{}", action.to_json_line());
 //! }
@@ -35,8 +35,8 @@
 pub mod cues;
 mod error;
 pub mod grid;
-pub mod hooks;
 mod learning;
+mod mind;
 mod prefs_store;
 pub mod protocol;
 pub mod session;
@@ -44,6 +44,6 @@ pub mod speech;
 pub mod store;
 
 pub use error::AgentError;
-pub use hooks::Hooks;
+pub use mind::Mind;
 pub use protocol::{Action, Event, EventKind};
-pub use session::{Session, SessionConfig, Speaker};
+pub use session::{CurrentPlan, Session, SessionConfig, Speaker};

@@ -10,19 +10,22 @@
 //! `calendar`).
 
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
+use candor_assist::Advice;
 use candor_dialogue::{say, understand, Act, DialogueContext, Lexicon, Placement};
+use candor_explain::{PlanContext, SpokenAnswer};
+use candor_htn::pill::{PillPlan, PillPlans};
 use candor_kb::{Context, Pred, Source, Symbol, Term};
 
 use crate::cues::CueTracker;
 use crate::error::AgentError;
 use crate::grid::Grid;
-use crate::hooks::{ExplainRequest, ExplanationOut, Hooks, PlanOutcome};
 use crate::learning::Learning;
+use crate::mind::Mind;
 use crate::protocol::{parse_event, Action, Event, EventKind, Point};
-use crate::speech::{text_of, Phrases};
+use crate::speech::text_of;
 use crate::store::{preference_key, LogKind, PersonId, Provenance, UserStore};
 
 /// The source label of perceived grid facts.
@@ -34,12 +37,9 @@ const INFERRED_BY_ANALOGY: &str = "Inferred by analogy";
 /// The source label of calendar facts.
 const CALENDAR: &str = "calendar";
 
-/// What a session is opened on.
+/// What a session is opened on, besides the mind every session shares.
 #[derive(Clone, Debug)]
 pub struct SessionConfig {
-    /// The domain folder: every `.krf` file in it is loaded, and
-    /// `lexicon.krf` gives the words.
-    pub knowledge_dir: PathBuf,
     /// The case file: the person, their medications, calendar and organizer.
     pub case: PathBuf,
     /// The user database; `None` keeps nothing on disk.
@@ -73,14 +73,19 @@ enum Pending {
     },
 }
 
+/// The plan the hints come from, with its steps.
+#[derive(Clone, Debug)]
+pub struct CurrentPlan {
+    /// The plan under the person's preferences.
+    pub plan: PillPlan,
+    /// Its steps in order, such as `(removePill Levodopa 3 1)`.
+    pub steps: Vec<Term>,
+}
+
 /// One person's session.
 pub struct Session {
+    mind: Arc<Mind>,
     kb: Context,
-    /// The words: the domain with the lexicon and the agent's sentences.
-    words: Context,
-    lexicon: Lexicon,
-    phrases: Phrases,
-    hooks: Hooks,
     user: Option<(UserStore, PersonId)>,
     /// The Preference Reasoner, when there is a user database to keep its cases.
     learning: Option<Learning>,
@@ -90,58 +95,15 @@ pub struct Session {
     dialogue: DialogueContext,
     history: Vec<(Speaker, String)>,
     pending: Option<Pending>,
-    plan: Option<PlanOutcome>,
+    plan: Option<CurrentPlan>,
     plan_stale: bool,
     /// The plan with its alternatives, made for an explanation of this state.
-    explained_plan: Option<PlanOutcome>,
+    explained_plan: Option<PillPlans>,
     last_hint: Option<(Term, Symbol)>,
-    last_explanation: Option<ExplanationOut>,
-    reported_unavailable: Vec<&'static str>,
+    last_explanation: Option<SpokenAnswer>,
     said_done: bool,
     /// What opening the session had to report, said with the first event's actions.
     at_open: Vec<Action>,
-}
-
-/// Files of the domain folder that are not about the task itself: the words
-/// (read into the session's word context), and the models other components
-/// load for themselves (need, assistance, safety, explanation rules,
-/// preference reasoning). Planning and explaining over the task's facts alone
-/// keeps them fast.
-const NOT_TASK_KNOWLEDGE: [&str; 7] = [
-    "lexicon.krf",
-    "agent-speech.krf",
-    "explanation-rules.krf",
-    "need.krf",
-    "assistance.krf",
-    "safety.krf",
-    "preferences.krf",
-];
-
-/// The words the agent speaks and reads: the lexicon and its own sentences.
-const WORD_FILES: [&str; 2] = ["lexicon.krf", "agent-speech.krf"];
-
-/// Loads the task's `.krf` files of `dir`, in name order, into one context.
-fn load_domain(dir: &Path) -> Result<Context, AgentError> {
-    let io = |source| AgentError::Io {
-        path: dir.display().to_string(),
-        source,
-    };
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(io)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "krf"))
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_none_or(|n| !NOT_TASK_KNOWLEDGE.contains(&n))
-        })
-        .collect();
-    files.sort();
-    let mut kb = Context::new();
-    for file in files {
-        kb.load_file(&file)?;
-    }
-    Ok(kb)
 }
 
 fn pred(name: &str, arity: usize) -> Pred {
@@ -155,15 +117,8 @@ impl Session {
     /// Opens a session: loads the domain and the case, opens the user
     /// database (if any) and puts the person's stored preferences in place
     /// of the case's.
-    pub fn open(config: &SessionConfig, hooks: Hooks) -> Result<Session, AgentError> {
-        let domain = Arc::new(load_domain(&config.knowledge_dir)?);
-        let lexicon = Lexicon::load_knowledge_dir(&config.knowledge_dir)?;
-        let mut words = Context::child(&domain);
-        for file in WORD_FILES {
-            words.load_file(config.knowledge_dir.join(file))?;
-        }
-        let phrases = Phrases::from_kb(&words)?;
-        let mut case = Context::child(&domain);
+    pub fn open(mind: &Arc<Mind>, config: &SessionConfig) -> Result<Session, AgentError> {
+        let mut case = Context::child(&mind.domain);
         case.load_file(&config.case)?;
         let case = Arc::new(case);
         let kb = Context::child(&case);
@@ -177,13 +132,10 @@ impl Session {
         };
         let grid = Grid::from_kb(&kb);
         let mut session = Session {
+            mind: Arc::clone(mind),
             kb,
-            words,
-            lexicon,
-            phrases,
-            hooks,
             learning: match &config.db {
-                Some(path) => Some(Learning::open(&config.knowledge_dir, path, &config.person)?),
+                Some(path) => Some(Learning::open(mind.prefs.clone(), path, &config.person)?),
                 None => None,
             },
             user,
@@ -205,7 +157,6 @@ impl Session {
             explained_plan: None,
             last_hint: None,
             last_explanation: None,
-            reported_unavailable: Vec::new(),
             said_done: false,
             at_open: Vec::new(),
         };
@@ -215,7 +166,7 @@ impl Session {
         session.sync_dialogue_grid();
         // The robot plans as soon as it sees the organizer, so the first
         // event is judged against a plan and answered without waiting for one.
-        if let Err(error) = session.ensure_plan(&mut at_open) {
+        if let Err(error) = session.ensure_plan() {
             at_open.push(Action::Error {
                 line: None,
                 message: error.to_string(),
@@ -289,7 +240,7 @@ impl Session {
 
     /// The lexicon the session speaks with.
     pub fn lexicon(&self) -> &Lexicon {
-        &self.lexicon
+        &self.mind.lexicon
     }
 
     /// The dialogue so far.
@@ -298,20 +249,35 @@ impl Session {
     }
 
     /// The current plan, if the planner gave one.
-    pub fn plan(&self) -> Option<&PlanOutcome> {
+    pub fn plan(&self) -> Option<&CurrentPlan> {
         self.plan.as_ref()
+    }
+
+    /// The plan for the state now with the plans the other values of the
+    /// deciding preference give, as explanations see them.
+    pub fn plans_with_alternatives(&mut self) -> Result<&PillPlans, AgentError> {
+        if self.explained_plan.is_none() {
+            let view = Arc::new(self.kb.clone());
+            self.explained_plan = Some(self.mind.engine.plans(&view)?);
+        }
+        self.explained_plan
+            .as_ref()
+            .ok_or_else(|| AgentError::Missing {
+                what: "plan".into(),
+            })
     }
 
     /// The organizer drawn as text, each pill by its initials.
     pub fn draw_grid(&self) -> String {
         let initials = |m: Symbol| -> String {
-            self.lexicon
+            self.mind
+                .lexicon
                 .spoken(m)
                 .split_whitespace()
                 .filter_map(|w| w.chars().next())
                 .collect()
         };
-        let day = |d: Symbol| self.lexicon.spoken(d).chars().take(3).collect();
+        let day = |d: Symbol| self.mind.lexicon.spoken(d).chars().take(3).collect();
         self.grid.draw(&day, &initials)
     }
 
@@ -404,7 +370,7 @@ impl Session {
         values: &[(&str, String)],
         out: &mut Vec<Action>,
     ) -> Result<(), AgentError> {
-        let text = self.phrases.say(kind, values)?;
+        let text = self.mind.phrases.say(kind, values)?;
         out.push(Action::Ask {
             t: self.now(),
             text,
@@ -413,7 +379,7 @@ impl Session {
     }
 
     fn reply(&mut self, kind: &str, out: &mut Vec<Action>) -> Result<(), AgentError> {
-        let text = self.phrases.say(kind, &[])?;
+        let text = self.mind.phrases.say(kind, &[])?;
         self.dialogue = std::mem::take(&mut self.dialogue).after_saying(&text, Term::sym(kind));
         out.push(Action::Say {
             t: self.now(),
@@ -454,7 +420,8 @@ impl Session {
                 Term::app(kind, [Term::var("x")]),
             ],
         );
-        self.words
+        self.mind
+            .words
             .first_answer(&goal)
             .ok()
             .flatten()
@@ -512,11 +479,11 @@ impl Session {
         } else {
             if self.grid.count(m, d, s) == 0 {
                 let values = [
-                    ("med", self.lexicon.spoken(m)),
-                    ("day", self.lexicon.spoken(d)),
+                    ("med", self.mind.lexicon.spoken(m)),
+                    ("day", self.mind.lexicon.spoken(d)),
                     (
                         "slot",
-                        text_of(&self.words, "slotPhrase", &Term::Sym(s)).unwrap_or_default(),
+                        text_of(&self.mind.words, "slotPhrase", &Term::Sym(s)).unwrap_or_default(),
                     ),
                 ];
                 return self.ask("notInOrganizer", &values, out);
@@ -536,7 +503,7 @@ impl Session {
                     if placed { "addPill" } else { "removePill" },
                     [Term::Sym(m), Term::Int(di as i64), Term::Int(si as i64)],
                 );
-                !plan.actions.contains(&asked)
+                !plan.steps.contains(&asked)
             }
             _ => false,
         };
@@ -554,46 +521,31 @@ impl Session {
         self.explained_plan = None;
     }
 
-    /// Re-plans when the state changed; false when no plan could be made
-    /// (the reason reported once for a missing component).
-    fn ensure_plan(&mut self, out: &mut Vec<Action>) -> Result<bool, AgentError> {
+    /// Re-plans when the state changed.
+    fn ensure_plan(&mut self) -> Result<(), AgentError> {
         if !self.plan_stale && self.plan.is_some() {
-            return Ok(true);
+            return Ok(());
         }
-        match self.hooks.planner.plan(&self.kb) {
-            Ok(plan) => {
-                self.plan = Some(plan);
-                self.plan_stale = false;
-                Ok(true)
-            }
-            Err(AgentError::Unavailable { hook, why }) => {
-                self.plan = None;
-                if !self.reported_unavailable.contains(&hook) {
-                    self.reported_unavailable.push(hook);
-                    out.push(Action::Error {
-                        line: None,
-                        message: AgentError::Unavailable { hook, why }.to_string(),
-                    });
-                }
-                Ok(false)
-            }
-            Err(other) => {
-                self.plan = None;
-                Err(other)
-            }
-        }
+        self.plan = None;
+        let plan = self.mind.engine.plan(&self.kb)?;
+        let steps = plan.steps();
+        self.plan = Some(CurrentPlan { plan, steps });
+        self.plan_stale = false;
+        Ok(())
     }
 
     /// Gives a hint if the Hint Engine says the person needs one. `asked`:
     /// the person asked for help, so even the same hint is said again.
     fn consider_hint(&mut self, asked: bool, out: &mut Vec<Action>) -> Result<(), AgentError> {
-        if self.pending.is_some() || !self.ensure_plan(out)? {
+        if self.pending.is_some() {
             return Ok(());
         }
-        let Some(plan) = self.plan.clone() else {
+        self.ensure_plan()?;
+        let Some(current) = self.plan.clone() else {
             return Ok(());
         };
-        if plan.actions.is_empty() {
+        let steps = &current.steps;
+        if steps.is_empty() {
             if !self.said_done {
                 self.said_done = true;
                 self.reply("taskDone", out)?;
@@ -602,7 +554,7 @@ impl Session {
         }
         self.said_done = false;
         let count = |name: &str| {
-            plan.actions
+            steps
                 .iter()
                 .filter(|a| a.functor().map(|f| f.as_str()) == Some(name))
                 .count() as u32
@@ -612,48 +564,19 @@ impl Session {
         let cues = self
             .cues
             .snapshot(in_place, in_place + count("addPill"), standing);
-        let (_need, help) = self.hooks.advisor.advise(
-            &cues,
-            self.cues.assist_state(),
-            &plan.actions,
-            self.now(),
-        )?;
-        if help.is_none() {
-            return Ok(());
-        }
-        // The hint is about the first step the safety guard lets through: a
-        // step that would break a prescription is never suggested.
         let grid = Arc::new(self.kb.clone());
-        let safe_from = self.hooks.advisor.first_safe_step(&grid, &plan.actions)?;
-        let help = match safe_from {
-            Ok(0) => help,
-            Ok(i) => {
-                self.hooks
-                    .advisor
-                    .advise(
-                        &cues,
-                        self.cues.assist_state(),
-                        &plan.actions[i..],
-                        self.now(),
-                    )?
-                    .1
-            }
-            Err(why) => {
-                out.push(Action::Error {
-                    line: None,
-                    message: format!("hint withheld: {why}"),
-                });
-                return Ok(());
-            }
-        };
-        let Some(help) = help else {
+        let advice: Advice =
+            self.mind
+                .engine
+                .advise(&grid, steps, &cues, self.cues.assist_state(), self.now())?;
+        let Some(help) = advice.assistance else {
             return Ok(());
         };
         if !asked && self.last_hint.as_ref() == Some(&(help.focus.clone(), help.level)) {
             return Ok(());
         }
-        let utterance = say(&self.lexicon, &help.focus, help.level)?;
-        let points = self.lexicon.hint_points(help.level);
+        let utterance = say(&self.mind.lexicon, &help.focus, help.level)?;
+        let points = self.mind.lexicon.hint_points(help.level);
         let point = utterance
             .point
             .or_else(|| points.then(|| self.position_of(&help.focus)).flatten())
@@ -666,7 +589,7 @@ impl Session {
             text: utterance.text.clone(),
             level: Some(help.level.as_str().to_owned()),
             focus: Some(help.focus.to_string()),
-            plan: Some(plan.plan.to_string()),
+            plan: Some(current.plan.to_term("planFor").to_string()),
             point,
         });
         self.dialogue =
@@ -691,7 +614,7 @@ impl Session {
 
     fn on_said(&mut self, text: &str, out: &mut Vec<Action>) -> Result<(), AgentError> {
         self.history.push((Speaker::Person, text.to_owned()));
-        let heard = understand(&self.lexicon, text, &self.dialogue);
+        let heard = understand(&self.mind.lexicon, text, &self.dialogue);
         match heard.act {
             Act::Why | Act::WhyNot => self.explain(heard.term, heard.act == Act::WhyNot, out),
             Act::Correction => self.on_correction(&heard.term, out),
@@ -722,21 +645,9 @@ impl Session {
     ) -> Result<(), AgentError> {
         // Alternative plans are made only now (hints do not need them), once
         // for each state of the task.
-        if self.explained_plan.is_none() {
-            self.explained_plan = match self.hooks.planner.plan_with_alternatives(&self.kb) {
-                Ok(plan) => Some(plan),
-                Err(AgentError::Unavailable { .. }) => None,
-                Err(other) => return Err(other),
-            };
-        }
-        let plan = self.explained_plan.clone();
-        let request = ExplainRequest {
-            query: query.clone(),
-            contrast,
-            hint: self.last_hint.as_ref().map(|(focus, _)| focus.clone()),
-            plan,
-        };
-        let explanation = self.hooks.explainer.explain(&self.kb, &request)?;
+        let plan = plan_context(Some(self.plans_with_alternatives()?))?;
+        let view = Arc::new(self.kb.clone());
+        let explanation = self.mind.explainer.answer(&view, &query, contrast, &plan)?;
         out.push(Action::Explain {
             t: self.now(),
             text: explanation.text.clone(),
@@ -790,7 +701,7 @@ impl Session {
         // Only a whole preference the lexicon can ask back is put to the person.
         let asked = term
             .is_ground()
-            .then(|| candor_dialogue::confirm(&self.lexicon, &term).ok())
+            .then(|| candor_dialogue::confirm(&self.mind.lexicon, &term).ok())
             .flatten();
         let Some(text) = asked else {
             return self.ask("notAPreference", &[], out);
@@ -856,16 +767,16 @@ impl Session {
                 .and_then(|a| a.binding("t").cloned())
         });
         let mut values = Vec::new();
-        if let Some(noun) = text_of(&self.words, "activityNoun", &kind) {
+        if let Some(noun) = text_of(&self.mind.words, "activityNoun", &kind) {
             values.push(("activity", noun));
         }
         if let Some(Term::Str(t)) = &shown_time {
             values.push(("time", t.to_string()));
         }
         if let Some(d) = shown_day.as_ref().and_then(Term::as_sym) {
-            values.push(("day", self.lexicon.spoken(d)));
+            values.push(("day", self.mind.lexicon.spoken(d)));
         }
-        let text = self.phrases.say("confirmCalendar", &values)?;
+        let text = self.mind.phrases.say("confirmCalendar", &values)?;
         let term = match assert.as_slice() {
             [one] => one.clone(),
             _ => Term::app("and", assert.clone()),
@@ -992,4 +903,25 @@ impl Session {
         self.kb.assert(inner.clone(), Source::labelled(label))?;
         Ok(())
     }
+}
+
+/// The plans as the Explanation Synthesizer takes them.
+fn plan_context(plans: Option<&PillPlans>) -> Result<PlanContext, AgentError> {
+    let mut context = PlanContext::new();
+    let Some(plans) = plans else {
+        return Ok(context);
+    };
+    context = context.with_plan(plans.main.to_term("planFor"))?;
+    if let Some(deciding) = &plans.main.deciding {
+        context = context.with_deciding(deciding.clone())?;
+    }
+    for alternative in &plans.alternatives {
+        if let Some(preference) = &alternative.deciding {
+            context = context.with_alternative(
+                alternative.to_term("alternativePlanFor"),
+                preference.clone(),
+            )?;
+        }
+    }
+    Ok(context)
 }

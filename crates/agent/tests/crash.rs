@@ -112,13 +112,11 @@ const SLOTS: [&str; 2] = ["evening", "bedtime"];
 /// a session, printing `ack N` for each acknowledgement the robot speaks.
 fn confirm_until_killed(path: &str) {
     let config = candor_agent::SessionConfig {
-        knowledge_dir: common::knowledge(),
         case: common::scenario("food/metformin-with-meals.krf"),
         db: Some(path.into()),
         person: "user".into(),
     };
-    let hooks = candor_agent::Hooks::available(&common::knowledge()).unwrap();
-    let mut session = candor_agent::Session::open(&config, hooks).unwrap();
+    let mut session = candor_agent::Session::open(&common::mind(), &config).unwrap();
     for n in 0..UPDATES {
         let slot = SLOTS[n % 2];
         let say = |text: &str| {

@@ -10,7 +10,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use candor_agent::{Hooks, Session, SessionConfig};
+use candor_agent::{Session, SessionConfig};
 use serde_json::Value;
 
 fn scenario_files(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -71,14 +71,12 @@ fn play(events: &Path) -> Result<(), String> {
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
     let dir = tempfile::tempdir().unwrap();
-    let hooks = Hooks::available(&common::knowledge()).unwrap();
     let config = SessionConfig {
-        knowledge_dir: common::knowledge(),
         case,
         db: Some(dir.path().join("users.db")),
         person: "user".into(),
     };
-    let mut session = Session::open(&config, hooks).map_err(|e| e.to_string())?;
+    let mut session = Session::open(&common::mind(), &config).map_err(|e| e.to_string())?;
     let mut actual = Vec::new();
     for (i, line) in std::fs::read_to_string(events).unwrap().lines().enumerate() {
         for action in session.handle_line(line, i + 1) {

@@ -3,9 +3,8 @@
 
 mod common;
 
-use candor_agent::hooks::NotAvailable;
 use candor_agent::store::UserStore;
-use candor_agent::{Action, Hooks, Session, SessionConfig};
+use candor_agent::{Action, Session};
 use candor_kb::read_term;
 
 fn said(session: &mut Session, t: f64, text: &str) -> Vec<Action> {
@@ -219,45 +218,6 @@ fn words_for_medications_days_and_slots_are_understood_in_events() {
 }
 
 #[test]
-fn a_missing_component_is_reported_and_the_session_goes_on() {
-    let config = SessionConfig {
-        knowledge_dir: common::knowledge(),
-        case: common::scenario("paper/state8.krf"),
-        db: None,
-        person: "user".into(),
-    };
-    let mut hooks = Hooks::available(&common::knowledge()).unwrap();
-    hooks.planner = Box::new(NotAvailable {
-        hook: "planner",
-        why: "no planner in this test".into(),
-    });
-    hooks.explainer = Box::new(NotAvailable {
-        hook: "explainer",
-        why: "no explainer in this test".into(),
-    });
-    let mut session = Session::open(&config, hooks).unwrap();
-    let first = session.handle_line(r#"{"t": 45.0, "event": "hesitated", "seconds": 8}"#, 1);
-    assert!(
-        matches!(&first[..], [Action::Error { message, line: None }] if message.starts_with("planner not available")),
-        "{first:?}"
-    );
-    assert!(session
-        .handle_line(r#"{"t": 46.0, "event": "tick"}"#, 2)
-        .is_empty());
-    let why = said(&mut session, 47.0, "Why?");
-    assert!(
-        matches!(&why[..], [Action::Error { message, .. }] if message.starts_with("explainer not available")),
-        "{why:?}"
-    );
-    // Dialogue that needs no plan still works.
-    let confirm = said(&mut session, 48.0, "I'd rather do one day at a time.");
-    assert_eq!(
-        texts(&confirm),
-        ["So you'd like to sort one day at a time?"]
-    );
-}
-
-#[test]
 fn a_malformed_line_gets_an_error_naming_it_and_the_session_goes_on() {
     let mut session = common::session("paper/state8.krf", None);
     let bad = session.handle_line("{\"t\": 3, \"event\": ", 7);
@@ -291,19 +251,23 @@ fn every_event_and_action_is_logged() {
 
 #[test]
 fn the_planner_gives_the_papers_plan_and_alternative() {
-    let session = common::session("paper/state8.krf", None);
-    let hooks = Hooks::available(&common::knowledge()).unwrap();
-    let main = hooks.planner.plan(session.kb()).unwrap();
+    let mut session = common::session("paper/state8.krf", None);
+    let main = session.plan().unwrap().plan.to_term("planFor");
     assert_eq!(
-        main.plan.to_string(),
+        main.to_string(),
         "(planFor state8 ((preference beforeActivity 1)) ((removePill Levodopa 3 1) (addPill Levodopa 3 0) (addPill Levodopa 5 2)))"
     );
-    let full = hooks.planner.plan_with_alternatives(session.kb()).unwrap();
-    assert_eq!(full.plan, main.plan);
+    let full = session.plans_with_alternatives().unwrap();
+    assert_eq!(full.main.to_term("planFor"), main);
     let alternatives: Vec<(String, String)> = full
         .alternatives
         .iter()
-        .map(|(plan, preference)| (plan.to_string(), preference.to_string()))
+        .map(|a| {
+            (
+                a.to_term("alternativePlanFor").to_string(),
+                a.deciding.as_ref().unwrap().to_string(),
+            )
+        })
         .collect();
     assert_eq!(
         alternatives,
@@ -314,7 +278,11 @@ fn the_planner_gives_the_papers_plan_and_alternative() {
         )]
     );
     assert_eq!(
-        full.deciding.map(|d| d.to_string()).as_deref(),
+        full.main
+            .deciding
+            .as_ref()
+            .map(|d| d.to_string())
+            .as_deref(),
         Some("(prefers user (medicationBeforeActivityBy Levodopa 1))")
     );
 }
@@ -344,10 +312,10 @@ fn a_confirmed_time_of_day_replaces_the_medication_knowledge() {
     assert_eq!(labels, ["Given preference"]);
     let plan = session.plan().expect("a plan");
     assert!(
-        plan.actions
+        plan.steps
             .contains(&read_term("(removePill VitaminD 0 0)", "<t>").unwrap()),
-        "{}",
-        plan.plan
+        "{:?}",
+        plan.steps
     );
 }
 

@@ -6,7 +6,6 @@ use std::sync::Arc;
 
 use candor_assist::{AssistState, Cues, HintEngine};
 use candor_htn::pill::load_pill_domain;
-use candor_htn::Options;
 use candor_kb::Context;
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
@@ -23,18 +22,11 @@ fn advise(c: &mut Criterion) {
         hesitation_seconds: 8.0,
         ..Cues::default()
     };
-    let options = Options::default();
-    c.bench_function("advise on state8", |b| {
+    c.bench_function("plan and advise on state8", |b| {
         b.iter(|| {
+            let plan = engine.plan(&view).unwrap();
             let advice = engine
-                .advise(
-                    &domain.domain,
-                    &view,
-                    &cues,
-                    &AssistState::default(),
-                    45.0,
-                    &options,
-                )
+                .advise(&view, &plan.steps(), &cues, &AssistState::default(), 45.0)
                 .unwrap();
             black_box(advice.focus)
         })

@@ -1,10 +1,11 @@
-//! The domain model bound to the Hint Engine: plan, pick the first safe step
-//! as the focus, and choose the help for it.
+//! The domain model bound to the Hint Engine: plan the rest of the task,
+//! pick the first step the safety guard accepts as the focus, and choose
+//! the help for it. This is the one path from a state of the task to a
+//! hint: the robot's session and every test of hint safety go through it.
 
 use std::sync::Arc;
 
-use candor_htn::pill::{plan_with_alternatives, PillPlans};
-use candor_htn::{Domain, Options};
+use candor_htn::pill::{plan_case, plan_with_alternatives, PillPlan, PillPlans};
 use candor_kb::{Context, Term};
 
 use crate::assistance::{AssistState, Assistance};
@@ -16,28 +17,40 @@ use crate::HintEngine;
 /// What the Hint Engine makes of one moment of the task.
 #[derive(Clone, Debug)]
 pub struct Advice {
-    /// The plan under the person's preferences, and the alternative plans.
-    pub plans: PillPlans,
     /// The plan step the help is about: the first one the guard accepts.
     pub focus: Option<Term>,
     /// How much help the person needs, and why.
     pub need: Need,
-    /// The help to give now, if any.
+    /// The help to give now, if any; always about `focus`.
     pub assistance: Option<Assistance>,
     /// Plan steps the safety guard refused, with what they would break.
     pub refused: Vec<(Term, Vec<Violation>)>,
 }
 
+/// A refused step and what it would break.
+pub type Refusal = (Term, Vec<Violation>);
+
 impl HintEngine {
+    /// The plan for the rest of the task in `view` (domain knowledge, the
+    /// case, the person's preferences and the organizer).
+    pub fn plan(&self, view: &Context) -> Result<PillPlan, AssistError> {
+        Ok(plan_case(&self.htn, view, &self.plan_options)?)
+    }
+
+    /// The plan with the plans the other values of the deciding preference
+    /// give, which explanations need and hints do not.
+    pub fn plans(&self, view: &Arc<Context>) -> Result<PillPlans, AssistError> {
+        Ok(plan_with_alternatives(&self.htn, view, &self.plan_options)?)
+    }
+
     /// The index of the first of `steps` that the safety guard accepts in
     /// `grid`, if any, and the steps before it that it refused, with what
     /// they would break. A hint is only ever about that first safe step.
-    #[allow(clippy::type_complexity)]
     pub fn first_safe_step(
         &self,
         grid: &Arc<Context>,
         steps: &[Term],
-    ) -> Result<(Option<usize>, Vec<(Term, Vec<Violation>)>), AssistError> {
+    ) -> Result<(Option<usize>, Vec<Refusal>), AssistError> {
         let mut refused = Vec::new();
         for (i, step) in steps.iter().enumerate() {
             match self.check_safe(grid, step) {
@@ -51,26 +64,31 @@ impl HintEngine {
         Ok((None, refused))
     }
 
-    /// Plans the rest of the task over `view` (domain knowledge, the case, the
-    /// person's preferences and the grid) and chooses the help to give.
+    /// The help for the plan `steps` of the task in `view`, for the person
+    /// showing `cues` at session time `now`. The focus is the first step the
+    /// safety guard accepts; when no help is called for, no step is checked.
     pub fn advise(
         &self,
-        domain: &Domain,
         view: &Arc<Context>,
+        steps: &[Term],
         cues: &Cues,
         state: &AssistState,
         now: f64,
-        options: &Options,
     ) -> Result<Advice, AssistError> {
-        let plans = plan_with_alternatives(domain, view, options)?;
-        let steps = plans.main.steps();
-        let (safe_from, refused) = self.first_safe_step(view, &steps)?;
         let need = self.assess_need(cues)?;
+        if self.choose(&need, steps, state, now)?.is_none() {
+            return Ok(Advice {
+                focus: None,
+                need,
+                assistance: None,
+                refused: Vec::new(),
+            });
+        }
+        let (safe_from, refused) = self.first_safe_step(view, steps)?;
         let rest = safe_from.map_or(&[][..], |i| &steps[i..]);
         let assistance = self.choose(&need, rest, state, now)?;
         Ok(Advice {
             focus: rest.first().cloned(),
-            plans,
             need,
             assistance,
             refused,

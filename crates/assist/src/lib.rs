@@ -41,15 +41,17 @@ mod need;
 mod safety;
 
 use std::path::Path;
+use std::time::Duration;
 
-pub use advice::Advice;
+use candor_htn::{Domain, Options};
+
+pub use advice::{Advice, Refusal};
 pub use assistance::{AssistState, Assistance, AssistanceModel};
 pub use error::AssistError;
 pub use need::{Cues, Gaze, Need, NeedModel};
 pub use safety::{apply, SafetyGuard, Violation};
 
-/// The three models together, as the agent uses them.
-#[derive(Debug)]
+/// The three models and the domain model together, as the agent uses them.
 pub struct HintEngine {
     /// Cues to need level.
     pub need: NeedModel,
@@ -57,17 +59,39 @@ pub struct HintEngine {
     pub assistance: AssistanceModel,
     /// Prescription constraints.
     pub safety: SafetyGuard,
+    /// The task's HTN (`sorting.shop`), planned over the session's knowledge.
+    htn: Domain,
+    /// The planner's limits for one plan.
+    plan_options: Options,
 }
 
+impl std::fmt::Debug for HintEngine {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HintEngine")
+            .field("need", &self.need)
+            .field("assistance", &self.assistance)
+            .field("safety", &self.safety)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The longest one plan may take before the Hint Engine gives up on it.
+pub const PLAN_TIME_LIMIT: Duration = Duration::from_secs(5);
+
 impl HintEngine {
-    /// Loads `need.krf`, `assistance.krf` and `safety.krf` from a domain's
-    /// knowledge folder (with its vocabulary and medication rules).
+    /// Loads `need.krf`, `assistance.krf`, `safety.krf` and the HTN from a
+    /// domain's knowledge folder (with its vocabulary and medication rules).
     pub fn load(dir: impl AsRef<Path>) -> Result<HintEngine, AssistError> {
         let dir = dir.as_ref();
         Ok(HintEngine {
             need: NeedModel::load(dir.join("need.krf"))?,
             assistance: AssistanceModel::load(dir.join("assistance.krf"))?,
             safety: SafetyGuard::load(dir)?,
+            htn: candor_htn::pill::load_task_network(dir)?,
+            plan_options: Options {
+                max_time: Some(PLAN_TIME_LIMIT),
+                ..Options::default()
+            },
         })
     }
 

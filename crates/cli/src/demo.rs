@@ -7,10 +7,10 @@
 
 use std::path::{Path, PathBuf};
 
-use candor_agent::hooks::Planner;
-use candor_agent::{Action, Hooks, Session, SessionConfig};
+use candor_agent::{Action, Mind, Session, SessionConfig};
 use clap::Args;
 use serde_json::Value;
+use std::sync::Arc;
 
 use crate::knowledge::bundled_dir;
 use crate::CmdResult;
@@ -45,33 +45,30 @@ pub fn run(args: DemoArgs) -> CmdResult {
     let scenarios = knowledge.join("../scenarios/paper");
     println!("Candor replays the paper: Wilson, Gilpin and Rabkina, \"A Knowledge Driven");
     println!("Approach to Adaptive Assistance Using Preference Reasoning and Explanation\".");
-    // The session plans hints without alternatives; the demo shows them too,
-    // as the paper does, from the same planner over the same knowledge.
-    let planner = Hooks::available(&domain)?.planner;
+    let mind = Mind::load(&domain)?;
     for (i, name) in PARTS.iter().enumerate() {
         let about = opening_comment(&scenarios.join(format!("{name}.krf")))?;
         println!("\n{}", "=".repeat(78));
         println!("{}. {about}", i + 1);
         println!("{}", "=".repeat(78));
-        play(&domain, &scenarios, name, planner.as_ref())?;
+        play(&mind, &scenarios, name)?;
     }
     Ok(())
 }
 
-fn play(domain: &Path, scenarios: &Path, name: &str, planner: &dyn Planner) -> CmdResult {
+fn play(mind: &Arc<Mind>, scenarios: &Path, name: &str) -> CmdResult {
     let config = SessionConfig {
-        knowledge_dir: domain.to_path_buf(),
         case: scenarios.join(format!("{name}.krf")),
         db: None,
         person: "user".into(),
     };
-    let mut session = Session::open(&config, Hooks::available(domain)?)?;
+    let mut session = Session::open(mind, &config)?;
     println!("\nThe organizer:\n{}", session.draw_grid());
-    let plan = planner.plan_with_alternatives(session.kb())?;
+    // The session plans hints without alternatives; the demo shows them too,
+    // as the paper does, from the same planner over the same knowledge.
     println!("The robot plans the rest of the task, and what another preference would change:");
-    println!("  {}", plan.plan);
-    for (alternative, _) in &plan.alternatives {
-        println!("  {alternative}");
+    for line in session.plans_with_alternatives()?.lines() {
+        println!("  {line}");
     }
     let events_path = scenarios.join(format!("{name}.events.jsonl"));
     let events = std::fs::read_to_string(&events_path)

@@ -4,7 +4,7 @@
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
-use candor_agent::{store, Action, Hooks, Session, SessionConfig};
+use candor_agent::{store, Action, Mind, Session, SessionConfig};
 use clap::Args;
 
 use crate::knowledge::bundled_dir;
@@ -46,12 +46,11 @@ pub fn open_session(
             .ok_or("no data directory for the user database (HOME is not set); pass --db PATH")?,
     };
     let config = SessionConfig {
-        knowledge_dir: knowledge_dir.clone(),
         case: case.to_path_buf(),
         db: Some(db),
         person: person.to_owned(),
     };
-    Ok(Session::open(&config, Hooks::available(&knowledge_dir)?)?)
+    Ok(Session::open(&Mind::load(&knowledge_dir)?, &config)?)
 }
 
 /// An action as a line a person reads.

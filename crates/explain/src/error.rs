@@ -50,4 +50,10 @@ pub enum ExplainError {
         /// What is wrong with it.
         why: String,
     },
+    /// The explainer produced no answer at all for the query.
+    #[error("no answer for {query}")]
+    NoAnswer {
+        /// The query.
+        query: candor_kb::Term,
+    },
 }

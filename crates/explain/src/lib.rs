@@ -65,6 +65,7 @@
 #![warn(missing_docs)]
 
 mod aggregate;
+mod answer;
 mod chain;
 mod contrast;
 mod error;
@@ -76,6 +77,7 @@ mod plan;
 mod rules;
 mod session;
 
+pub use answer::SpokenAnswer;
 pub use chain::{Line, LineKind, Score};
 pub use contrast::WhyNotAnswer;
 pub use error::ExplainError;

@@ -31,6 +31,9 @@ pub struct PillPlan {
     pub case: String,
     /// The preference as the plan names it, and its value: `(beforeActivity, 1)`.
     pub preference: Option<(Symbol, Term)>,
+    /// The person's preference fact the plan was made under, such as
+    /// `(prefers user (medicationBeforeActivityBy Levodopa 1))`.
+    pub deciding: Option<Term>,
     /// The plan with its decomposition tree.
     pub plan: Plan,
 }
@@ -101,8 +104,8 @@ pub struct PillDomain {
     pub knowledge: Context,
 }
 
-/// Reads `sorting.shop` and every `.krf` file of a pill-sorting knowledge folder.
-pub fn load_pill_domain(dir: &Path) -> Result<PillDomain> {
+/// Reads the HTN, `sorting.shop`, of a pill-sorting knowledge folder.
+pub fn load_task_network(dir: &Path) -> Result<Domain> {
     let shop = dir.join(DOMAIN_FILE);
     let text = std::fs::read_to_string(&shop).map_err(|source| HtnError::Io {
         path: shop.display().to_string(),
@@ -119,7 +122,12 @@ pub fn load_pill_domain(dir: &Path) -> Result<PillDomain> {
             message: "no defdomain in the file".into(),
         });
     }
-    let domain = file.domains.remove(0);
+    Ok(file.domains.remove(0))
+}
+
+/// Reads `sorting.shop` and every `.krf` file of a pill-sorting knowledge folder.
+pub fn load_pill_domain(dir: &Path) -> Result<PillDomain> {
+    let domain = load_task_network(dir)?;
     let mut knowledge = Context::new();
     let mut krf: Vec<_> = std::fs::read_dir(dir)
         .map_err(|source| HtnError::Io {
@@ -430,6 +438,24 @@ fn values_of(ctx: &Context, kind: Symbol) -> Vec<Term> {
     out
 }
 
+fn value_of(fact: &Term) -> Option<Term> {
+    fact.args().get(1)?.args().last().cloned()
+}
+
+/// The plan for the case in `ctx` under the person's preferences, named
+/// with the deciding preference it was made under.
+pub fn plan_case(domain: &Domain, ctx: &Context, options: &Options) -> Result<PillPlan> {
+    let deciding = deciding_preferences(ctx).into_iter().next();
+    Ok(PillPlan {
+        case: case_name(ctx),
+        preference: deciding
+            .as_ref()
+            .and_then(|(fact, _, label)| Some((*label, value_of(fact)?))),
+        deciding: deciding.map(|(fact, _, _)| fact),
+        plan: plan_pills(domain, ctx, options)?,
+    })
+}
+
 /// The plan for the case in `ctx`, and for each other value of the deciding
 /// preference the plan in a child context where that preference is replaced.
 pub fn plan_with_alternatives(
@@ -439,14 +465,7 @@ pub fn plan_with_alternatives(
 ) -> Result<PillPlans> {
     let case = case_name(ctx);
     let prefs = deciding_preferences(ctx);
-    let value_of = |fact: &Term| fact.args()[1].args().last().cloned();
-    let main = PillPlan {
-        case: case.clone(),
-        preference: prefs
-            .first()
-            .and_then(|(fact, _, label)| Some((*label, value_of(fact)?))),
-        plan: plan_pills(domain, ctx, options)?,
-    };
+    let main = plan_case(domain, ctx, options)?;
     let mut alternatives = Vec::new();
     if let Some((fact, kind, label)) = prefs.first() {
         let current = value_of(fact);
@@ -466,10 +485,11 @@ pub fn plan_with_alternatives(
                 fact.args()[0].clone(),
                 Term::list(items),
             ]);
-            child.assert(replaced, Source::labelled("Given preference"))?;
+            child.assert(replaced.clone(), Source::labelled("Given preference"))?;
             alternatives.push(PillPlan {
                 case: case.clone(),
                 preference: Some((*label, value)),
+                deciding: Some(replaced),
                 plan: plan_pills(domain, &child, options)?,
             });
         }

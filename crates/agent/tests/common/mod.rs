@@ -5,7 +5,9 @@
 
 use std::path::PathBuf;
 
-use candor_agent::{Hooks, Session, SessionConfig};
+use std::sync::{Arc, OnceLock};
+
+use candor_agent::{Mind, Session, SessionConfig};
 
 /// The repository's pill-sorting knowledge.
 pub fn knowledge() -> PathBuf {
@@ -20,13 +22,18 @@ pub fn scenario(path: &str) -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios")).join(path)
 }
 
-/// A session on the scenario `case` with this build's components and the database `db`.
+/// The mind over the repository's knowledge, loaded once per test binary.
+pub fn mind() -> Arc<Mind> {
+    static MIND: OnceLock<Arc<Mind>> = OnceLock::new();
+    Arc::clone(MIND.get_or_init(|| Mind::load(knowledge()).unwrap()))
+}
+
+/// A session on the scenario `case` with the database `db`.
 pub fn session(case: &str, db: Option<PathBuf>) -> Session {
     let config = SessionConfig {
-        knowledge_dir: knowledge(),
         case: scenario(case),
         db,
         person: "user".into(),
     };
-    Session::open(&config, Hooks::available(&knowledge()).unwrap()).unwrap()
+    Session::open(&mind(), &config).unwrap()
 }

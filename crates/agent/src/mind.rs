@@ -1,0 +1,150 @@
+//! The robot's mind as every session shares it: the domain knowledge, the
+//! words, and the components the session composes (the Hint Engine with its
+//! planner and safety guard, the Explanation Synthesizer with the bundled
+//! commonsense, the Preference Reasoner's knowledge). Loaded once per
+//! process and shared by `Arc`, so that opening a session reads only the
+//! person's case and user model.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use candor_assist::HintEngine;
+use candor_dialogue::Lexicon;
+use candor_explain::Explainer;
+use candor_kb::Context;
+use candor_prefs::PrefsKnowledge;
+
+use crate::error::AgentError;
+use crate::speech::Phrases;
+
+/// Files of the domain folder that are not about the task itself: the words
+/// (read into the word context), and the models other components load for
+/// themselves (need, assistance, safety, explanation rules, preference
+/// reasoning). Planning and explaining over the task's facts alone keeps
+/// them fast.
+const NOT_TASK_KNOWLEDGE: [&str; 7] = [
+    "lexicon.krf",
+    "agent-speech.krf",
+    "explanation-rules.krf",
+    "need.krf",
+    "assistance.krf",
+    "safety.krf",
+    "preferences.krf",
+];
+
+/// The words the agent speaks and reads: the lexicon and its own sentences.
+const WORD_FILES: [&str; 2] = ["lexicon.krf", "agent-speech.krf"];
+
+/// Everything a session needs that is the same for every person.
+pub struct Mind {
+    pub(crate) knowledge_dir: PathBuf,
+    /// The task's knowledge: vocabulary, medication and planning rules.
+    pub(crate) domain: Arc<Context>,
+    /// The domain with the lexicon and the agent's sentences.
+    pub(crate) words: Arc<Context>,
+    pub(crate) lexicon: Lexicon,
+    pub(crate) phrases: Phrases,
+    pub(crate) engine: HintEngine,
+    pub(crate) explainer: Explainer,
+    pub(crate) prefs: PrefsKnowledge,
+}
+
+impl std::fmt::Debug for Mind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Mind")
+            .field("knowledge_dir", &self.knowledge_dir)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Loads the task's `.krf` files of `dir`, in name order, into one context.
+fn load_domain(dir: &Path) -> Result<Context, AgentError> {
+    let io = |source| AgentError::Io {
+        path: dir.display().to_string(),
+        source,
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(io)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "krf"))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_none_or(|n| !NOT_TASK_KNOWLEDGE.contains(&n))
+        })
+        .collect();
+    files.sort();
+    let mut kb = Context::new();
+    for file in files {
+        kb.load_file(&file)?;
+    }
+    Ok(kb)
+}
+
+/// The bundled commonsense subset as an index. The index is read through a
+/// memory map, so its file can go as soon as it is open.
+fn bundled_commonsense() -> Result<candor_commonsense::Index, AgentError> {
+    let mut builder = candor_commonsense::IndexBuilder::new();
+    candor_commonsense::import_bundled(&mut builder)?;
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or(0);
+    let path = std::env::temp_dir().join(format!(
+        "candor-commonsense-{}-{stamp}.idx",
+        std::process::id()
+    ));
+    builder.write(&path)?;
+    let opened = candor_commonsense::Index::open(&path);
+    let _ = std::fs::remove_file(&path);
+    Ok(opened?)
+}
+
+impl Mind {
+    /// Loads the mind from the domain folder `knowledge_dir`.
+    pub fn load(knowledge_dir: impl AsRef<Path>) -> Result<Arc<Mind>, AgentError> {
+        let dir = knowledge_dir.as_ref();
+        let domain = Arc::new(load_domain(dir)?);
+        let lexicon = Lexicon::load_knowledge_dir(dir)?;
+        let mut words = Context::child(&domain);
+        for file in WORD_FILES {
+            words.load_file(dir.join(file))?;
+        }
+        let phrases = Phrases::from_kb(&words)?;
+        let explainer = Explainer::new(Arc::new(bundled_commonsense()?), lexicon.clone())?;
+        Ok(Arc::new(Mind {
+            knowledge_dir: dir.to_path_buf(),
+            domain,
+            words: Arc::new(words),
+            lexicon,
+            phrases,
+            engine: HintEngine::load(dir)?,
+            explainer,
+            prefs: PrefsKnowledge::load_dir(dir)?,
+        }))
+    }
+
+    /// The domain folder the mind was loaded from.
+    pub fn knowledge_dir(&self) -> &Path {
+        &self.knowledge_dir
+    }
+
+    /// The lexicon sessions speak with.
+    pub fn lexicon(&self) -> &Lexicon {
+        &self.lexicon
+    }
+
+    /// The Hint Engine, with the planner and the safety guard.
+    pub fn engine(&self) -> &HintEngine {
+        &self.engine
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_mind_can_be_shared_across_threads() {
+        fn shared<T: Send + Sync>() {}
+        shared::<super::Mind>();
+    }
+}
