@@ -1,5 +1,6 @@
 //! The organizer as the agent sees it: which pills are in which of the
-//! 7 x 4 compartments, kept in step with the `(pillAt MED DAY SLOT)` facts,
+//! 7 x 4 compartments, kept in step with the `(pillAt MED DAY SLOT)` and
+//! `(pillCount MED DAY SLOT N)` facts,
 //! and drawn as an ASCII picture.
 
 use std::collections::BTreeMap;
@@ -61,6 +62,25 @@ impl Grid {
         );
         for (med, day, slot) in pills {
             grid.add(med, day, slot);
+        }
+        // Two or more pills in one compartment are counted.
+        let mut counted = Vec::new();
+        let _ = kb.for_each_fact(
+            Pred {
+                name: Symbol::new("pillCount"),
+                arity: 4,
+            },
+            &[],
+            &mut |_, fact| {
+                if let [Term::Sym(m), Term::Sym(d), Term::Sym(s), Term::Int(n)] = fact.args() {
+                    counted.push((*m, *d, *s, usize::try_from(*n).unwrap_or(0)));
+                }
+                ControlFlow::Continue(())
+            },
+        );
+        for (med, day, slot, n) in counted {
+            while grid.count(med, day, slot) > n && grid.remove(med, day, slot) {}
+            while grid.count(med, day, slot) < n && grid.add(med, day, slot) {}
         }
         grid
     }

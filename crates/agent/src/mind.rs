@@ -32,8 +32,9 @@ const NOT_TASK_KNOWLEDGE: [&str; 7] = [
     "preferences.krf",
 ];
 
-/// The words the agent speaks and reads: the lexicon and its own sentences.
-const WORD_FILES: [&str; 2] = ["lexicon.krf", "agent-speech.krf"];
+/// The words the agent speaks and reads: the lexicon, its own sentences,
+/// and the Preference Reasoner's names for activities.
+const WORD_FILES: [&str; 3] = ["lexicon.krf", "agent-speech.krf", "preferences.krf"];
 
 /// Everything a session needs that is the same for every person.
 pub struct Mind {

@@ -13,7 +13,7 @@ use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use candor_assist::Advice;
+use candor_assist::{set_pill_count, Advice};
 use candor_dialogue::{say, understand, Act, DialogueContext, Lexicon, Placement};
 use candor_explain::{PlanContext, SpokenAnswer};
 use candor_htn::pill::{PillPlan, PillPlans};
@@ -102,6 +102,10 @@ pub struct Session {
     last_hint: Option<(Term, Symbol)>,
     last_explanation: Option<SpokenAnswer>,
     said_done: bool,
+    /// The organizer problem the robot last spoke about at the end of a plan.
+    last_problem: Option<Term>,
+    /// The medication the robot asked where to place, until the person answers.
+    open_question: Option<Symbol>,
     /// What opening the session had to report, said with the first event's actions.
     at_open: Vec<Action>,
 }
@@ -158,6 +162,8 @@ impl Session {
             last_hint: None,
             last_explanation: None,
             said_done: false,
+            last_problem: None,
+            open_question: None,
             at_open: Vec::new(),
         };
         session.load_stored_preferences()?;
@@ -171,6 +177,14 @@ impl Session {
                 line: None,
                 message: error.to_string(),
             });
+        }
+        // What the knowledge cannot place is asked at once, before any hint.
+        if session.pending.is_none() {
+            let grid = Arc::new(session.kb.clone());
+            let problems = session.mind.engine.safety.problems(&grid)?;
+            if session.ask_unknown_placement(&problems, &mut at_open)? {
+                session.last_problem = problems.first().cloned();
+            }
         }
         session.at_open = at_open;
         Ok(session)
@@ -472,10 +486,8 @@ impl Session {
         let Some((m, d, s)) = self.resolve_position(med, day, slot, out)? else {
             return Ok(());
         };
-        let fact = Term::app("pillAt", [Term::Sym(m), Term::Sym(d), Term::Sym(s)]);
         if placed {
             self.grid.add(m, d, s);
-            self.kb.assert(fact, Source::labelled(OBSERVED))?;
         } else {
             if self.grid.count(m, d, s) == 0 {
                 let values = [
@@ -489,21 +501,26 @@ impl Session {
                 return self.ask("notInOrganizer", &values, out);
             }
             self.grid.remove(m, d, s);
-            if self.grid.count(m, d, s) == 0 {
-                self.kb.retract(&fact);
-            }
         }
+        let count = u32::try_from(self.grid.count(m, d, s)).unwrap_or(u32::MAX);
+        set_pill_count(&mut self.kb, m, d, s, count, Source::labelled(OBSERVED))?;
         self.sync_dialogue_grid();
+        self.open_question = None;
+        // "it" and "that pill" now mean the pill just handled.
+        self.dialogue.last_term = Some(Term::app(
+            "pillAt",
+            [Term::Sym(m), Term::Sym(d), Term::Sym(s)],
+        ));
         // The plan made before this step says whether the step was right: a
         // placement it does not ask for, or a removal of a pill it keeps, is
         // one it would undo.
         let error = match (&self.plan, self.grid.day_index(d), self.grid.slot_index(s)) {
             (Some(plan), Some(di), Some(si)) if !self.plan_stale => {
-                let asked = Term::app(
-                    if placed { "addPill" } else { "removePill" },
-                    [Term::Sym(m), Term::Int(di as i64), Term::Int(si as i64)],
-                );
-                !plan.steps.contains(&asked)
+                let cell = [Term::Sym(m), Term::Int(di as i64), Term::Int(si as i64)];
+                let effect = if placed { "add" } else { "remove" };
+                !plan.steps.iter().any(|step| {
+                    step.args() == cell && self.step_effect(step).as_deref() == Some(effect)
+                })
             }
             _ => false,
         };
@@ -513,6 +530,14 @@ impl Session {
     }
 
     // ---------------------------------------------------------------- hints
+
+    /// What a plan step does to the organizer, `add` or `remove`, by the
+    /// knowledge's `(gridAction STEP EFFECT)`.
+    fn step_effect(&self, step: &Term) -> Option<String> {
+        let goal = Term::app("gridAction", [Term::Sym(step.functor()?), Term::var("e")]);
+        let answer = self.kb.first_answer(&goal).ok().flatten()?;
+        Some(answer.binding("e")?.as_sym()?.as_str().to_owned())
+    }
 
     /// The organizer, the preferences or the calendar changed: plans made
     /// before no longer hold.
@@ -537,7 +562,7 @@ impl Session {
     /// Gives a hint if the Hint Engine says the person needs one. `asked`:
     /// the person asked for help, so even the same hint is said again.
     fn consider_hint(&mut self, asked: bool, out: &mut Vec<Action>) -> Result<(), AgentError> {
-        if self.pending.is_some() {
+        if self.pending.is_some() || (self.open_question.is_some() && !asked) {
             return Ok(());
         }
         self.ensure_plan()?;
@@ -546,24 +571,20 @@ impl Session {
         };
         let steps = &current.steps;
         if steps.is_empty() {
-            if !self.said_done {
-                self.said_done = true;
-                self.reply("taskDone", out)?;
-            }
-            return Ok(());
+            return self.at_end_of_plan(asked, out);
         }
         self.said_done = false;
-        let count = |name: &str| {
+        let count = |effect: &str| {
             steps
                 .iter()
-                .filter(|a| a.functor().map(|f| f.as_str()) == Some(name))
+                .filter(|a| self.step_effect(a).as_deref() == Some(effect))
                 .count() as u32
         };
-        let standing = count("removePill");
+        let standing = count("remove");
         let in_place = (self.grid.pills() as u32).saturating_sub(standing);
         let cues = self
             .cues
-            .snapshot(in_place, in_place + count("addPill"), standing);
+            .snapshot(in_place, in_place + count("add"), standing);
         let grid = Arc::new(self.kb.clone());
         let advice: Advice =
             self.mind
@@ -599,6 +620,128 @@ impl Session {
         Ok(())
     }
 
+    /// Nothing is left to do by the plan: the week is sorted only if the
+    /// knowledge's check over the whole organizer finds no problem; else the
+    /// robot asks what it needs to know, or says the week is not finished.
+    fn at_end_of_plan(&mut self, asked: bool, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        let grid = Arc::new(self.kb.clone());
+        let problems = self.mind.engine.safety.problems(&grid)?;
+        if problems.is_empty() {
+            if !self.said_done {
+                self.said_done = true;
+                self.reply("taskDone", out)?;
+            }
+            return Ok(());
+        }
+        self.said_done = false;
+        let repeat = asked || self.last_problem.as_ref() != problems.first();
+        if !repeat {
+            return Ok(());
+        }
+        self.last_problem = problems.first().cloned();
+        if self.ask_unknown_placement(&problems, out)? {
+            return Ok(());
+        }
+        let what = problems
+            .first()
+            .map(|p| self.problem_words(p))
+            .unwrap_or_default();
+        self.ask("weekNotFinished", &[("what", what)], out)
+    }
+
+    /// Asks about the first medication whose place the knowledge cannot
+    /// decide, by the question its reason names; false when there is none.
+    fn ask_unknown_placement(
+        &mut self,
+        problems: &[Term],
+        out: &mut Vec<Action>,
+    ) -> Result<bool, AgentError> {
+        let unknown = problems.iter().find_map(|p| match p.args() {
+            [Term::Sym(kind), Term::Sym(med), Term::Sym(reason), about]
+                if kind.as_str() == "unknownPlacement" =>
+            {
+                Some((*med, *reason, about.clone()))
+            }
+            _ => None,
+        });
+        let Some((med, reason, about)) = unknown else {
+            return Ok(false);
+        };
+        let mut values = vec![("med", self.mind.lexicon.spoken(med))];
+        values.extend(self.activity_words(&about));
+        self.ask(reason.as_str(), &values, out)?;
+        // The answer is about this medication: "right before" binds to it.
+        self.dialogue.last_term = Some(Term::app("takenBeforeActivity", [Term::Sym(med)]));
+        self.open_question = Some(med);
+        Ok(true)
+    }
+
+    /// The words for an activity of the calendar: its noun, day and slot.
+    fn activity_words(&self, activity: &Term) -> Vec<(&'static str, String)> {
+        let mut values = Vec::new();
+        let first = |pred: &str| {
+            self.kb
+                .first_answer(&Term::app(pred, [activity.clone(), Term::var("x")]))
+                .ok()
+                .flatten()
+                .and_then(|a| a.binding("x").cloned())
+        };
+        let goal = Term::app(
+            "activityAt",
+            [activity.clone(), Term::var("day"), Term::var("slot")],
+        );
+        if let Ok(Some(at)) = self.kb.first_answer(&goal) {
+            if let Some(day) = at.binding("day").and_then(Term::as_sym) {
+                values.push(("day", self.mind.lexicon.spoken(day)));
+            }
+            if let Some(slot) = at.binding("slot") {
+                if let Some(words) = text_of(&self.mind.words, "slotPhrase", slot) {
+                    values.push(("slot", words));
+                }
+            }
+        }
+        let noun = self
+            .activity_kinds(activity)
+            .into_iter()
+            .find_map(|kind| text_of(&self.mind.words, "activityWord", &kind));
+        if let Some(noun) = noun.or_else(|| first("isa").map(|k| k.to_string())) {
+            values.push(("activity", noun));
+        }
+        values
+    }
+
+    /// The classes an activity is an instance of, most specific first.
+    fn activity_kinds(&self, activity: &Term) -> Vec<Term> {
+        let mut kinds = Vec::new();
+        let _ = self
+            .kb
+            .for_each_fact(pred("isa", 2), &[(0, activity)], &mut |_, fact| {
+                kinds.push(fact.args()[1].clone());
+                ControlFlow::Continue(())
+            });
+        kinds
+    }
+
+    /// A problem of the organizer in the person's words.
+    fn problem_words(&self, problem: &Term) -> String {
+        let [Term::Sym(kind), Term::Sym(med), day, slot] = problem.args() else {
+            return String::new();
+        };
+        let mut values = vec![("med", self.mind.lexicon.spoken(*med))];
+        if let Some(day) = day.as_sym() {
+            values.push(("day", self.mind.lexicon.spoken(day)));
+        }
+        if let Some(words) = text_of(&self.mind.words, "slotPhrase", slot) {
+            values.push(("slot", words));
+        }
+        let kind = format!("problem_{kind}");
+        self.mind
+            .phrases
+            .say(&kind, &values)
+            .or_else(|_| self.mind.phrases.say("problem_other", &values))
+            .unwrap_or_default()
+    }
+
     /// The (day, slot) of a grid action with indexes.
     fn position_of(&self, action: &Term) -> Option<(Symbol, Symbol)> {
         match action.args() {
@@ -614,6 +757,11 @@ impl Session {
 
     fn on_said(&mut self, text: &str, out: &mut Vec<Action>) -> Result<(), AgentError> {
         self.history.push((Speaker::Person, text.to_owned()));
+        // An answer to the robot's question about a medication is about it,
+        // whatever was hinted since.
+        if let Some(med) = self.open_question.take() {
+            self.dialogue.last_term = Some(Term::app("takenBeforeActivity", [Term::Sym(med)]));
+        }
         let heard = understand(&self.mind.lexicon, text, &self.dialogue);
         match heard.act {
             Act::Why | Act::WhyNot => self.explain(heard.term, heard.act == Act::WhyNot, out),
@@ -703,9 +851,25 @@ impl Session {
             .is_ground()
             .then(|| candor_dialogue::confirm(&self.mind.lexicon, &term).ok())
             .flatten();
-        let Some(text) = asked else {
+        let Some(mut text) = asked else {
             return self.ask("notAPreference", &[], out);
         };
+        // The prescription bounds what a preference may choose: one it does
+        // not allow is refused, with the knowledge's reason.
+        if let Some(inner) = term.args().get(1) {
+            let goal = Term::app("preferenceRefused", [inner.clone(), Term::var("reason")]);
+            let refused = self
+                .kb
+                .first_answer(&goal)?
+                .and_then(|a| a.binding("reason").and_then(Term::as_sym));
+            if let Some(reason) = refused {
+                let values = self.preference_words(inner);
+                return self.ask(reason.as_str(), &values, out);
+            }
+            if let Some(moved) = self.dose_moved_by(&term)? {
+                text = moved;
+            }
+        }
         out.push(Action::Confirm {
             t: self.now(),
             text: text.clone(),
@@ -718,6 +882,97 @@ impl Session {
             correction,
         });
         Ok(())
+    }
+
+    /// The words for a preference's medication, its slot and its prescribed
+    /// times and doses, for the sentences that answer it.
+    fn preference_words(&self, inner: &Term) -> Vec<(&'static str, String)> {
+        let mut values = Vec::new();
+        let Some(med) = inner.args().first().cloned() else {
+            return values;
+        };
+        values.push(("med", self.speak(&med)));
+        if let Some(slot) = inner.args().get(1) {
+            if let Some(words) = text_of(&self.mind.words, "slotPhrase", slot) {
+                values.push(("slot", words));
+            }
+        }
+        let times: Vec<String> = self
+            .answers(&Term::app("takenAt", [med.clone(), Term::var("x")]))
+            .iter()
+            .filter_map(|slot| text_of(&self.mind.words, "slotPhrase", slot))
+            .collect();
+        if !times.is_empty() {
+            values.push(("times", times.join(" and ")));
+        }
+        if let Some(doses) = self
+            .answers(&Term::app("dosesPerDay", [med, Term::var("x")]))
+            .first()
+            .and_then(|n| text_of(&self.mind.words, "dosesPhrase", n))
+        {
+            values.push(("doses", doses));
+        }
+        values
+    }
+
+    /// A term spoken by the lexicon, or as written.
+    fn speak(&self, term: &Term) -> String {
+        term.as_sym()
+            .map(|s| self.mind.lexicon.spoken(s))
+            .unwrap_or_else(|| term.to_string())
+    }
+
+    /// Every binding of `?x` in `goal`.
+    fn answers(&self, goal: &Term) -> Vec<Term> {
+        self.kb
+            .query(goal)
+            .unwrap_or_default()
+            .into_iter()
+            .filter_map(|a| a.binding("x").cloned())
+            .collect()
+    }
+
+    /// For a preferred time of a medication taken several times a day, the
+    /// question that says which dose it moves and which it keeps.
+    fn dose_moved_by(&self, preference: &Term) -> Result<Option<String>, AgentError> {
+        let Some(inner) = preference.args().get(1) else {
+            return Ok(None);
+        };
+        let (Some(med), Some(slot)) = (inner.args().first(), inner.args().get(1)) else {
+            return Ok(None);
+        };
+        let base = Arc::new(self.kb.clone());
+        let mut what_if = Context::child(&base);
+        what_if.assert(preference.clone(), Source::labelled(GIVEN_PREFERENCE))?;
+        let first = |goal: Term| -> Result<Vec<Term>, AgentError> {
+            Ok(what_if
+                .query(&goal)?
+                .into_iter()
+                .filter_map(|a| a.binding("x").cloned())
+                .collect())
+        };
+        let displaced = first(Term::app("displacedTime", [med.clone(), Term::var("x")]))?;
+        let Some(displaced) = displaced.first() else {
+            return Ok(None);
+        };
+        let kept: Vec<String> = first(Term::app("scheduledAt", [med.clone(), Term::var("x")]))?
+            .iter()
+            .filter(|s| *s != slot)
+            .filter_map(|s| text_of(&self.mind.words, "slotWord", s))
+            .collect();
+        // A medication taken once a day simply moves: the usual question asks it.
+        if kept.is_empty() {
+            return Ok(None);
+        }
+        let mut values = self.preference_words(inner);
+        values.push(("kept", kept.join(" and ")));
+        if let Some(words) = text_of(&self.mind.words, "slotWord", displaced) {
+            values.push(("displaced", words));
+        }
+        if let Some(words) = text_of(&self.mind.words, "slotWord", slot) {
+            values.push(("to", words));
+        }
+        Ok(Some(self.mind.phrases.say("moveOneDose", &values)?))
     }
 
     /// Calendar feedback: the event it names (by its kind) gets the new day
@@ -865,42 +1120,7 @@ impl Session {
         }
         self.kb
             .assert(preference.clone(), Source::labelled(label))?;
-        self.override_knowledge(preference, label)?;
         self.state_changed();
-        Ok(())
-    }
-
-    /// For a preference `(prefers user (P A... V))` whose P the knowledge
-    /// says overrides medication knowledge, `(P A... V)` replaces every
-    /// `(P A... OTHER)`.
-    fn override_knowledge(&mut self, preference: &Term, label: &str) -> Result<(), AgentError> {
-        let Some(inner) = preference.args().get(1) else {
-            return Ok(());
-        };
-        let (Some(name), Some(items)) = (inner.functor(), inner.items()) else {
-            return Ok(());
-        };
-        let overrides = Term::app("preferenceOverridesKnowledge", [Term::Sym(name)]);
-        if items.len() < 2 || !self.kb.contains(&overrides) {
-            return Ok(());
-        }
-        let same_key = &items[1..items.len() - 1];
-        let bound: Vec<(usize, &Term)> = same_key.iter().enumerate().collect();
-        let mut old = Vec::new();
-        let _ = self.kb.for_each_fact(
-            pred(name.as_str(), items.len() - 1),
-            &bound,
-            &mut |_, fact| {
-                if fact != inner {
-                    old.push(fact.clone());
-                }
-                ControlFlow::Continue(())
-            },
-        );
-        for fact in &old {
-            self.kb.retract(fact);
-        }
-        self.kb.assert(inner.clone(), Source::labelled(label))?;
         Ok(())
     }
 }

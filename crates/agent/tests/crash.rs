@@ -106,13 +106,13 @@ fn every_acknowledged_update_survives_sigkill() {
 const CHILD_SESSION_DB: &str = "CANDOR_CRASH_TEST_SESSION_DB";
 
 /// The two preferences the session child states and confirms in turn.
-const SLOTS: [&str; 2] = ["evening", "bedtime"];
+const SLOTS: [&str; 2] = ["noon", "bedtime"];
 
-/// Plays "I prefer to take Metformin SLOT" and "yes" again and again through
+/// Plays "I prefer to take Vitamin D SLOT" and "yes" again and again through
 /// a session, printing `ack N` for each acknowledgement the robot speaks.
 fn confirm_until_killed(path: &str) {
     let config = candor_agent::SessionConfig {
-        case: common::scenario("food/metformin-with-meals.krf"),
+        case: common::scenario("medication-knowledge/vitamin-d-at-bedtime.krf"),
         db: Some(path.into()),
         person: "user".into(),
     };
@@ -122,7 +122,7 @@ fn confirm_until_killed(path: &str) {
         let say = |text: &str| {
             serde_json::json!({"t": n as f64, "event": "said", "text": text}).to_string()
         };
-        session.handle_line(&say(&format!("I prefer to take Metformin at {slot}")), 1);
+        session.handle_line(&say(&format!("I prefer to take Vitamin D at {slot}")), 1);
         let actions = session.handle_line(&say("yes"), 2);
         let acknowledged = actions.iter().any(|a| {
             matches!(a, candor_agent::Action::Say { text, .. } if text == "Okay, I'll remember that.")
@@ -166,7 +166,7 @@ fn every_preference_the_robot_acknowledged_survives_sigkill() {
     for (n, stored) in acknowledged.iter().zip(&history) {
         assert_eq!(
             *stored,
-            format!("(prefers user (takenAt Metformin {}))", SLOTS[n % 2])
+            format!("(prefers user (takenAt VitaminD {}))", SLOTS[n % 2])
         );
     }
 }

@@ -49,7 +49,7 @@ pub use advice::{Advice, Refusal};
 pub use assistance::{AssistState, Assistance, AssistanceModel};
 pub use error::AssistError;
 pub use need::{Cues, Gaze, Need, NeedModel};
-pub use safety::{apply, SafetyGuard, Violation};
+pub use safety::{apply, pill_count, set_pill_count, SafetyGuard, Violation};
 
 /// The three models and the domain model together, as the agent uses them.
 pub struct HintEngine {

@@ -5,7 +5,9 @@ use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
 
-use candor_kb::{read_knowledge, read_term, Context, Item, Pred, Source, Statement, Symbol, Term};
+use candor_kb::{
+    read_knowledge, read_term, Context, Item, KbError, Pred, Source, Statement, Symbol, Term,
+};
 
 use crate::error::AssistError;
 
@@ -102,6 +104,30 @@ impl SafetyGuard {
         Ok(view)
     }
 
+    /// What is still wrong with the organizer `grid`: every
+    /// `(organizerProblem KIND MED A B)` of the knowledge (a dose missing, a
+    /// pill misplaced or extra, a broken prescription, a medication whose
+    /// place the knowledge cannot decide). The week is sorted exactly when
+    /// there is none.
+    pub fn problems(&self, grid: &Arc<Context>) -> Result<Vec<Term>, AssistError> {
+        let view = self.view(grid)?;
+        let goal = read_term("(organizerProblem ?kind ?med ?a ?b)", "<safety>")?;
+        let mut found: Vec<Term> = view
+            .query(&goal)?
+            .into_iter()
+            .filter_map(|a| {
+                let parts = ["kind", "med", "a", "b"].map(|v| a.binding(v).cloned());
+                let [Some(k), Some(m), Some(x), Some(y)] = parts else {
+                    return None;
+                };
+                Some(Term::app("organizerProblem", [k, m, x, y]))
+            })
+            .collect();
+        found.sort_by_key(|t| t.to_string());
+        found.dedup();
+        Ok(found)
+    }
+
     fn violations_in(view: &Context) -> Result<Vec<Violation>, AssistError> {
         let goal = read_term("(violation ?kind ?med ?day ?slot)", "<safety>")?;
         let mut found: Vec<Violation> = view
@@ -122,35 +148,104 @@ impl SafetyGuard {
     }
 }
 
-/// Applies `(addPill MED DAY SLOT)` or `(removePill MED DAY SLOT)`, with grid
-/// indexes, to the organizer in `kb`.
+/// Applies a plan step such as `(addPill MED DAY SLOT)` or `(removePill MED
+/// DAY SLOT)`, with grid indexes, to the organizer in `kb`. What a step does
+/// is the knowledge's `(gridAction STEP add|remove)`.
 pub fn apply(kb: &mut Context, hint: &Term) -> Result<(), AssistError> {
     let not_action = || AssistError::NotAnAction { hint: hint.clone() };
-    let (Some(kind), [med, Term::Int(day), Term::Int(slot)]) = (hint.functor(), hint.args()) else {
+    let (Some(kind), [Term::Sym(med), Term::Int(day), Term::Int(slot)]) =
+        (hint.functor(), hint.args())
+    else {
         return Err(not_action());
     };
-    let name_of = |pred: &str, index: i64| -> Result<Term, AssistError> {
-        let goal = Term::app(pred, [Term::var("name"), Term::Int(index)]);
-        kb.first_answer(&goal)?
-            .and_then(|a| a.binding("name").cloned())
-            .ok_or_else(not_action)
+    let answer = |goal: Term, var: &str| -> Result<Option<Term>, AssistError> {
+        Ok(kb
+            .first_answer(&goal)?
+            .and_then(|a| a.binding(var).cloned()))
     };
-    let placement = Term::app(
-        "pillAt",
+    let effect = answer(
+        Term::app("gridAction", [Term::Sym(kind), Term::var("effect")]),
+        "effect",
+    )?
+    .ok_or_else(not_action)?;
+    let name_of = |pred: &str, index: i64| {
+        answer(
+            Term::app(pred, [Term::var("name"), Term::Int(index)]),
+            "name",
+        )
+    };
+    let (Some(Term::Sym(day)), Some(Term::Sym(slot))) =
+        (name_of("dayIndex", *day)?, name_of("slotIndex", *slot)?)
+    else {
+        return Err(not_action());
+    };
+    let held = pill_count(kb, *med, day, slot)?;
+    let count = match effect.as_sym().map(|e| e.as_str()) {
+        Some("add") => held + 1,
+        Some("remove") if held > 0 => held - 1,
+        _ => return Err(not_action()),
+    };
+    set_pill_count(kb, *med, day, slot, count, Source::labelled("Observed"))
+}
+
+/// How many pills of `med` the compartment `day` `slot` holds in `kb`.
+pub fn pill_count(kb: &Context, med: Symbol, day: Symbol, slot: Symbol) -> Result<u32, KbError> {
+    let goal = Term::app(
+        "pillsIn",
         [
-            med.clone(),
-            name_of("dayIndex", *day)?,
-            name_of("slotIndex", *slot)?,
+            Term::Sym(med),
+            Term::Sym(day),
+            Term::Sym(slot),
+            Term::var("n"),
         ],
     );
-    match kind.as_str() {
-        "addPill" => {
-            kb.assert(placement, Source::labelled("Observed"))?;
-        }
-        "removePill" => {
-            kb.retract(&placement);
-        }
-        _ => return Err(not_action()),
+    Ok(
+        match kb
+            .first_answer(&goal)?
+            .and_then(|a| a.binding("n").cloned())
+        {
+            Some(Term::Int(n)) => u32::try_from(n).unwrap_or(0),
+            _ => 0,
+        },
+    )
+}
+
+/// Makes `kb` hold `count` pills of `med` in the compartment `day` `slot`:
+/// `(pillAt MED DAY SLOT)` for one or more, with `(pillCount MED DAY SLOT N)`
+/// for two or more.
+pub fn set_pill_count(
+    kb: &mut Context,
+    med: Symbol,
+    day: Symbol,
+    slot: Symbol,
+    count: u32,
+    source: Source,
+) -> Result<(), AssistError> {
+    let cell = [Term::Sym(med), Term::Sym(day), Term::Sym(slot)];
+    let present = Term::app("pillAt", cell.clone());
+    kb.retract(&present);
+    let mut counted = Vec::new();
+    let _ = kb.for_each_fact(
+        Pred {
+            name: Symbol::new("pillCount"),
+            arity: 4,
+        },
+        &[(0, &cell[0]), (1, &cell[1]), (2, &cell[2])],
+        &mut |_, fact| {
+            counted.push(fact.clone());
+            std::ops::ControlFlow::Continue(())
+        },
+    );
+    for fact in &counted {
+        kb.retract(fact);
+    }
+    if count >= 1 {
+        kb.assert(present, source.clone())?;
+    }
+    if count >= 2 {
+        let mut args = cell.to_vec();
+        args.push(Term::Int(i64::from(count)));
+        kb.assert(Term::app("pillCount", args), source)?;
     }
     Ok(())
 }
