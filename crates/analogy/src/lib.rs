@@ -38,6 +38,6 @@ pub use dgr::{parse_dgr, read_dgr};
 pub use error::AnalogyError;
 pub use macfac::{ContentVector, Library, MacFacParams, Reminding, Retrieval};
 pub use sage::{Assimilation, Generalization, Pool, SageParams};
-pub use sme::{match_cases, self_score, Mapping, Match, SmeParams, SKOLEM};
+pub use sme::{explain_match, match_cases, self_score, Mapping, Match, SmeParams, SKOLEM};
 pub use synthetic::{synthetic_pair, SyntheticPair};
 pub use vocabulary::{PredicateInfo, PredicateKind, Vocabulary};

@@ -5,12 +5,20 @@ use std::collections::HashSet;
 use candor_analogy::{match_cases, synthetic_pair, SmeParams};
 
 #[test]
-fn mappings_are_one_to_one_and_within_the_cutoff() {
+fn mappings_are_one_to_one_and_best_first() {
     let params = SmeParams::default();
     for seed in 0..40 {
         let pair = synthetic_pair(30 + seed as usize, 0.3, seed).unwrap();
         let m = match_cases(&pair.base, &pair.target, &params);
-        let best = m.best().map_or(0.0, |b| b.score);
+        // SME v4 applies the greedy cutoff to merge-time scores and rescores
+        // afterwards, so a later mapping may score far below the best; the
+        // order still holds.
+        for pair in m.mappings.windows(2) {
+            assert!(
+                pair[0].score >= pair[1].score,
+                "seed {seed}: not best first"
+            );
+        }
         for mapping in &m.mappings {
             let bases: HashSet<_> = mapping.entity_pairs.iter().map(|p| &p.0).collect();
             let targets: HashSet<_> = mapping.entity_pairs.iter().map(|p| &p.1).collect();
@@ -24,7 +32,6 @@ fn mappings_are_one_to_one_and_within_the_cutoff() {
                 mapping.entity_pairs.len(),
                 "seed {seed}: a target entity maps twice"
             );
-            assert!(mapping.score >= params.greedy_cutoff * best - 1e-12);
             assert!(mapping.normalized > 0.0 && mapping.normalized <= 1.0);
         }
         assert!(m.mappings.len() <= params.max_mappings);

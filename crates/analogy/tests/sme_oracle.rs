@@ -1,7 +1,8 @@
 //! SME v4's own regression results (tests/data/sme/expected.json, BSD licence
 //! beside it) and the README's current-default and normalized scores.
 
-use std::collections::BTreeSet;
+mod common;
+
 use std::path::PathBuf;
 
 use candor_analogy::{match_cases, read_dgr, Case, Match, SmeParams, Vocabulary};
@@ -26,61 +27,6 @@ fn run(base: &str, target: &str, params: &SmeParams) -> Match {
     match_cases(&case(base, &v), &case(target, &v), params)
 }
 
-fn strings(value: &Value) -> BTreeSet<String> {
-    let list: Vec<String> = value
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| match v {
-            Value::String(s) => s.clone(),
-            Value::Array(pair) => format!(
-                "{} => {}",
-                pair[0].as_str().unwrap(),
-                pair[1].as_str().unwrap()
-            ),
-            other => other.to_string(),
-        })
-        .collect();
-    // SME printed an empty list of inferences as the letters of "nil".
-    if list.concat() == "nil" {
-        return BTreeSet::new();
-    }
-    list.into_iter().collect()
-}
-
-fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-4 * b.abs().max(1e-12)
-}
-
-fn mapping_agrees(expected: &Value, actual: &Value) -> Result<(), String> {
-    for key in ["mh-count", "root-mh-count"] {
-        if expected[key] != actual[key] {
-            return Err(format!(
-                "{key}: expected {} got {}",
-                expected[key], actual[key]
-            ));
-        }
-    }
-    let (e, a) = (
-        expected["score"].as_f64().unwrap(),
-        actual["score"].as_f64().unwrap(),
-    );
-    if !close(a, e) {
-        return Err(format!("score: expected {e} got {a}"));
-    }
-    for key in ["entity-pairs", "root-pairs", "candidate-inferences"] {
-        let (e, a) = (strings(&expected[key]), strings(&actual[key]));
-        if e != a {
-            return Err(format!(
-                "{key}:\n  missing {:?}\n  unexpected {:?}",
-                e.difference(&a).collect::<Vec<_>>(),
-                a.difference(&e).collect::<Vec<_>>()
-            ));
-        }
-    }
-    Ok(())
-}
-
 #[test]
 fn reproduces_sme_v4_regression_results() {
     let expected: Value =
@@ -102,31 +48,14 @@ fn reproduces_sme_v4_regression_results() {
                 ));
             }
         }
-        let expected_maps = test["mappings"].as_array().unwrap();
-        let actual_maps = actual["mappings"].as_array().unwrap();
-        for (i, e) in expected_maps.iter().enumerate() {
-            // Where two mappings tie, either order is right.
-            let candidates: Vec<&Value> = actual_maps
-                .iter()
-                .enumerate()
-                .filter(|(j, a)| {
-                    *j == i || close(a["score"].as_f64().unwrap(), e["score"].as_f64().unwrap())
-                })
-                .map(|(_, a)| a)
-                .collect();
-            let results: Vec<Result<(), String>> =
-                candidates.iter().map(|a| mapping_agrees(e, a)).collect();
-            if !results.iter().any(Result::is_ok) {
-                failures.push(format!(
-                    "{name}: mapping {}: {}",
-                    i + 1,
-                    results
-                        .into_iter()
-                        .filter_map(Result::err)
-                        .collect::<Vec<_>>()
-                        .join(" | ")
-                ));
-            }
+        let empty = Vec::new();
+        for found in common::mappings_disagree(
+            test["mappings"].as_array().unwrap_or(&empty),
+            actual["mappings"].as_array().unwrap_or(&empty),
+            &["mh-count", "root-mh-count"],
+            &["score"],
+        ) {
+            failures.push(format!("{name}: {found}"));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

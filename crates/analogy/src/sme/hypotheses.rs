@@ -1,20 +1,34 @@
-//! Match hypotheses and their structural consistency.
+//! Match hypotheses and their structural relations, as SME v4 builds them.
 //!
-//! Hypotheses pair base and target expressions with identical predicates,
-//! non-identical functions whose parents align, and the entities their
-//! arguments align. Each is then checked, children first, for structural
-//! consistency: every argument pair must have a consistent hypothesis, and a
-//! hypothesis together with its descendants must be one-to-one.
+//! Every pair of base and target expressions with the same predicate and
+//! argument count is a hypothesis; their arguments are then aligned: entities
+//! with entities, expressions with the same predicate, and functions with
+//! functions of the same arity. An argument pair that cannot align makes the
+//! hypothesis *incomplete*, and every non-commutative parent with it. A
+//! commutative hypothesis keeps every alignable argument pairing as a
+//! possible child; the merge settles which ones hold.
+//!
+//! Each expression hypothesis also pairs its two predicates (a *functor*
+//! hypothesis), which is one of its descendants: one base predicate cannot
+//! correspond to two target predicates within one mapping.
+//!
+//! SME v4 keeps, per hypothesis, its descendants and its nogoods (every
+//! hypothesis inconsistent with it). Here the nogoods are implicit where they
+//! can be: a hypothesis conflicts with a set when it shares a base or target
+//! key with a different member (the `L` part). Only what a commutative
+//! hypothesis adds beyond that (a base argument whose every remaining choice
+//! excludes some pairing) is kept explicitly, as `extra`, inherited upwards.
 
-use candor_kb::Symbol;
-use rustc_hash::{FxHashMap, FxHashSet};
+use candor_kb::{Symbol, Term};
+use rustc_hash::FxHashMap;
 
 use crate::case::{Case, ItemId, ItemKind};
 use crate::sme::params::SmeParams;
 
-/// The index of a match hypothesis; ids grow with the height of the base item,
-/// so a hypothesis's arguments always have smaller ids than it.
+/// The index of a match hypothesis.
 pub(crate) type MhId = u32;
+
+pub(crate) const NONE: u32 = u32::MAX;
 
 /// What a hypothesis pairs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,104 +39,423 @@ pub(crate) enum MhKind {
     Expression,
     /// Two function terms with different functions.
     Function,
+    /// Two predicates (of an expression hypothesis).
+    Functor,
 }
 
 /// One match hypothesis.
 #[derive(Clone, Debug)]
 pub(crate) struct Mh {
-    /// The base item.
+    /// The base item (for a functor hypothesis, its base key).
     pub(crate) base: ItemId,
-    /// The target item.
+    /// The target item (for a functor hypothesis, its target key).
     pub(crate) target: ItemId,
+    /// The base key: the item, or past the items, the predicate.
+    pub(crate) base_key: u32,
+    /// The target key, likewise.
+    pub(crate) target_key: u32,
     /// What it pairs.
     pub(crate) kind: MhKind,
-    /// Its own score before any is inherited from parents, weighted by probability.
+    /// Its own score before any is inherited, weighted by probability.
     pub(crate) local: f64,
-    /// Whether it pairs two function terms.
-    pub(crate) terms: bool,
+    /// The greater height of its two items.
+    pub(crate) order: u32,
+    /// Whether its arguments pair in any order.
+    pub(crate) commutative: bool,
 }
 
-#[derive(Clone, Debug)]
-enum ArgLinks {
-    None,
-    /// The hypothesis for each argument position, if there is one.
-    Positional(Vec<Option<MhId>>),
-    /// Every pairing of a commutative predicate's arguments that has a hypothesis.
-    Commutative {
-        arity: (usize, usize),
-        candidates: Vec<(usize, usize, MhId)>,
-    },
-}
-
-/// All match hypotheses of a base and target, with their consistency.
+/// All match hypotheses of a base and target, with their structural relations.
 pub(crate) struct Hypotheses {
-    /// The hypotheses, by id.
+    /// The hypotheses, in the order they were made.
     pub(crate) mhs: Vec<Mh>,
-    /// How many distinct functor pairs the expression hypotheses use.
-    pub(crate) functor_pairs: FxHashSet<(Symbol, Symbol)>,
-    /// Whether each hypothesis is structurally consistent.
-    pub(crate) consistent: Vec<bool>,
-    /// The argument hypotheses each consistent hypothesis rests on.
-    pub(crate) children: Vec<Vec<MhId>>,
-    /// The consistent hypotheses resting on each hypothesis.
+    /// Positional argument hypotheses (settled ones, for a commutative hypothesis).
+    pub(crate) args: Vec<Vec<MhId>>,
+    /// A commutative hypothesis's possible children (losing ones removed).
+    pub(crate) possible: Vec<Vec<MhId>>,
+    /// Each expression hypothesis's functor hypothesis, or `NONE`.
+    pub(crate) functor: Vec<MhId>,
+    /// Every hypothesis having this one as an argument or possible child.
     pub(crate) parents: Vec<Vec<MhId>>,
-    /// Each consistent hypothesis with all its descendants, sorted.
+    /// Some argument pair cannot align.
+    pub(crate) incomplete: Vec<bool>,
+    /// Its descendants are not one-to-one.
+    pub(crate) inconsistent: Vec<bool>,
+    /// The hypothesis with its descendants, sorted.
     pub(crate) descendants: Vec<Vec<MhId>>,
+    /// Nogoods beyond sharing a key with a descendant, sorted.
+    pub(crate) extra: Vec<Vec<MhId>>,
+    /// Its score with trickle-down from every parent (SME v4's global evaluation).
+    pub(crate) score: Vec<f64>,
+    /// The hypotheses of each base key.
+    pub(crate) by_base: Vec<Vec<MhId>>,
+    /// The hypotheses of each target key.
+    pub(crate) by_target: Vec<Vec<MhId>>,
+    /// A commutative hypothesis's base argument items (empty for others).
+    pub(crate) base_args: Vec<Box<[ItemId]>>,
+    /// A commutative hypothesis's target argument items (empty for others).
+    pub(crate) target_args: Vec<Box<[ItemId]>>,
 }
-
-const NONE: u32 = u32::MAX;
 
 impl Hypotheses {
-    /// Builds every hypothesis between `base` and `target` and checks its consistency.
+    /// Builds every hypothesis between `base` and `target`, their structure and global scores.
     pub(crate) fn build(base: &Case, target: &Case, params: &SmeParams) -> Hypotheses {
-        let mut builder = Builder {
-            base,
-            target,
-            params,
-            mhs: Vec::new(),
-            links: Vec::new(),
-            index: FxHashMap::default(),
-        };
+        let mut builder = Builder::new(base, target, params);
         builder.identical_predicates();
-        builder.link_arguments();
-        let Builder { mhs, links, .. } = builder;
-        let (mhs, links) = renumber_by_height(base, mhs, links);
-        let functor_pairs = mhs
-            .iter()
-            .filter(|m| m.kind != MhKind::Entity)
-            .filter_map(|m| {
-                Some((
-                    base.items[m.base as usize].functor()?,
-                    target.items[m.target as usize].functor()?,
-                ))
-            })
-            .collect();
-        let mut hyps = Hypotheses {
-            consistent: vec![false; mhs.len()],
-            children: vec![Vec::new(); mhs.len()],
-            parents: vec![Vec::new(); mhs.len()],
-            descendants: vec![Vec::new(); mhs.len()],
-            mhs,
-            functor_pairs,
-        };
-        Consistency::new(base.items.len(), target.items.len()).run(&mut hyps, &links);
+        let mut hyps = builder.finish();
+        hyps.propagate_incompleteness();
+        hyps.structural_relations();
+        hyps.filter_commutative_children();
+        hyps.evaluate(params);
         hyps
     }
 
-    /// The total number of hypotheses, counting one per functor pair as SME v4 does.
+    /// How many hypotheses there are, functor hypotheses included.
     pub(crate) fn count(&self) -> usize {
-        self.mhs.len() + self.functor_pairs.len()
+        self.mhs.len()
     }
 
-    /// The roots of kernels: consistent expression hypotheses with no consistent parent.
+    /// Inconsistent or incomplete.
+    pub(crate) fn losing(&self, m: MhId) -> bool {
+        self.inconsistent[m as usize] || self.incomplete[m as usize]
+    }
+
+    /// The roots of kernels: complete, consistent, non-functor hypotheses
+    /// none of whose parents is complete and consistent (entity pairs included).
     pub(crate) fn kernel_roots(&self) -> Vec<MhId> {
         (0..self.mhs.len() as MhId)
             .filter(|&m| {
-                self.consistent[m as usize]
-                    && self.mhs[m as usize].kind != MhKind::Entity
-                    && self.parents[m as usize].is_empty()
+                !self.losing(m)
+                    && self.mhs[m as usize].kind != MhKind::Functor
+                    && self.parents[m as usize].iter().all(|&p| self.losing(p))
             })
             .collect()
+    }
+
+    /// The argument hypotheses a parent passes its score to within a mapping.
+    pub(crate) fn score_children(&self, m: MhId) -> &[MhId] {
+        let m = m as usize;
+        if self.mhs[m].commutative && self.args[m].is_empty() {
+            &self.possible[m]
+        } else {
+            &self.args[m]
+        }
+    }
+
+    /// Every hypothesis sharing a key with `m` (its local nogoods).
+    fn local_nogoods(&self, m: MhId, out: &mut Vec<MhId>) {
+        let mh = &self.mhs[m as usize];
+        out.extend(
+            self.by_base[mh.base_key as usize]
+                .iter()
+                .filter(|&&x| x != m),
+        );
+        out.extend(
+            self.by_target[mh.target_key as usize]
+                .iter()
+                .filter(|&&x| x != m),
+        );
+    }
+
+    /// True when `y` is a nogood of `m`: shares a key with one of its
+    /// descendants without being it, or is one of its extra nogoods.
+    fn is_nogood_of(&self, y: MhId, m: MhId, keys: &KeyTable) -> bool {
+        keys.conflicts(self, y) || self.extra[m as usize].binary_search(&y).is_ok()
+    }
+
+    fn propagate_incompleteness(&mut self) {
+        let mut stack: Vec<MhId> = (0..self.mhs.len() as MhId)
+            .filter(|&m| self.incomplete[m as usize])
+            .collect();
+        while let Some(m) = stack.pop() {
+            for i in 0..self.parents[m as usize].len() {
+                let p = self.parents[m as usize][i];
+                // SME v4 leaves a commutative parent to drop the losing child instead.
+                if !self.incomplete[p as usize] && !self.mhs[p as usize].commutative {
+                    self.incomplete[p as usize] = true;
+                    stack.push(p);
+                }
+            }
+        }
+    }
+
+    /// Descendants and nogoods, children first, marking hypotheses whose descendants clash.
+    fn structural_relations(&mut self) {
+        let mut order: Vec<MhId> = (0..self.mhs.len() as MhId).collect();
+        order.sort_by_key(|&m| self.mhs[m as usize].order);
+        let mut keys = KeyTable::default();
+        for &m in &order {
+            let mu = m as usize;
+            let mut desc = vec![m];
+            let mut extra = Vec::new();
+            if self.functor[mu] != NONE {
+                desc.push(self.functor[mu]);
+            }
+            if self.mhs[mu].commutative {
+                self.commutative_relations(m, &mut desc, &mut extra, &mut keys);
+            }
+            self.descendants[mu] = desc;
+            self.extra[mu] = extra;
+            let args = std::mem::take(&mut self.args[mu]);
+            self.absorb(m, &args);
+            self.args[mu] = args;
+            self.inconsistent[mu] = !self.self_consistent(m, &mut keys);
+        }
+    }
+
+    /// A commutative hypothesis's descendants and nogoods: for each argument,
+    /// what every one of its possible pairings has in common.
+    fn commutative_relations(
+        &self,
+        m: MhId,
+        desc: &mut Vec<MhId>,
+        extra: &mut Vec<MhId>,
+        keys: &mut KeyTable,
+    ) {
+        for choices in self.choice_sets(m, &self.possible[m as usize]) {
+            let Some((&first, rest)) = choices.split_first() else {
+                continue;
+            };
+            let mut common = self.descendants[first as usize].clone();
+            for &c in rest {
+                let other = &self.descendants[c as usize];
+                common.retain(|x| other.binary_search(x).is_ok());
+            }
+            desc.extend_from_slice(&common);
+            if rest.is_empty() {
+                extra.extend_from_slice(&self.extra[first as usize]);
+                continue;
+            }
+            let mut nogoods = Vec::new();
+            for &d in &self.descendants[first as usize] {
+                self.local_nogoods(d, &mut nogoods);
+            }
+            nogoods.extend_from_slice(&self.extra[first as usize]);
+            nogoods.sort_unstable();
+            nogoods.dedup();
+            for &c in rest {
+                keys.fill(self, &self.descendants[c as usize]);
+                nogoods.retain(|&y| self.is_nogood_of(y, c, keys));
+                keys.clear(self);
+            }
+            extra.extend_from_slice(&nogoods);
+        }
+    }
+
+    /// The choice sets of a commutative hypothesis: for each base argument and
+    /// each target argument, the children pairing it (an argument given twice
+    /// has an empty set for its second place, as in SME v4).
+    pub(crate) fn choice_sets(&self, m: MhId, children: &[MhId]) -> Vec<Vec<MhId>> {
+        let mu = m as usize;
+        let mut sets = Vec::new();
+        for (i, &b) in self.base_args[mu].iter().enumerate() {
+            let repeated = self.base_args[mu][..i].contains(&b);
+            sets.push(if repeated {
+                Vec::new()
+            } else {
+                children
+                    .iter()
+                    .copied()
+                    .filter(|&c| self.mhs[c as usize].base == b)
+                    .collect()
+            });
+        }
+        for (j, &t) in self.target_args[mu].iter().enumerate() {
+            let repeated = self.target_args[mu][..j].contains(&t);
+            sets.push(if repeated {
+                Vec::new()
+            } else {
+                children
+                    .iter()
+                    .copied()
+                    .filter(|&c| self.mhs[c as usize].target == t)
+                    .collect()
+            });
+        }
+        sets
+    }
+
+    /// Whether `m`'s descendants are one-to-one and none is one of its nogoods.
+    fn self_consistent(&self, m: MhId, keys: &mut KeyTable) -> bool {
+        let ok = keys.fill(self, &self.descendants[m as usize])
+            && !self.extra[m as usize]
+                .iter()
+                .any(|y| self.descendants[m as usize].binary_search(y).is_ok());
+        keys.clear(self);
+        ok
+    }
+
+    /// SME v4's `filter-commutative-mh-children`: drop losing possible
+    /// children; an argument left with none makes the hypothesis incomplete;
+    /// when every argument has one choice left, they become its arguments.
+    fn filter_commutative_children(&mut self) {
+        let mut order: Vec<MhId> = (0..self.mhs.len() as MhId)
+            .filter(|&m| self.mhs[m as usize].commutative)
+            .collect();
+        order.sort_by_key(|&m| self.mhs[m as usize].order);
+        let mut keys = KeyTable::default();
+        for m in order {
+            let mu = m as usize;
+            let kept: Vec<MhId> = self.possible[mu]
+                .iter()
+                .copied()
+                .filter(|&c| !self.losing(c))
+                .collect();
+            self.possible[mu] = kept;
+            let sets = self.choice_sets(m, &self.possible[mu]);
+            if sets.iter().any(Vec::is_empty) {
+                self.incomplete[mu] = true;
+                continue;
+            }
+            if sets.iter().all(|s| s.len() == 1) {
+                let n_base = self.base_arg_count(m);
+                let settled: Vec<MhId> = sets[..n_base].iter().map(|s| s[0]).collect();
+                self.absorb(m, &settled);
+                self.args[mu] = settled;
+                if !self.self_consistent(m, &mut keys) {
+                    self.inconsistent[mu] = true;
+                }
+                self.propagate_upward(m, &mut keys);
+            }
+        }
+    }
+
+    /// Adds the descendants and extra nogoods of `from` to those of `m`.
+    fn absorb(&mut self, m: MhId, from: &[MhId]) {
+        let mut desc = std::mem::take(&mut self.descendants[m as usize]);
+        let mut extra = std::mem::take(&mut self.extra[m as usize]);
+        for &a in from {
+            desc.extend_from_slice(&self.descendants[a as usize]);
+            extra.extend_from_slice(&self.extra[a as usize]);
+        }
+        desc.sort_unstable();
+        desc.dedup();
+        extra.sort_unstable();
+        extra.dedup();
+        self.descendants[m as usize] = desc;
+        self.extra[m as usize] = extra;
+    }
+
+    fn base_arg_count(&self, m: MhId) -> usize {
+        self.base_args[m as usize].len()
+    }
+
+    /// Adds a settled commutative hypothesis's descendants and nogoods to every ancestor.
+    fn propagate_upward(&mut self, m: MhId, keys: &mut KeyTable) {
+        let mut seen = rustc_hash::FxHashSet::default();
+        let mut queue: Vec<MhId> = self.parents[m as usize].clone();
+        while let Some(p) = queue.pop() {
+            if !seen.insert(p) {
+                continue;
+            }
+            let pu = p as usize;
+            self.absorb(p, &[m]);
+            if !self.self_consistent(p, keys) {
+                self.inconsistent[pu] = true;
+            }
+            queue.extend_from_slice(&self.parents[pu]);
+        }
+    }
+
+    /// SME v4's global structural evaluation: each hypothesis scores its
+    /// local score plus the trickle-down factor times the scores of its
+    /// parents, taking parents best first and only one per base item and per
+    /// target item. These are the scores the merge works with.
+    fn evaluate(&mut self, params: &SmeParams) {
+        let mut order: Vec<MhId> = (0..self.mhs.len() as MhId)
+            .filter(|&m| !self.losing(m))
+            .collect();
+        order.sort_by_key(|&m| std::cmp::Reverse(self.mhs[m as usize].order));
+        let mut used_base = Vec::new();
+        let mut used_target = Vec::new();
+        for m in order {
+            let mu = m as usize;
+            let mut s = self.mhs[mu].local;
+            if self.mhs[mu].kind != MhKind::Functor {
+                let mut parents = self.parents[mu].clone();
+                parents.sort_by(|a, b| self.score[*b as usize].total_cmp(&self.score[*a as usize]));
+                used_base.clear();
+                used_target.clear();
+                for p in parents {
+                    let (pb, pt) = (self.mhs[p as usize].base, self.mhs[p as usize].target);
+                    if used_base.contains(&pb) || used_target.contains(&pt) {
+                        continue;
+                    }
+                    used_base.push(pb);
+                    used_target.push(pt);
+                    s += params.trickle_down * self.score[p as usize];
+                }
+            }
+            if let Some(cap) = params.max_local_score {
+                s = s.min(cap);
+            }
+            self.score[mu] = s;
+        }
+    }
+}
+
+/// Which hypotheses of a set hold each base and target key, to answer
+/// "does this hypothesis share a key with a different member?" in constant time.
+#[derive(Default)]
+pub(crate) struct KeyTable {
+    base_first: Vec<MhId>,
+    base_count: Vec<u32>,
+    target_first: Vec<MhId>,
+    target_count: Vec<u32>,
+    touched: Vec<MhId>,
+}
+
+impl KeyTable {
+    /// Records `set`; true when no two of its members share a key.
+    pub(crate) fn fill(&mut self, hyps: &Hypotheses, set: &[MhId]) -> bool {
+        if self.base_first.len() < hyps.by_base.len() {
+            self.base_first.resize(hyps.by_base.len(), NONE);
+            self.base_count.resize(hyps.by_base.len(), 0);
+        }
+        if self.target_first.len() < hyps.by_target.len() {
+            self.target_first.resize(hyps.by_target.len(), NONE);
+            self.target_count.resize(hyps.by_target.len(), 0);
+        }
+        let mut one_to_one = true;
+        for &m in set {
+            let mh = &hyps.mhs[m as usize];
+            let (b, t) = (mh.base_key as usize, mh.target_key as usize);
+            if self.base_count[b] == 0 {
+                self.base_first[b] = m;
+            } else if self.base_first[b] != m {
+                one_to_one = false;
+            }
+            if self.target_count[t] == 0 {
+                self.target_first[t] = m;
+            } else if self.target_first[t] != m {
+                one_to_one = false;
+            }
+            self.base_count[b] += 1;
+            self.target_count[t] += 1;
+            self.touched.push(m);
+        }
+        one_to_one
+    }
+
+    /// True when `y` shares a base or target key with a recorded hypothesis other than itself.
+    pub(crate) fn conflicts(&self, hyps: &Hypotheses, y: MhId) -> bool {
+        let mh = &hyps.mhs[y as usize];
+        let (b, t) = (mh.base_key as usize, mh.target_key as usize);
+        let clash = |first: &[MhId], count: &[u32], k: usize| {
+            count
+                .get(k)
+                .is_some_and(|&c| c > 1 || (c == 1 && first[k] != y))
+        };
+        clash(&self.base_first, &self.base_count, b)
+            || clash(&self.target_first, &self.target_count, t)
+    }
+
+    /// Forgets every recorded hypothesis.
+    pub(crate) fn clear(&mut self, hyps: &Hypotheses) {
+        for m in self.touched.drain(..) {
+            let mh = &hyps.mhs[m as usize];
+            self.base_count[mh.base_key as usize] = 0;
+            self.target_count[mh.target_key as usize] = 0;
+        }
     }
 }
 
@@ -131,35 +464,57 @@ struct Builder<'a> {
     target: &'a Case,
     params: &'a SmeParams,
     mhs: Vec<Mh>,
-    links: Vec<ArgLinks>,
+    args: Vec<Vec<MhId>>,
+    possible: Vec<Vec<MhId>>,
+    functor: Vec<MhId>,
+    parents: Vec<Vec<MhId>>,
+    incomplete: Vec<bool>,
+    base_args: Vec<Box<[ItemId]>>,
+    target_args: Vec<Box<[ItemId]>>,
     index: FxHashMap<(ItemId, ItemId), MhId>,
+    functor_index: FxHashMap<(Symbol, Symbol), MhId>,
+    base_functors: FxHashMap<Symbol, u32>,
+    target_functors: FxHashMap<Symbol, u32>,
+    pending: Vec<MhId>,
 }
 
-impl Builder<'_> {
-    fn push(&mut self, base: ItemId, target: ItemId, kind: MhKind) -> MhId {
-        let local = match kind {
-            MhKind::Entity => 0.0,
-            MhKind::Expression => self.params.same_functor,
-            MhKind::Function => self.params.same_function,
-        };
-        let weight = 1.0
-            - (self.base.probability[base as usize] - self.target.probability[target as usize])
-                .abs();
-        let id = self.mhs.len() as MhId;
-        let terms = self.base.items[base as usize].is_function()
-            && self.target.items[target as usize].is_function();
-        self.mhs.push(Mh {
+impl<'a> Builder<'a> {
+    fn new(base: &'a Case, target: &'a Case, params: &'a SmeParams) -> Builder<'a> {
+        Builder {
             base,
             target,
-            kind,
-            local: local * weight,
-            terms,
-        });
-        self.links.push(ArgLinks::None);
-        self.index.insert((base, target), id);
+            params,
+            mhs: Vec::new(),
+            args: Vec::new(),
+            possible: Vec::new(),
+            functor: Vec::new(),
+            parents: Vec::new(),
+            incomplete: Vec::new(),
+            base_args: Vec::new(),
+            target_args: Vec::new(),
+            index: FxHashMap::default(),
+            functor_index: FxHashMap::default(),
+            base_functors: FxHashMap::default(),
+            target_functors: FxHashMap::default(),
+            pending: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, mh: Mh) -> MhId {
+        let id = self.mhs.len() as MhId;
+        self.mhs.push(mh);
+        self.args.push(Vec::new());
+        self.possible.push(Vec::new());
+        self.functor.push(NONE);
+        self.parents.push(Vec::new());
+        self.incomplete.push(false);
+        self.base_args.push(Box::default());
+        self.target_args.push(Box::default());
         id
     }
 
+    /// Every pair of expressions with the same predicate and argument count,
+    /// then (through `expand`) every argument pair they need.
     fn identical_predicates(&mut self) {
         let mut by_functor: FxHashMap<Symbol, Vec<ItemId>> = FxHashMap::default();
         for (t, item) in self.target.items.iter().enumerate() {
@@ -169,79 +524,45 @@ impl Builder<'_> {
         }
         for (b, item) in self.base.items.iter().enumerate() {
             let Some(f) = item.functor() else { continue };
-            if let Some(targets) = by_functor.get(&f) {
-                let arity = item.args().len();
-                for &t in targets {
-                    // SME pairs identical predicates only when their argument counts agree.
-                    if self.target.items[t as usize].args().len() == arity {
-                        self.push(b as ItemId, t, MhKind::Expression);
-                    }
+            let Some(targets) = by_functor.get(&f) else {
+                continue;
+            };
+            for &t in targets {
+                if self.target.items[t as usize].args().len() == item.args().len() {
+                    self.find_or_make(b as ItemId, t, MhKind::Expression);
                 }
             }
         }
-    }
-
-    /// Pairs the arguments of every expression hypothesis, creating entity and
-    /// function hypotheses as they are needed (and the arguments of those in turn).
-    fn link_arguments(&mut self) {
-        let mut next = 0;
-        while next < self.mhs.len() {
-            let Mh {
-                base, target, kind, ..
-            } = self.mhs[next];
-            if kind != MhKind::Entity {
-                let b_item = &self.base.items[base as usize];
-                let t_item = &self.target.items[target as usize];
-                let (b_args, t_args) = (b_item.args(), t_item.args());
-                let links = if b_item.info.commutative && t_item.info.commutative {
-                    let mut candidates = Vec::new();
-                    for (i, &x) in b_args.iter().enumerate() {
-                        for (j, &y) in t_args.iter().enumerate() {
-                            if let Some(m) = self.link(x, y) {
-                                candidates.push((i, j, m));
-                            }
-                        }
-                    }
-                    ArgLinks::Commutative {
-                        arity: (b_args.len(), t_args.len()),
-                        candidates,
-                    }
-                } else {
-                    // Paired expressions always agree in argument count.
-                    ArgLinks::Positional(
-                        b_args
-                            .iter()
-                            .zip(t_args)
-                            .map(|(&x, &y)| self.link(x, y))
-                            .collect(),
-                    )
-                };
-                self.links[next] = links;
-            }
-            next += 1;
+        while let Some(m) = self.pending.pop() {
+            self.expand(m);
         }
     }
 
-    fn link(&mut self, x: ItemId, y: ItemId) -> Option<MhId> {
+    /// How two arguments may align, if they may (SME v4's `arguments-alignable?`).
+    /// Numbers and strings stand for themselves, so they align only with an
+    /// equal number or string.
+    fn alignable(&self, x: ItemId, y: ItemId) -> Option<MhKind> {
         let (bx, ty) = (&self.base.items[x as usize], &self.target.items[y as usize]);
         match (&bx.kind, &ty.kind) {
-            (ItemKind::Entity(_), ItemKind::Entity(_)) => Some(
-                self.index
-                    .get(&(x, y))
-                    .copied()
-                    .unwrap_or_else(|| self.push(x, y, MhKind::Entity)),
-            ),
-            (ItemKind::Expr { functor: f, .. }, ItemKind::Expr { functor: g, .. }) => {
-                if f == g {
-                    self.index.get(&(x, y)).copied()
-                } else if bx.is_function() && ty.is_function() && bx.args().len() == ty.args().len()
-                {
-                    Some(
-                        self.index
-                            .get(&(x, y))
-                            .copied()
-                            .unwrap_or_else(|| self.push(x, y, MhKind::Function)),
-                    )
+            (ItemKind::Entity(a), ItemKind::Entity(b)) => (is_literal(a) == is_literal(b)
+                && (!is_literal(a) || a == b))
+                .then_some(MhKind::Entity),
+            (
+                ItemKind::Expr {
+                    functor: f,
+                    args: a,
+                },
+                ItemKind::Expr {
+                    functor: g,
+                    args: b,
+                },
+            ) => {
+                if a.len() != b.len() {
+                    None
+                } else if f == g {
+                    Some(MhKind::Expression)
+                } else if bx.is_function() && ty.is_function() {
+                    Some(MhKind::Function)
                 } else {
                     None
                 }
@@ -249,202 +570,153 @@ impl Builder<'_> {
             _ => None,
         }
     }
-}
 
-/// Renumbers hypotheses so that ids grow with the base item's height.
-fn renumber_by_height(base: &Case, mhs: Vec<Mh>, links: Vec<ArgLinks>) -> (Vec<Mh>, Vec<ArgLinks>) {
-    let mut order: Vec<MhId> = (0..mhs.len() as MhId).collect();
-    order.sort_by_key(|&m| base.items[mhs[m as usize].base as usize].height);
-    let mut new_id = vec![0; mhs.len()];
-    for (new, &old) in order.iter().enumerate() {
-        new_id[old as usize] = new as MhId;
-    }
-    let remap = |m: MhId| new_id[m as usize];
-    let mut out_mhs = Vec::with_capacity(mhs.len());
-    let mut out_links = Vec::with_capacity(mhs.len());
-    for &old in &order {
-        out_mhs.push(mhs[old as usize].clone());
-        out_links.push(match &links[old as usize] {
-            ArgLinks::None => ArgLinks::None,
-            ArgLinks::Positional(args) => {
-                ArgLinks::Positional(args.iter().map(|a| a.map(remap)).collect())
-            }
-            ArgLinks::Commutative { arity, candidates } => ArgLinks::Commutative {
-                arity: *arity,
-                candidates: candidates
-                    .iter()
-                    .map(|&(i, j, m)| (i, j, remap(m)))
-                    .collect(),
-            },
+    fn find_or_make(&mut self, b: ItemId, t: ItemId, kind: MhKind) -> MhId {
+        if let Some(&m) = self.index.get(&(b, t)) {
+            return m;
+        }
+        let (bi, ti) = (&self.base.items[b as usize], &self.target.items[t as usize]);
+        let local = match kind {
+            MhKind::Entity | MhKind::Functor => 0.0,
+            MhKind::Expression => self.params.same_functor,
+            MhKind::Function => self.params.same_function,
+        };
+        let weight =
+            1.0 - (self.base.probability[b as usize] - self.target.probability[t as usize]).abs();
+        let commutative = kind != MhKind::Entity && bi.info.commutative;
+        let m = self.push(Mh {
+            base: b,
+            target: t,
+            base_key: b,
+            target_key: t,
+            kind,
+            local: local * weight,
+            order: bi.height.max(ti.height),
+            commutative,
         });
-    }
-    (out_mhs, out_links)
-}
-
-/// The one-to-one bookkeeping of a set of hypotheses being grown.
-struct Consistency {
-    base_to: Vec<u32>,
-    target_to: Vec<u32>,
-    touched: Vec<MhId>,
-    scratch: Vec<MhId>,
-}
-
-impl Consistency {
-    fn new(base_items: usize, target_items: usize) -> Consistency {
-        Consistency {
-            base_to: vec![NONE; base_items],
-            target_to: vec![NONE; target_items],
-            touched: Vec::new(),
-            scratch: Vec::new(),
+        self.index.insert((b, t), m);
+        if let (Some(f), Some(g)) = (bi.functor(), ti.functor()) {
+            self.functor[m as usize] = self.functor_mh(f, g);
+            self.pending.push(m);
         }
+        m
     }
 
-    fn run(&mut self, hyps: &mut Hypotheses, links: &[ArgLinks]) {
-        let support = positional_support(hyps.mhs.len(), links);
-        for (m, link) in links.iter().enumerate() {
-            let children = match link {
-                ArgLinks::None => Some(Vec::new()),
-                ArgLinks::Positional(args) => {
-                    // A function term denotes a thing, so two function terms may
-                    // correspond even where an argument pair cannot (SME v4 counts
-                    // such pairs as kernels of their own).
-                    let terms = hyps.mhs[m].terms;
-                    let all: Option<Vec<MhId>> = args
-                        .iter()
-                        .filter(|a| !(terms && a.is_none()))
-                        .map(|a| a.filter(|&c| hyps.consistent[c as usize]))
-                        .collect();
-                    all.filter(|children| self.union_is_one_to_one(hyps, children, m as MhId))
+    fn functor_mh(&mut self, f: Symbol, g: Symbol) -> MhId {
+        if let Some(&m) = self.functor_index.get(&(f, g)) {
+            return m;
+        }
+        let next = self.base_functors.len() as u32;
+        let bk = self.base.items.len() as u32 + *self.base_functors.entry(f).or_insert(next);
+        let next = self.target_functors.len() as u32;
+        let tk = self.target.items.len() as u32 + *self.target_functors.entry(g).or_insert(next);
+        let m = self.push(Mh {
+            base: bk,
+            target: tk,
+            base_key: bk,
+            target_key: tk,
+            kind: MhKind::Functor,
+            local: 0.0,
+            order: 0,
+            commutative: false,
+        });
+        self.functor_index.insert((f, g), m);
+        m
+    }
+
+    /// Aligns the arguments of expression hypothesis `m` (SME v4's
+    /// `create-argument-expansion` and its commutative variant).
+    fn expand(&mut self, m: MhId) {
+        let Mh { base, target, .. } = self.mhs[m as usize];
+        let b_args: Box<[ItemId]> = self.base.items[base as usize].args().into();
+        let t_args: Box<[ItemId]> = self.target.items[target as usize].args().into();
+        if self.mhs[m as usize].commutative {
+            let mut aligned_b = vec![false; b_args.len()];
+            let mut aligned_t = vec![false; t_args.len()];
+            for (i, &x) in b_args.iter().enumerate() {
+                for (j, &y) in t_args.iter().enumerate() {
+                    if let Some(kind) = self.alignable(x, y) {
+                        let c = self.find_or_make(x, y, kind);
+                        if !self.possible[m as usize].contains(&c) {
+                            self.possible[m as usize].push(c);
+                            self.parents[c as usize].push(m);
+                        }
+                        aligned_b[i] = true;
+                        aligned_t[j] = true;
+                    }
                 }
-                ArgLinks::Commutative { arity, candidates } => {
-                    self.assign_commutative(hyps, *arity, candidates, &support, m as MhId)
-                }
+            }
+            let missing_b = aligned_b.contains(&false);
+            let missing_t = aligned_t.contains(&false);
+            let base_n_ary = self.base.items[base as usize].info.n_ary;
+            let target_n_ary = self.target.items[target as usize].info.n_ary;
+            let incomplete = match (base_n_ary, target_n_ary) {
+                (true, true) => missing_b || missing_t,
+                (true, false) => missing_t,
+                (false, true) => missing_b,
+                (false, false) => missing_b && missing_t,
             };
-            if let Some(mut children) = children {
-                // `union_is_one_to_one` left the sorted union (with `m`) in `scratch`.
-                if children.is_empty() {
-                    self.scratch.clear();
-                    self.scratch.push(m as MhId);
-                }
-                hyps.descendants[m] = std::mem::take(&mut self.scratch);
-                children.sort_unstable();
-                children.dedup();
-                for &c in &children {
-                    hyps.parents[c as usize].push(m as MhId);
-                }
-                hyps.children[m] = children;
-                hyps.consistent[m] = true;
+            self.incomplete[m as usize] = incomplete;
+            self.base_args[m as usize] = b_args;
+            self.target_args[m as usize] = t_args;
+            return;
+        }
+        if b_args.len() != t_args.len() {
+            self.incomplete[m as usize] = true;
+            return;
+        }
+        let mut args = Vec::with_capacity(b_args.len());
+        let mut complete = true;
+        for (&x, &y) in b_args.iter().zip(t_args.iter()) {
+            match self.alignable(x, y) {
+                Some(kind) => args.push(self.find_or_make(x, y, kind)),
+                None => complete = false,
             }
         }
-    }
-
-    /// True when `m` with the descendants of `children` is one-to-one; leaves that set in `scratch`.
-    fn union_is_one_to_one(&mut self, hyps: &Hypotheses, children: &[MhId], m: MhId) -> bool {
-        self.scratch.clear();
-        for &c in children {
-            self.scratch
-                .extend_from_slice(&hyps.descendants[c as usize]);
+        if !complete {
+            self.incomplete[m as usize] = true;
+            return;
         }
-        self.scratch.push(m);
-        self.scratch.sort_unstable();
-        self.scratch.dedup();
-        let ok = self.try_add(hyps, 0);
-        self.undo(hyps);
-        ok
-    }
-
-    /// Adds `scratch[from..]` to the bookkeeping, stopping at the first conflict.
-    fn try_add(&mut self, hyps: &Hypotheses, from: usize) -> bool {
-        for k in from..self.scratch.len() {
-            let mh = &hyps.mhs[self.scratch[k] as usize];
-            let (b, t) = (mh.base as usize, mh.target as usize);
-            match (self.base_to[b], self.target_to[t]) {
-                (NONE, NONE) => {
-                    self.base_to[b] = mh.target;
-                    self.target_to[t] = mh.base;
-                    self.touched.push(self.scratch[k]);
-                }
-                (bt, tb) if bt == mh.target && tb == mh.base => {}
-                _ => return false,
+        args.dedup();
+        let mut unique = Vec::with_capacity(args.len());
+        for a in args {
+            if !unique.contains(&a) {
+                unique.push(a);
+                self.parents[a as usize].push(m);
             }
         }
-        true
+        self.args[m as usize] = unique;
     }
 
-    fn undo(&mut self, hyps: &Hypotheses) {
-        for m in self.touched.drain(..) {
-            let mh = &hyps.mhs[m as usize];
-            self.base_to[mh.base as usize] = NONE;
-            self.target_to[mh.target as usize] = NONE;
+    fn finish(self) -> Hypotheses {
+        let n = self.mhs.len();
+        let base_keys = self.base.items.len() + self.base_functors.len();
+        let target_keys = self.target.items.len() + self.target_functors.len();
+        let mut by_base = vec![Vec::new(); base_keys];
+        let mut by_target = vec![Vec::new(); target_keys];
+        for (m, mh) in self.mhs.iter().enumerate() {
+            by_base[mh.base_key as usize].push(m as MhId);
+            by_target[mh.target_key as usize].push(m as MhId);
         }
-    }
-
-    /// Chooses how a commutative expression's arguments pair up: a one-to-one
-    /// assignment of consistent argument hypotheses, preferring those that
-    /// other (ordered) expressions also support.
-    fn assign_commutative(
-        &mut self,
-        hyps: &Hypotheses,
-        arity: (usize, usize),
-        candidates: &[(usize, usize, MhId)],
-        support: &[u32],
-        m: MhId,
-    ) -> Option<Vec<MhId>> {
-        if arity.0 != arity.1 || arity.0 == 0 {
-            return None;
+        Hypotheses {
+            mhs: self.mhs,
+            args: self.args,
+            possible: self.possible,
+            functor: self.functor,
+            parents: self.parents,
+            incomplete: self.incomplete,
+            inconsistent: vec![false; n],
+            descendants: vec![Vec::new(); n],
+            extra: vec![Vec::new(); n],
+            score: vec![0.0; n],
+            by_base,
+            by_target,
+            base_args: self.base_args,
+            target_args: self.target_args,
         }
-        let mut ranked: Vec<(usize, usize, MhId)> = candidates
-            .iter()
-            .copied()
-            .filter(|&(_, _, c)| hyps.consistent[c as usize])
-            .collect();
-        ranked.sort_by_key(|&(i, j, c)| (std::cmp::Reverse(support[c as usize]), i != j, i, j));
-        let mut row_used = vec![false; arity.0];
-        let mut col_used = vec![false; arity.1];
-        let mut chosen = Vec::with_capacity(arity.0);
-        self.scratch.clear();
-        self.scratch.push(m);
-        self.try_add(hyps, 0);
-        for &(i, j, c) in &ranked {
-            if row_used[i] || col_used[j] {
-                continue;
-            }
-            let before = self.scratch.len();
-            self.scratch
-                .extend_from_slice(&hyps.descendants[c as usize]);
-            let mark = self.touched.len();
-            if self.try_add(hyps, before) {
-                row_used[i] = true;
-                col_used[j] = true;
-                chosen.push(c);
-            } else {
-                for m in self.touched.drain(mark..) {
-                    let mh = &hyps.mhs[m as usize];
-                    self.base_to[mh.base as usize] = NONE;
-                    self.target_to[mh.target as usize] = NONE;
-                }
-                self.scratch.truncate(before);
-            }
-        }
-        self.undo(hyps);
-        if chosen.len() != arity.0 {
-            return None;
-        }
-        self.scratch.sort_unstable();
-        self.scratch.dedup();
-        Some(chosen)
     }
 }
 
-/// How many ordered (non-commutative) expression hypotheses use each hypothesis as an argument.
-fn positional_support(count: usize, links: &[ArgLinks]) -> Vec<u32> {
-    let mut support = vec![0u32; count];
-    for link in links {
-        if let ArgLinks::Positional(args) = link {
-            for c in args.iter().flatten() {
-                support[*c as usize] += 1;
-            }
-        }
-    }
-    support
+fn is_literal(term: &Term) -> bool {
+    matches!(term, Term::Int(_) | Term::Dec(_) | Term::Str(_))
 }

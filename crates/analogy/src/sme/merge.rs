@@ -1,185 +1,678 @@
-//! Structural evaluation (trickle-down scoring) and the greedy merge of
-//! kernels into mappings (Forbus and Oblinger 1990).
+//! Kernels and SME v4's greedy merge (Forbus and Oblinger 1990; Forbus et
+//! al. 2017).
+//!
+//! Each kernel is a root hypothesis with its descendants; a commutative
+//! hypothesis among them keeps a table of its still-open argument choices,
+//! narrowed by every merge and settled ("integrated") once each argument has
+//! one choice left. The merge runs in two stages: kernels are grouped by the
+//! base root expressions they map (attribute kernels folded into the kernels
+//! sharing their entity pair), each group is merged greedily, and then the
+//! groups' results are. While merging, a mapping scores the sum of its
+//! hypotheses' global scores; the greedy cutoff applies to those, and only
+//! the mappings kept are rescored, each counting its own trickle-down.
 
-use crate::sme::hypotheses::{Hypotheses, MhId};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+use crate::case::{Case, ItemId};
+use crate::sme::hypotheses::{Hypotheses, MhId, MhKind};
 use crate::sme::params::SmeParams;
+use crate::vocabulary::PredicateKind;
 
-const NONE: u32 = u32::MAX;
-
-/// Scores sets of hypotheses: each scores its local score plus the
-/// trickle-down factor times the scores of its parents within the set.
-pub(crate) struct Evaluator {
-    score: Vec<f64>,
-    member: Vec<u32>,
-    epoch: u32,
-}
-
-impl Evaluator {
-    /// An evaluator for the hypotheses of one match.
-    pub(crate) fn new(hyps: &Hypotheses) -> Evaluator {
-        Evaluator {
-            score: vec![0.0; hyps.mhs.len()],
-            member: vec![0; hyps.mhs.len()],
-            epoch: 0,
-        }
-    }
-
-    /// The score of `set`, which must be sorted by id (parents after children).
-    pub(crate) fn evaluate(&mut self, hyps: &Hypotheses, set: &[MhId], params: &SmeParams) -> f64 {
-        self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 {
-            self.member.fill(0);
-            self.epoch = 1;
-        }
-        for &m in set {
-            self.member[m as usize] = self.epoch;
-        }
-        let mut total = 0.0;
-        for &m in set.iter().rev() {
-            let inherited: f64 = hyps.parents[m as usize]
-                .iter()
-                .filter(|&&p| self.member[p as usize] == self.epoch)
-                .map(|&p| self.score[p as usize])
-                .sum();
-            let mut s = hyps.mhs[m as usize].local + params.trickle_down * inherited;
-            if let Some(cap) = params.max_local_score {
-                s = s.min(cap);
-            }
-            self.score[m as usize] = s;
-            total += s;
-        }
-        total
-    }
-}
-
-/// A kernel: a root hypothesis with its descendants, and its score alone.
+/// A mapping under construction: SME v4's `mapping` object.
 #[derive(Clone, Debug)]
-pub(crate) struct Kernel {
-    pub(crate) root: MhId,
-    pub(crate) score: f64,
-}
-
-/// A mapping as a sorted set of hypotheses with its score.
-#[derive(Clone, Debug)]
-pub(crate) struct RawMapping {
+pub(crate) struct Gmap {
+    /// The kernels it was built from (indexes into the kernel list), sorted.
+    pub(crate) kernels: Vec<u32>,
+    /// Its hypotheses, in the order they joined.
     pub(crate) members: Vec<MhId>,
+    /// The root hypotheses of its kernels.
+    pub(crate) roots: Vec<MhId>,
+    /// The sum of its hypotheses' global scores.
     pub(crate) score: f64,
+    member: FxHashSet<MhId>,
+    base_count: FxHashMap<u32, u32>,
+    target_count: FxHashMap<u32, u32>,
+    extra: FxHashSet<MhId>,
+    commutatives: Vec<CtEntry>,
 }
 
-/// The kernels of a match, best first.
-pub(crate) fn kernels(
-    hyps: &Hypotheses,
-    evaluator: &mut Evaluator,
-    params: &SmeParams,
-) -> Vec<Kernel> {
-    let mut kernels: Vec<Kernel> = hyps
+/// One commutative hypothesis's argument choices within a mapping.
+#[derive(Clone, Debug)]
+enum CtEntry {
+    Open { cmh: MhId, sets: Vec<ChoiceSet> },
+    Integrated { cmh: MhId, subs: Vec<MhId> },
+}
+
+impl CtEntry {
+    fn cmh(&self) -> MhId {
+        match self {
+            CtEntry::Open { cmh, .. } | CtEntry::Integrated { cmh, .. } => *cmh,
+        }
+    }
+}
+
+/// The pairings still open for one argument (`target` side or base side).
+#[derive(Clone, Debug)]
+struct ChoiceSet {
+    target: bool,
+    item: ItemId,
+    choices: Vec<MhId>,
+}
+
+impl Gmap {
+    fn empty() -> Gmap {
+        Gmap {
+            kernels: Vec::new(),
+            members: Vec::new(),
+            roots: Vec::new(),
+            score: 0.0,
+            member: FxHashSet::default(),
+            base_count: FxHashMap::default(),
+            target_count: FxHashMap::default(),
+            extra: FxHashSet::default(),
+            commutatives: Vec::new(),
+        }
+    }
+
+    /// The kernel of `root` (SME v4's `make-kernel-mapping`).
+    fn kernel(hyps: &Hypotheses, root: MhId, index: u32) -> Gmap {
+        let mut g = Gmap::empty();
+        g.kernels.push(index);
+        g.roots.push(root);
+        for &m in &hyps.descendants[root as usize] {
+            g.add(hyps, m);
+        }
+        let cmhs: Vec<MhId> = g
+            .members
+            .iter()
+            .copied()
+            .filter(|&m| hyps.mhs[m as usize].commutative)
+            .collect();
+        for cmh in cmhs {
+            let mut sets: Vec<ChoiceSet> = Vec::new();
+            for &child in &hyps.possible[cmh as usize] {
+                let ok = g.consistent_with_mh(hyps, child);
+                let mh = &hyps.mhs[child as usize];
+                for (target, item) in [(false, mh.base), (true, mh.target)] {
+                    let at = match sets
+                        .iter()
+                        .position(|s| s.target == target && s.item == item)
+                    {
+                        Some(at) => at,
+                        None => {
+                            sets.push(ChoiceSet {
+                                target,
+                                item,
+                                choices: Vec::new(),
+                            });
+                            sets.len() - 1
+                        }
+                    };
+                    if ok {
+                        sets[at].choices.push(child);
+                    }
+                }
+            }
+            g.commutatives.push(CtEntry::Open { cmh, sets });
+        }
+        g.settle_commutatives(hyps);
+        g
+    }
+
+    fn contains(&self, m: MhId) -> bool {
+        self.member.contains(&m)
+    }
+
+    fn add(&mut self, hyps: &Hypotheses, m: MhId) {
+        if !self.member.insert(m) {
+            return;
+        }
+        self.members.push(m);
+        let mh = &hyps.mhs[m as usize];
+        *self.base_count.entry(mh.base_key).or_insert(0) += 1;
+        *self.target_count.entry(mh.target_key).or_insert(0) += 1;
+        self.score += hyps.score[m as usize];
+        self.extra.extend(hyps.extra[m as usize].iter().copied());
+    }
+
+    /// True when `y` shares a key with a different member.
+    fn clashes(&self, hyps: &Hypotheses, y: MhId) -> bool {
+        let mh = &hyps.mhs[y as usize];
+        let own = u32::from(self.contains(y));
+        self.base_count.get(&mh.base_key).copied().unwrap_or(0) > own
+            || self.target_count.get(&mh.target_key).copied().unwrap_or(0) > own
+    }
+
+    /// True when `y` is one of the mapping's nogoods.
+    fn nogood(&self, hyps: &Hypotheses, y: MhId) -> bool {
+        self.clashes(hyps, y) || self.extra.contains(&y)
+    }
+
+    /// SME v4's `mutually-consistent?` of a hypothesis and a mapping.
+    fn consistent_with_mh(&self, hyps: &Hypotheses, y: MhId) -> bool {
+        hyps.descendants[y as usize]
+            .iter()
+            .all(|&z| !self.nogood(hyps, z))
+            && !hyps.extra[y as usize].iter().any(|&z| self.contains(z))
+    }
+
+    /// SME v4's `mappings-mutually-consistent?`.
+    pub(crate) fn consistent(&self, hyps: &Hypotheses, other: &Gmap) -> bool {
+        let (small, large) = if self.members.len() <= other.members.len() {
+            (self, other)
+        } else {
+            (other, self)
+        };
+        if small.members.iter().any(|&y| large.clashes(hyps, y)) {
+            return false;
+        }
+        let crosses = |a: &Gmap, b: &Gmap| {
+            if a.extra.len() <= b.members.len() {
+                a.extra.iter().any(|&y| b.contains(y))
+            } else {
+                b.members.iter().any(|&y| a.extra.contains(&y))
+            }
+        };
+        if crosses(self, other) || crosses(other, self) {
+            return false;
+        }
+        if self.commutatives.is_empty() && other.commutatives.is_empty() {
+            return true;
+        }
+        let blocked = |m: &Gmap, table: &[CtEntry]| {
+            table.iter().any(|entry| match entry {
+                CtEntry::Open { sets, .. } => sets
+                    .iter()
+                    .any(|s| s.choices.iter().all(|&c| m.nogood(hyps, c))),
+                CtEntry::Integrated { .. } => false,
+            })
+        };
+        if blocked(self, &other.commutatives) || blocked(other, &self.commutatives) {
+            return false;
+        }
+        self.commutatives.iter().all(|e1| {
+            match other.commutatives.iter().find(|e2| e2.cmh() == e1.cmh()) {
+                Some(e2) => entries_consistent(e1, e2),
+                None => true,
+            }
+        })
+    }
+
+    /// SME v4's `merge-mapping-pair`: the union, its commutative choices
+    /// narrowed by the union's nogoods and settled where one is left.
+    pub(crate) fn merge(&self, hyps: &Hypotheses, other: &Gmap) -> Gmap {
+        // SME v4 finds an existing mapping built from the same kernels instead of making one.
+        if is_subset(&other.kernels, &self.kernels) {
+            return self.clone();
+        }
+        if is_subset(&self.kernels, &other.kernels) {
+            return other.clone();
+        }
+        let mut g = self.clone();
+        for &m in &other.members {
+            g.add(hyps, m);
+        }
+        g.kernels.extend_from_slice(&other.kernels);
+        g.kernels.sort_unstable();
+        g.kernels.dedup();
+        for &r in &other.roots {
+            if !g.roots.contains(&r) {
+                g.roots.push(r);
+            }
+        }
+        g.commutatives.extend(other.commutatives.iter().cloned());
+        let mut table = std::mem::take(&mut g.commutatives);
+        for entry in &mut table {
+            if let CtEntry::Open { sets, .. } = entry {
+                for s in sets.iter_mut() {
+                    s.choices.retain(|&c| !g.nogood(hyps, c));
+                }
+            }
+        }
+        g.commutatives = table;
+        g.settle_commutatives(hyps);
+        g
+    }
+
+    /// Integrates every open entry whose arguments each have one choice left.
+    fn settle_commutatives(&mut self, hyps: &Hypotheses) {
+        for i in 0..self.commutatives.len() {
+            let subs = match &self.commutatives[i] {
+                CtEntry::Open { sets, .. } if sets.iter().all(|s| s.choices.len() == 1) => {
+                    let mut subs: Vec<MhId> = sets.iter().map(|s| s.choices[0]).collect();
+                    subs.sort_unstable();
+                    subs.dedup();
+                    subs
+                }
+                _ => continue,
+            };
+            for &sub in &subs {
+                for &d in &hyps.descendants[sub as usize] {
+                    self.add(hyps, d);
+                }
+            }
+            let cmh = self.commutatives[i].cmh();
+            self.commutatives[i] = CtEntry::Integrated { cmh, subs };
+        }
+    }
+}
+
+fn entries_consistent(e1: &CtEntry, e2: &CtEntry) -> bool {
+    match (e1, e2) {
+        (CtEntry::Integrated { subs: a, .. }, CtEntry::Integrated { subs: b, .. }) => {
+            a.len() == b.len() && a.iter().all(|x| b.contains(x))
+        }
+        (CtEntry::Open { sets: s1, .. }, CtEntry::Open { sets: s2, .. }) => s1.iter().all(|c1| {
+            match s2
+                .iter()
+                .find(|c2| c2.target == c1.target && c2.item == c1.item)
+            {
+                Some(c2) => c1.choices.iter().any(|x| c2.choices.contains(x)),
+                None => true,
+            }
+        }),
+        _ => false,
+    }
+}
+
+fn is_subset(small: &[u32], large: &[u32]) -> bool {
+    small.iter().all(|x| large.binary_search(x).is_ok())
+}
+
+/// What the merge did, step by step, for `--explain-merge`.
+#[derive(Default)]
+pub(crate) struct Trace {
+    pub(crate) enabled: bool,
+    pub(crate) lines: Vec<String>,
+}
+
+impl Trace {
+    pub(crate) fn note(&mut self, line: impl FnOnce() -> String) {
+        if self.enabled {
+            self.lines.push(line());
+        }
+    }
+}
+
+/// Names hypotheses and mappings for the trace.
+pub(crate) struct Namer<'a> {
+    pub(crate) base: &'a Case,
+    pub(crate) target: &'a Case,
+    pub(crate) hyps: &'a Hypotheses,
+}
+
+impl Namer<'_> {
+    pub(crate) fn mh(&self, m: MhId) -> String {
+        let mh = &self.hyps.mhs[m as usize];
+        if mh.kind == MhKind::Functor {
+            return format!("functor #{m}");
+        }
+        format!(
+            "{} <-> {}",
+            self.base.term(mh.base),
+            self.target.term(mh.target)
+        )
+    }
+
+    fn entities(&self, g: &Gmap) -> String {
+        let mut pairs: Vec<String> = g
+            .members
+            .iter()
+            .filter(|&&m| self.hyps.mhs[m as usize].kind == MhKind::Entity)
+            .map(|&m| {
+                let mh = &self.hyps.mhs[m as usize];
+                format!(
+                    "{}={}",
+                    self.base.term(mh.base),
+                    self.target.term(mh.target)
+                )
+            })
+            .collect();
+        pairs.sort();
+        pairs.join(" ")
+    }
+
+    fn gmap(&self, g: &Gmap) -> String {
+        let mut kernels = g.kernels.clone();
+        kernels.truncate(12);
+        let more = if g.kernels.len() > 12 { ", …" } else { "" };
+        format!(
+            "score {:.6}, {} hypotheses, kernels {:?}{more}",
+            g.score,
+            g.members.len(),
+            kernels
+        )
+    }
+}
+
+/// The kernels of a match, in the order SME v4 makes them.
+pub(crate) fn kernels(hyps: &Hypotheses, trace: &mut Trace, namer: &Namer) -> Vec<Gmap> {
+    let kernels: Vec<Gmap> = hyps
         .kernel_roots()
         .into_iter()
-        .map(|root| Kernel {
-            root,
-            score: evaluator.evaluate(hyps, &hyps.descendants[root as usize], params),
-        })
+        .enumerate()
+        .map(|(i, root)| Gmap::kernel(hyps, root, i as u32))
         .collect();
-    kernels.sort_by(|a, b| b.score.total_cmp(&a.score));
+    for (i, k) in kernels.iter().enumerate() {
+        trace.note(|| {
+            format!(
+                "kernel {i}: {} (score {:.6}, {} hypotheses{})",
+                namer.mh(k.roots[0]),
+                k.score,
+                k.members.len(),
+                if k.commutatives
+                    .iter()
+                    .any(|e| matches!(e, CtEntry::Open { .. }))
+                {
+                    ", open commutative choices"
+                } else {
+                    ""
+                }
+            )
+        });
+    }
     kernels
 }
 
-/// Greedily merges kernels into at most `max_mappings` mappings: each starts
-/// from the best kernel not yet in an earlier mapping and takes every further
-/// kernel, best first, that stays one-to-one. Mappings below the cutoff
-/// fraction of the best are dropped.
+/// SME v4's `greedy-merge`: group, merge each group, merge the groups' results.
 pub(crate) fn greedy_merge(
     hyps: &Hypotheses,
-    kernels: &[Kernel],
-    evaluator: &mut Evaluator,
+    kernels: &[Gmap],
+    base: &Case,
     params: &SmeParams,
-    base_items: usize,
-    target_items: usize,
-) -> Vec<RawMapping> {
-    let mut state = MergeState {
-        member: vec![false; hyps.mhs.len()],
-        base_to: vec![NONE; base_items],
-        target_to: vec![NONE; target_items],
-        members: Vec::new(),
+    trace: &mut Trace,
+    namer: &Namer,
+) -> Vec<Gmap> {
+    let partitions = partition_by_base_roots(hyps, kernels, base, trace);
+    let mut candidates: Vec<Gmap> = Vec::new();
+    for (label, group) in partitions {
+        let size = group.len();
+        trace.note(|| format!("group {label}: {size} kernel(s)"));
+        for solution in greedy_cream(hyps, kernels, group, 0.0, size, trace, namer) {
+            if candidates.iter().any(|c| c.kernels == solution.kernels) {
+                continue;
+            }
+            insert_by_score(&mut candidates, solution);
+        }
+    }
+    trace.note(|| format!("final merge over {} candidate(s)", candidates.len()));
+    greedy_cream(
+        hyps,
+        kernels,
+        candidates,
+        params.greedy_cutoff,
+        params.max_mappings,
+        trace,
+        namer,
+    )
+}
+
+/// Puts `g` before the first mapping scoring no more than it (CL's `merge`).
+fn insert_by_score(list: &mut Vec<Gmap>, g: Gmap) {
+    let at = list
+        .iter()
+        .position(|x| x.score <= g.score)
+        .unwrap_or(list.len());
+    list.insert(at, g);
+}
+
+/// SME v4's `careful-candidate-sort`: best first, ties in reverse of the given order.
+fn careful_sort(mut list: Vec<Gmap>) -> Vec<Gmap> {
+    list.reverse();
+    list.sort_by(|a, b| b.score.total_cmp(&a.score));
+    list
+}
+
+/// SME v4's `partition-mappings-via-roots` and `fold-in-attributes`.
+fn partition_by_base_roots(
+    hyps: &Hypotheses,
+    kernels: &[Gmap],
+    base: &Case,
+    trace: &mut Trace,
+) -> Vec<(String, Vec<Gmap>)> {
+    let mut roots_memo: FxHashMap<ItemId, Vec<ItemId>> = FxHashMap::default();
+    let mut table: Vec<(ItemId, Vec<u32>)> = Vec::new();
+    let mut table_at: FxHashMap<ItemId, usize> = FxHashMap::default();
+    let mut attributes: Vec<(Option<MhId>, Gmap)> = Vec::new();
+    // SME v4 pushes kernels as it makes them, so it walks them newest first.
+    for (k, kernel) in kernels.iter().enumerate().rev() {
+        let root = kernel.roots[0];
+        let item = hyps.mhs[root as usize].base;
+        for root_expr in base_roots(base, item, &mut roots_memo) {
+            if base.items[root_expr as usize].info.kind == PredicateKind::Attribute
+                && base.items[root_expr as usize].functor().is_some()
+            {
+                let key = hyps.args[root as usize].first().copied();
+                match attributes.iter_mut().find(|(k2, _)| *k2 == key) {
+                    Some((_, g)) => *g = kernel.merge(hyps, g),
+                    None => attributes.push((key, kernel.clone())),
+                }
+            } else {
+                let at = *table_at.entry(root_expr).or_insert_with(|| {
+                    table.push((root_expr, Vec::new()));
+                    table.len() - 1
+                });
+                let list = &mut table[at].1;
+                if !list.contains(&(k as u32)) {
+                    let score = kernel.score;
+                    let pos = list
+                        .iter()
+                        .position(|&x| kernels[x as usize].score <= score)
+                        .unwrap_or(list.len());
+                    list.insert(pos, k as u32);
+                }
+            }
+        }
+    }
+    table.reverse();
+    attributes.reverse();
+    let mut out = Vec::new();
+    for (root_expr, list) in table {
+        let updated: Vec<Gmap> = list
+            .iter()
+            .map(|&k| fold_in_attributes(hyps, &kernels[k as usize], &attributes))
+            .collect();
+        out.push((format!("{}", base.term(root_expr)), careful_sort(updated)));
+    }
+    for (key, g) in attributes {
+        let label = match key {
+            Some(m) => format!("attributes of entity pair #{m}"),
+            None => "attributes without an argument pair".to_owned(),
+        };
+        out.push((label, vec![g]));
+    }
+    trace.note(|| format!("{} group(s) by base root", out.len()));
+    out
+}
+
+/// A kernel with the attribute kernels of its entity pairs merged in.
+fn fold_in_attributes(
+    hyps: &Hypotheses,
+    kernel: &Gmap,
+    attributes: &[(Option<MhId>, Gmap)],
+) -> Gmap {
+    let mut g = kernel.clone();
+    for &m in &kernel.members {
+        if hyps.mhs[m as usize].kind != MhKind::Entity {
+            continue;
+        }
+        if let Some((_, a)) = attributes.iter().find(|(k, _)| *k == Some(m)) {
+            g = g.merge(hyps, a);
+        }
+    }
+    g
+}
+
+/// The top-level expressions of the base containing `item` (itself if it is one).
+fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId>>) -> Vec<ItemId> {
+    if let Some(found) = memo.get(&item) {
+        return found.clone();
+    }
+    let parents = &base.parents[item as usize];
+    let roots = if parents.is_empty() {
+        vec![item]
+    } else {
+        let mut roots = Vec::new();
+        for &p in parents {
+            for r in base_roots(base, p, memo) {
+                if !roots.contains(&r) {
+                    roots.push(r);
+                }
+            }
+        }
+        roots
     };
-    let mut used = vec![false; hyps.mhs.len()];
-    let mut mappings: Vec<RawMapping> = Vec::new();
-    for (seed_at, seed) in kernels.iter().enumerate() {
-        if mappings.len() >= params.max_mappings {
+    memo.insert(item, roots.clone());
+    roots
+}
+
+/// SME v4's `greedy-cream`: repeatedly gather the best remaining candidate
+/// with every consistent one, give it the kernels earlier solutions used,
+/// and keep it while it scores at least `cutoff` of the best.
+fn greedy_cream(
+    hyps: &Hypotheses,
+    kernels: &[Gmap],
+    candidates: Vec<Gmap>,
+    cutoff: f64,
+    mut max: usize,
+    trace: &mut Trace,
+    namer: &Namer,
+) -> Vec<Gmap> {
+    if candidates.len() <= 1 {
+        return candidates;
+    }
+    let mut remaining = careful_sort(candidates);
+    let mut solutions: Vec<Gmap> = Vec::new();
+    let mut used: Vec<u32> = Vec::new();
+    let mut best = -1.0f64;
+    loop {
+        let Some(mut solution) = gather(hyps, &mut remaining, trace, namer) else {
+            break;
+        };
+        let old_used = used.clone();
+        used.extend_from_slice(&solution.kernels);
+        for &k in &old_used {
+            let kernel = &kernels[k as usize];
+            if kernel.consistent(hyps, &solution) {
+                solution = solution.merge(hyps, kernel);
+            }
+        }
+        if solution.score >= cutoff * best {
+            best = best.max(solution.score);
+            trace.note(|| format!("  solution: {}", namer.gmap(&solution)));
+            solutions.push(solution);
+        } else {
+            trace.note(|| {
+                format!(
+                    "  stop: {} is below {cutoff} of the best",
+                    namer.gmap(&solution)
+                )
+            });
             break;
         }
-        if used[seed.root as usize] {
-            continue;
+        max = max.saturating_sub(1);
+        if max == 0 {
+            break;
         }
-        state.add(hyps, seed.root);
-        for (at, kernel) in kernels.iter().enumerate() {
-            if at != seed_at && state.fits(hyps, kernel.root) {
-                state.add(hyps, kernel.root);
-            }
-        }
-        let mut members = state.clear(hyps);
-        members.sort_unstable();
-        for &m in &members {
-            used[m as usize] = true;
-        }
-        if mappings.iter().any(|other| other.members == members) {
-            continue;
-        }
-        let score = evaluator.evaluate(hyps, &members, params);
-        mappings.push(RawMapping { members, score });
     }
-    mappings.sort_by(|a, b| b.score.total_cmp(&a.score));
-    if let Some(best) = mappings.first().map(|m| m.score) {
-        let floor = best * params.greedy_cutoff - best.abs() * 1e-9;
-        mappings.retain(|m| m.score >= floor);
-    }
-    mappings
+    let mut solutions = careful_sort_chronological(solutions);
+    solutions.retain(|s| s.score >= cutoff * best);
+    solutions
 }
 
-struct MergeState {
-    member: Vec<bool>,
-    base_to: Vec<u32>,
-    target_to: Vec<u32>,
-    members: Vec<MhId>,
+/// Solutions best first, ties in the order they were found.
+fn careful_sort_chronological(mut list: Vec<Gmap>) -> Vec<Gmap> {
+    list.sort_by(|a, b| b.score.total_cmp(&a.score));
+    list
 }
 
-impl MergeState {
-    fn fits(&self, hyps: &Hypotheses, root: MhId) -> bool {
-        if self.member[root as usize] {
-            return false;
-        }
-        hyps.descendants[root as usize].iter().all(|&m| {
-            if self.member[m as usize] {
-                return true;
-            }
-            let mh = &hyps.mhs[m as usize];
-            let (bt, tb) = (
-                self.base_to[mh.base as usize],
-                self.target_to[mh.target as usize],
-            );
-            (bt == NONE || bt == mh.target) && (tb == NONE || tb == mh.base)
-        })
+/// SME v4's `basic-greedy-gatherer`: the first candidate merged with every
+/// later one consistent with it; the rest stay for the next round.
+fn gather(
+    hyps: &Hypotheses,
+    remaining: &mut Vec<Gmap>,
+    trace: &mut Trace,
+    namer: &Namer,
+) -> Option<Gmap> {
+    if remaining.is_empty() {
+        return None;
     }
+    let mut rest = std::mem::take(remaining).into_iter();
+    let mut solution = rest.next()?;
+    trace.note(|| {
+        format!(
+            "  seed: {} entities {}",
+            namer.gmap(&solution),
+            namer.entities(&solution)
+        )
+    });
+    let mut left = Vec::new();
+    let had_more = rest.len() > 0;
+    for candidate in rest {
+        if solution.consistent(hyps, &candidate) {
+            solution = solution.merge(hyps, &candidate);
+            trace.note(|| format!("    + {}", namer.gmap(&candidate)));
+        } else {
+            trace.note(|| {
+                format!(
+                    "    x {} (inconsistent) {}",
+                    namer.gmap(&candidate),
+                    namer.entities(&candidate)
+                )
+            });
+            left.push(candidate);
+        }
+    }
+    if had_more {
+        *remaining = left;
+    }
+    Some(solution)
+}
 
-    fn add(&mut self, hyps: &Hypotheses, root: MhId) {
-        for &m in &hyps.descendants[root as usize] {
-            if !self.member[m as usize] {
-                self.member[m as usize] = true;
-                self.members.push(m);
-                let mh = &hyps.mhs[m as usize];
-                self.base_to[mh.base as usize] = mh.target;
-                self.target_to[mh.target as usize] = mh.base;
+/// SME v4's final structural evaluation of a mapping: its hypotheses (and
+/// consistent possible descendants of its open commutative hypotheses), each
+/// scoring its local score plus the trickle-down factor times the scores of
+/// its parents within that set.
+pub(crate) fn rescore(hyps: &Hypotheses, g: &Gmap, params: &SmeParams) -> f64 {
+    let mut queue: Vec<MhId> = g.members.clone();
+    let mut added = Gmap::empty();
+    let mut queued: FxHashSet<MhId> = FxHashSet::default();
+    for &m in &g.members {
+        if !hyps.mhs[m as usize].commutative {
+            continue;
+        }
+        for &child in &hyps.possible[m as usize] {
+            for &pd in &hyps.descendants[child as usize] {
+                if g.contains(pd) || queued.contains(&pd) {
+                    continue;
+                }
+                if g.consistent_with_mh(hyps, pd) && added.consistent_with_mh(hyps, pd) {
+                    for &d in &hyps.descendants[pd as usize] {
+                        added.add(hyps, d);
+                    }
+                    queued.insert(pd);
+                    queue.push(pd);
+                }
             }
         }
     }
-
-    fn clear(&mut self, hyps: &Hypotheses) -> Vec<MhId> {
-        for &m in &self.members {
-            self.member[m as usize] = false;
-            let mh = &hyps.mhs[m as usize];
-            self.base_to[mh.base as usize] = NONE;
-            self.target_to[mh.target as usize] = NONE;
+    queue.sort_by_key(|&m| std::cmp::Reverse(hyps.mhs[m as usize].order));
+    let mut score: FxHashMap<MhId, f64> = queue
+        .iter()
+        .map(|&m| (m, hyps.mhs[m as usize].local))
+        .collect();
+    let cap = |s: f64| params.max_local_score.map_or(s, |c| s.min(c));
+    for &m in &queue {
+        let kind = hyps.mhs[m as usize].kind;
+        if kind != MhKind::Expression && kind != MhKind::Function {
+            continue;
         }
-        std::mem::take(&mut self.members)
+        let own = score.get(&m).copied().unwrap_or(0.0);
+        for &c in hyps.score_children(m) {
+            if let Some(s) = score.get_mut(&c) {
+                *s = cap(*s + params.trickle_down * own);
+            }
+        }
     }
+    queue.iter().filter_map(|m| score.get(m)).sum()
 }

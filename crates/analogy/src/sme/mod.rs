@@ -1,24 +1,31 @@
 //! The Structure-Mapping Engine (Falkenhainer, Forbus and Gentner 1989;
 //! SME v4, Forbus et al. 2017): match hypotheses, structural consistency,
-//! kernels, trickle-down evaluation, greedy merge and candidate inferences.
+//! kernels, trickle-down evaluation, greedy merge and candidate inferences,
+//! following SME v4 step by step so that it reports what SME v4 reports.
 //!
-//! Details that SME v4's regression results pin down:
+//! What SME v4 does, and so this does:
 //! - identical predicates are paired only when their argument counts agree;
-//! - every distinct functor pair of the expression hypotheses counts as one
-//!   more hypothesis (SME v4 keeps functor hypotheses; they carry no score);
-//! - two function terms may correspond even when an argument pair cannot,
-//!   so `(happiness man1)` with `(success (attack …))` is a kernel of its own;
-//! - a hypothesis scores its local score plus the trickle-down factor times
-//!   the scores of its parents *within the mapping* (out-of-mapping parents
-//!   are blocked), and a mapping scores the sum over its hypotheses;
+//!   each expression hypothesis also pairs its predicates (a functor
+//!   hypothesis, counted and checked for one-to-one-ness like any other);
+//! - an argument pair that cannot align makes a hypothesis incomplete, and
+//!   its non-commutative parents with it;
+//! - a commutative hypothesis keeps every argument pairing open; the merge
+//!   settles them ([`merge`]);
+//! - every complete, consistent hypothesis without such a parent roots a
+//!   kernel, entity pairs included (those score nothing);
+//! - while merging, a hypothesis scores its local score plus the
+//!   trickle-down factor times its parents' scores, best parents first and
+//!   one per base and per target item; the greedy cutoff applies to those
+//!   scores, after which each mapping kept is rescored counting only
+//!   trickle-down from within itself (so a second mapping may end far below
+//!   the best);
 //! - self-scores count a parent once per argument position, so an entity that
 //!   is an argument twice, as in `(divide-between smith valley1 smith johnson)`,
 //!   inherits twice.
 //!
-//! Structural consistency keeps each hypothesis's descendants as a sorted id
-//! set and checks one-to-one-ness against per-item correspondence tables,
-//! which answer "does this conflict?" in constant time without materialising
-//! nogood sets (a 1046-fact pair has about 10^5 hypotheses).
+//! Numbers and strings stand for themselves: as arguments they align only
+//! with an equal number or string, never with another entity, so a mapping
+//! never puts 3 in correspondence with 4 and inferences carry them unchanged.
 
 mod hypotheses;
 mod inference;
@@ -29,7 +36,7 @@ use candor_kb::Term;
 
 use crate::case::{Case, ItemId, ItemKind};
 use hypotheses::{Hypotheses, MhKind};
-use merge::Evaluator;
+use merge::{Namer, Trace};
 
 pub use inference::SKOLEM;
 pub use params::SmeParams;
@@ -131,26 +138,65 @@ impl Mapping {
 
 /// Matches `base` against `target`: SME's full pipeline.
 pub fn match_cases(base: &Case, target: &Case, params: &SmeParams) -> Match {
+    run(base, target, params, &mut Trace::default())
+}
+
+/// Like [`match_cases`], with a line-by-line account of the kernels and of
+/// every merge step, so that a mapping can be traced without a debugger.
+pub fn explain_match(base: &Case, target: &Case, params: &SmeParams) -> (Match, Vec<String>) {
+    let mut trace = Trace {
+        enabled: true,
+        lines: Vec::new(),
+    };
+    let m = run(base, target, params, &mut trace);
+    (m, trace.lines)
+}
+
+fn run(base: &Case, target: &Case, params: &SmeParams, trace: &mut Trace) -> Match {
     let hyps = Hypotheses::build(base, target, params);
-    let mut evaluator = Evaluator::new(&hyps);
-    let kernels = merge::kernels(&hyps, &mut evaluator, params);
-    let raw = merge::greedy_merge(
-        &hyps,
-        &kernels,
-        &mut evaluator,
-        params,
-        base.items.len(),
-        target.items.len(),
-    );
+    let namer = Namer {
+        base,
+        target,
+        hyps: &hyps,
+    };
+    trace.note(|| {
+        format!(
+            "{} match hypotheses ({} complete and consistent)",
+            hyps.count(),
+            (0..hyps.count() as u32)
+                .filter(|&m| !hyps.losing(m))
+                .count()
+        )
+    });
+    let kernels = merge::kernels(&hyps, trace, &namer);
+    let merged = merge::greedy_merge(&hyps, &kernels, base, params, trace, &namer);
+    // SME v4 rescores the mappings it kept, each counting only its own contributions.
+    let mut rescored: Vec<(merge::Gmap, f64)> = merged
+        .into_iter()
+        .map(|g| {
+            let score = merge::rescore(&hyps, &g, params);
+            (g, score)
+        })
+        .collect();
+    rescored.sort_by(|a, b| b.1.total_cmp(&a.1));
+    for (g, score) in &rescored {
+        trace.note(|| {
+            format!(
+                "mapping: merge-time score {:.6}, rescored {score:.6}, {} hypotheses",
+                g.score,
+                g.members.len()
+            )
+        });
+    }
     let base_self_score = self_score(base, params);
     let target_self_score = self_score(target, params);
     let denominator = base_self_score + target_self_score;
-    let mappings = raw
+    let mappings = rescored
         .into_iter()
-        .map(|raw| {
-            let mut mapping = describe(base, target, &hyps, &raw.members, raw.score, params);
+        .map(|(g, score)| {
+            let mut mapping = describe(base, target, &hyps, &g.members, score, params);
             mapping.normalized = if denominator > 0.0 {
-                (2.0 * raw.score / denominator).min(1.0)
+                (2.0 * score / denominator).min(1.0)
             } else {
                 0.0
             };
@@ -203,21 +249,17 @@ fn describe(
     let mut correspondences = Vec::with_capacity(members.len());
     let mut entity_pairs = Vec::new();
     let mut roots = Vec::new();
-    let mut functor_pairs = rustc_hash::FxHashSet::default();
     for &m in members {
         let mh = &hyps.mhs[m as usize];
+        if mh.kind == MhKind::Functor {
+            continue;
+        }
         forward[mh.base as usize] = mh.target;
         backward[mh.target as usize] = mh.base;
         correspondences.push((mh.base, mh.target));
         match mh.kind {
             MhKind::Entity => entity_pairs.push((mh.base, mh.target)),
-            MhKind::Expression | MhKind::Function => {
-                if let (Some(f), Some(g)) = (
-                    base.items[mh.base as usize].functor(),
-                    target.items[mh.target as usize].functor(),
-                ) {
-                    functor_pairs.insert((f, g));
-                }
+            _ => {
                 if !hyps.parents[m as usize]
                     .iter()
                     .any(|&p| in_mapping[p as usize])
@@ -238,7 +280,7 @@ fn describe(
     Mapping {
         score,
         normalized: 0.0,
-        hypothesis_count: members.len() + functor_pairs.len(),
+        hypothesis_count: members.len(),
         root_count: roots.len(),
         entity_pairs: terms(&entity_pairs),
         root_pairs: terms(&roots),
