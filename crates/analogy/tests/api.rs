@@ -134,8 +134,15 @@ fn pools_generalize_cases_added_as_terms() {
     };
     // Monday corresponds to Friday, so the day's fact holds in both cases.
     assert_eq!(probability("(onDay walk Monday)"), Some(1.0));
-    // Only the first case said the walk was outdoors.
-    assert_eq!(probability("(isa walk Outdoors)"), Some(0.5));
+    // The swim's one `isa` fact corresponds to one of the walk's two: the
+    // structures tie, and SME v4 takes whichever comes first in its order,
+    // so one of the two holds in both cases and the other in one.
+    let mut isa = [
+        probability("(isa walk Outdoors)"),
+        probability("(isa walk PhysicalActivity)"),
+    ];
+    isa.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    assert_eq!(isa, [Some(0.5), Some(1.0)]);
 }
 
 #[test]

@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use candor_analogy::{
-    match_cases, read_dgr, Assimilation, Case, Library, MacFacParams, Mapping, Pool, SageParams,
-    SmeParams, Vocabulary,
+    explain_match, match_cases, read_dgr, Assimilation, Case, Library, MacFacParams, Mapping, Pool,
+    SageParams, SmeParams, Vocabulary,
 };
 use clap::{Args, Subcommand};
 use serde_json::json;
@@ -21,6 +21,9 @@ pub enum AnalogyCommand {
         base: PathBuf,
         /// The target case (.dgr or .krf).
         target: PathBuf,
+        /// Also print the kernels and every merge step (SME v4's greedy merge), to trace a mapping.
+        #[arg(long)]
+        explain_merge: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -85,19 +88,30 @@ pub fn run(cmd: AnalogyCommand) -> CmdResult {
         AnalogyCommand::Map {
             base,
             target,
+            explain_merge,
             common,
         } => {
             let vocabulary = common.vocabulary()?;
             let params = SmeParams::named(&common.params)?;
             let base = read_case(&base, &vocabulary)?;
             let target = read_case(&target, &vocabulary)?;
-            let m = match_cases(&base, &target, &params);
+            let (m, steps) = if explain_merge {
+                explain_match(&base, &target, &params)
+            } else {
+                (match_cases(&base, &target, &params), Vec::new())
+            };
             if common.json {
                 let mut value = m.to_json();
                 value["base"] = json!(base.name());
                 value["target"] = json!(target.name());
+                if explain_merge {
+                    value["merge-steps"] = json!(steps);
+                }
                 println!("{}", serde_json::to_string_pretty(&value)?);
             } else {
+                for step in &steps {
+                    println!("{step}");
+                }
                 println!(
                     "{} -> {}: {} match hypotheses, {} kernels, {} mapping(s)",
                     base.name(),

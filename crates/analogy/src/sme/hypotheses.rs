@@ -245,32 +245,23 @@ impl Hypotheses {
     /// each target argument, the children pairing it (an argument given twice
     /// has an empty set for its second place, as in SME v4).
     pub(crate) fn choice_sets(&self, m: MhId, children: &[MhId]) -> Vec<Vec<MhId>> {
-        let mu = m as usize;
-        let mut sets = Vec::new();
-        for (i, &b) in self.base_args[mu].iter().enumerate() {
-            let repeated = self.base_args[mu][..i].contains(&b);
-            sets.push(if repeated {
-                Vec::new()
-            } else {
-                children
-                    .iter()
-                    .copied()
-                    .filter(|&c| self.mhs[c as usize].base == b)
-                    .collect()
-            });
-        }
-        for (j, &t) in self.target_args[mu].iter().enumerate() {
-            let repeated = self.target_args[mu][..j].contains(&t);
-            sets.push(if repeated {
-                Vec::new()
-            } else {
-                children
-                    .iter()
-                    .copied()
-                    .filter(|&c| self.mhs[c as usize].target == t)
-                    .collect()
-            });
-        }
+        let side = |args: &[ItemId], item_of: &dyn Fn(&Mh) -> ItemId| -> Vec<Vec<MhId>> {
+            args.iter()
+                .enumerate()
+                .map(|(i, &x)| {
+                    if args[..i].contains(&x) {
+                        return Vec::new();
+                    }
+                    children
+                        .iter()
+                        .copied()
+                        .filter(|&c| item_of(&self.mhs[c as usize]) == x)
+                        .collect()
+                })
+                .collect()
+        };
+        let mut sets = side(&self.base_args[m as usize], &|mh| mh.base);
+        sets.extend(side(&self.target_args[m as usize], &|mh| mh.target));
         sets
     }
 
@@ -475,7 +466,6 @@ struct Builder<'a> {
     functor_index: FxHashMap<(Symbol, Symbol), MhId>,
     base_functors: FxHashMap<Symbol, u32>,
     target_functors: FxHashMap<Symbol, u32>,
-    pending: Vec<MhId>,
 }
 
 impl<'a> Builder<'a> {
@@ -496,7 +486,6 @@ impl<'a> Builder<'a> {
             functor_index: FxHashMap::default(),
             base_functors: FxHashMap::default(),
             target_functors: FxHashMap::default(),
-            pending: Vec::new(),
         }
     }
 
@@ -514,27 +503,41 @@ impl<'a> Builder<'a> {
     }
 
     /// Every pair of expressions with the same predicate and argument count,
-    /// then (through `expand`) every argument pair they need.
+    /// then every argument pair they need, in SME v4's order: its
+    /// expression bins hold the newest predicate first and, within a bin, the
+    /// newest expression first. The order decides ties later on.
     fn identical_predicates(&mut self) {
-        let mut by_functor: FxHashMap<Symbol, Vec<ItemId>> = FxHashMap::default();
-        for (t, item) in self.target.items.iter().enumerate() {
-            if let Some(f) = item.functor() {
-                by_functor.entry(f).or_default().push(t as ItemId);
-            }
-        }
-        for (b, item) in self.base.items.iter().enumerate() {
-            let Some(f) = item.functor() else { continue };
-            let Some(targets) = by_functor.get(&f) else {
-                continue;
-            };
-            for &t in targets {
-                if self.target.items[t as usize].args().len() == item.args().len() {
-                    self.find_or_make(b as ItemId, t, MhKind::Expression);
+        let bins = |case: &Case| -> Vec<(Symbol, Vec<ItemId>)> {
+            let mut bins: Vec<(Symbol, Vec<ItemId>)> = Vec::new();
+            let mut at: FxHashMap<Symbol, usize> = FxHashMap::default();
+            for (id, item) in case.items.iter().enumerate() {
+                if let Some(f) = item.functor() {
+                    let i = *at.entry(f).or_insert_with(|| {
+                        bins.push((f, Vec::new()));
+                        bins.len() - 1
+                    });
+                    bins[i].1.push(id as ItemId);
                 }
             }
-        }
-        while let Some(m) = self.pending.pop() {
-            self.expand(m);
+            bins.reverse();
+            for bin in &mut bins {
+                bin.1.reverse();
+            }
+            bins
+        };
+        let target_bins: FxHashMap<Symbol, Vec<ItemId>> = bins(self.target).into_iter().collect();
+        for (f, base_items) in bins(self.base) {
+            let Some(targets) = target_bins.get(&f) else {
+                continue;
+            };
+            for &b in &base_items {
+                for &t in targets {
+                    let arity = self.base.items[b as usize].args().len();
+                    if self.target.items[t as usize].args().len() == arity {
+                        self.find_or_make(b, t, MhKind::Expression);
+                    }
+                }
+            }
         }
     }
 
@@ -575,7 +578,7 @@ impl<'a> Builder<'a> {
         if let Some(&m) = self.index.get(&(b, t)) {
             return m;
         }
-        let (bi, ti) = (&self.base.items[b as usize], &self.target.items[t as usize]);
+        let bi = &self.base.items[b as usize];
         let local = match kind {
             MhKind::Entity | MhKind::Functor => 0.0,
             MhKind::Expression => self.params.same_functor,
@@ -584,6 +587,14 @@ impl<'a> Builder<'a> {
         let weight =
             1.0 - (self.base.probability[b as usize] - self.target.probability[t as usize]).abs();
         let commutative = kind != MhKind::Entity && bi.info.commutative;
+        // SME v4 makes an ordered hypothesis's arguments before it, and a
+        // commutative one before its arguments.
+        let positional = if kind == MhKind::Entity || commutative {
+            None
+        } else {
+            Some(self.align_positional(b, t))
+        };
+        let (bi, ti) = (&self.base.items[b as usize], &self.target.items[t as usize]);
         let m = self.push(Mh {
             base: b,
             target: t,
@@ -597,9 +608,43 @@ impl<'a> Builder<'a> {
         self.index.insert((b, t), m);
         if let (Some(f), Some(g)) = (bi.functor(), ti.functor()) {
             self.functor[m as usize] = self.functor_mh(f, g);
-            self.pending.push(m);
+        }
+        match positional {
+            Some(Some(args)) => {
+                for &a in &args {
+                    self.parents[a as usize].push(m);
+                }
+                self.args[m as usize] = args;
+            }
+            Some(None) => self.incomplete[m as usize] = true,
+            None if commutative => self.expand_commutative(m),
+            None => {}
         }
         m
+    }
+
+    /// The hypotheses of each argument pair of `b` and `t`, made as needed;
+    /// `None` when some pair cannot align (SME v4's `create-argument-expansion`).
+    fn align_positional(&mut self, b: ItemId, t: ItemId) -> Option<Vec<MhId>> {
+        let b_args: Box<[ItemId]> = self.base.items[b as usize].args().into();
+        let t_args: Box<[ItemId]> = self.target.items[t as usize].args().into();
+        if b_args.len() != t_args.len() {
+            return None;
+        }
+        let mut args = Vec::with_capacity(b_args.len());
+        let mut complete = true;
+        for (&x, &y) in b_args.iter().zip(t_args.iter()) {
+            match self.alignable(x, y) {
+                Some(kind) => {
+                    let a = self.find_or_make(x, y, kind);
+                    if !args.contains(&a) {
+                        args.push(a);
+                    }
+                }
+                None => complete = false,
+            }
+        }
+        complete.then_some(args)
     }
 
     fn functor_mh(&mut self, f: Symbol, g: Symbol) -> MhId {
@@ -624,68 +669,40 @@ impl<'a> Builder<'a> {
         m
     }
 
-    /// Aligns the arguments of expression hypothesis `m` (SME v4's
-    /// `create-argument-expansion` and its commutative variant).
-    fn expand(&mut self, m: MhId) {
+    /// Pairs every alignable argument of commutative hypothesis `m` as a
+    /// possible child; with arguments left unpaired it is incomplete (SME v4's
+    /// `create-commutative-argument-expansion` and its reality check).
+    fn expand_commutative(&mut self, m: MhId) {
         let Mh { base, target, .. } = self.mhs[m as usize];
         let b_args: Box<[ItemId]> = self.base.items[base as usize].args().into();
         let t_args: Box<[ItemId]> = self.target.items[target as usize].args().into();
-        if self.mhs[m as usize].commutative {
-            let mut aligned_b = vec![false; b_args.len()];
-            let mut aligned_t = vec![false; t_args.len()];
-            for (i, &x) in b_args.iter().enumerate() {
-                for (j, &y) in t_args.iter().enumerate() {
-                    if let Some(kind) = self.alignable(x, y) {
-                        let c = self.find_or_make(x, y, kind);
-                        if !self.possible[m as usize].contains(&c) {
-                            self.possible[m as usize].push(c);
-                            self.parents[c as usize].push(m);
-                        }
-                        aligned_b[i] = true;
-                        aligned_t[j] = true;
+        let mut aligned_b = vec![false; b_args.len()];
+        let mut aligned_t = vec![false; t_args.len()];
+        for (i, &x) in b_args.iter().enumerate() {
+            for (j, &y) in t_args.iter().enumerate() {
+                if let Some(kind) = self.alignable(x, y) {
+                    let c = self.find_or_make(x, y, kind);
+                    if !self.possible[m as usize].contains(&c) {
+                        self.possible[m as usize].push(c);
+                        self.parents[c as usize].push(m);
                     }
+                    aligned_b[i] = true;
+                    aligned_t[j] = true;
                 }
             }
-            let missing_b = aligned_b.contains(&false);
-            let missing_t = aligned_t.contains(&false);
-            let base_n_ary = self.base.items[base as usize].info.n_ary;
-            let target_n_ary = self.target.items[target as usize].info.n_ary;
-            let incomplete = match (base_n_ary, target_n_ary) {
-                (true, true) => missing_b || missing_t,
-                (true, false) => missing_t,
-                (false, true) => missing_b,
-                (false, false) => missing_b && missing_t,
-            };
-            self.incomplete[m as usize] = incomplete;
-            self.base_args[m as usize] = b_args;
-            self.target_args[m as usize] = t_args;
-            return;
         }
-        if b_args.len() != t_args.len() {
-            self.incomplete[m as usize] = true;
-            return;
-        }
-        let mut args = Vec::with_capacity(b_args.len());
-        let mut complete = true;
-        for (&x, &y) in b_args.iter().zip(t_args.iter()) {
-            match self.alignable(x, y) {
-                Some(kind) => args.push(self.find_or_make(x, y, kind)),
-                None => complete = false,
-            }
-        }
-        if !complete {
-            self.incomplete[m as usize] = true;
-            return;
-        }
-        args.dedup();
-        let mut unique = Vec::with_capacity(args.len());
-        for a in args {
-            if !unique.contains(&a) {
-                unique.push(a);
-                self.parents[a as usize].push(m);
-            }
-        }
-        self.args[m as usize] = unique;
+        let missing_b = aligned_b.contains(&false);
+        let missing_t = aligned_t.contains(&false);
+        let base_n_ary = self.base.items[base as usize].info.n_ary;
+        let target_n_ary = self.target.items[target as usize].info.n_ary;
+        self.incomplete[m as usize] = match (base_n_ary, target_n_ary) {
+            (true, true) => missing_b || missing_t,
+            (true, false) => missing_t,
+            (false, true) => missing_b,
+            (false, false) => missing_b && missing_t,
+        };
+        self.base_args[m as usize] = b_args;
+        self.target_args[m as usize] = t_args;
     }
 
     fn finish(self) -> Hypotheses {

@@ -336,8 +336,19 @@ impl Namer<'_> {
         let mut kernels = g.kernels.clone();
         kernels.truncate(12);
         let more = if g.kernels.len() > 12 { ", …" } else { "" };
+        let open = g
+            .commutatives
+            .iter()
+            .filter(|e| matches!(e, CtEntry::Open { .. }))
+            .count();
+        let settled = g.commutatives.len() - open;
+        let choices = if g.commutatives.is_empty() {
+            String::new()
+        } else {
+            format!(", commutatives {open} open {settled} settled")
+        };
         format!(
-            "score {:.6}, {} hypotheses, kernels {:?}{more}",
+            "score {:.6}, {} hypotheses, kernels {:?}{more}{choices}",
             g.score,
             g.members.len(),
             kernels
@@ -383,7 +394,7 @@ pub(crate) fn greedy_merge(
     trace: &mut Trace,
     namer: &Namer,
 ) -> Vec<Gmap> {
-    let partitions = partition_by_base_roots(hyps, kernels, base, trace);
+    let partitions = partition_by_base_roots(hyps, kernels, base, trace, namer);
     let mut candidates: Vec<Gmap> = Vec::new();
     for (label, group) in partitions {
         let size = group.len();
@@ -429,6 +440,7 @@ fn partition_by_base_roots(
     kernels: &[Gmap],
     base: &Case,
     trace: &mut Trace,
+    namer: &Namer,
 ) -> Vec<(String, Vec<Gmap>)> {
     let mut roots_memo: FxHashMap<ItemId, Vec<ItemId>> = FxHashMap::default();
     let mut table: Vec<(ItemId, Vec<u32>)> = Vec::new();
@@ -476,7 +488,7 @@ fn partition_by_base_roots(
     }
     for (key, g) in attributes {
         let label = match key {
-            Some(m) => format!("attributes of entity pair #{m}"),
+            Some(m) => format!("attributes of {}", namer.mh(m)),
             None => "attributes without an argument pair".to_owned(),
         };
         out.push((label, vec![g]));
@@ -545,10 +557,7 @@ fn greedy_cream(
     let mut solutions: Vec<Gmap> = Vec::new();
     let mut used: Vec<u32> = Vec::new();
     let mut best = -1.0f64;
-    loop {
-        let Some(mut solution) = gather(hyps, &mut remaining, trace, namer) else {
-            break;
-        };
+    while let Some(mut solution) = gather(hyps, &mut remaining, trace, namer) {
         let old_used = used.clone();
         used.extend_from_slice(&solution.kernels);
         for &k in &old_used {
