@@ -27,8 +27,9 @@ fn map_explains_the_kernels_and_the_merge() {
         // The commutative `and` is a kernel whose argument pairings are still open…
         "kernel 0: (and henry bill sally) <-> (and seth bob henrietta) (score 0.000500, 2 hypotheses, open commutative choices)",
         "kernel 1: (authority henry) <-> (authority henrietta)",
-        // …the attribute kernels form groups of their own…
-        "group attributes of henry <-> henrietta: 1 kernel(s)",
+        // …each kernel joins the group of its base root…
+        "group (and henry bill sally): 1 kernel(s)",
+        "group (authority henry): 1 kernel(s)",
         // …and the final merge settles the pairings: all nine hypotheses.
         "  solution: score 0.021500, 9 hypotheses, kernels [0, 1, 2]",
         "mapping: merge-time score 0.021500, rescored 0.021500, 9 hypotheses",

@@ -16,7 +16,6 @@ use rustc_hash::{FxHashMap, FxHashSet};
 use crate::case::{Case, ItemId};
 use crate::sme::hypotheses::{Hypotheses, MhId, MhKind};
 use crate::sme::params::SmeParams;
-use crate::vocabulary::PredicateKind;
 
 /// A mapping under construction: SME v4's `mapping` object.
 #[derive(Clone, Debug)]
@@ -394,7 +393,28 @@ pub(crate) fn greedy_merge(
     trace: &mut Trace,
     namer: &Namer,
 ) -> Vec<Gmap> {
-    let partitions = partition_by_base_roots(hyps, kernels, base, trace, namer);
+    let candidates = group_candidates(hyps, kernels, base, trace, namer);
+    trace.note(|| format!("final merge over {} candidate(s)", candidates.len()));
+    greedy_cream(
+        hyps,
+        kernels,
+        candidates,
+        params.greedy_cutoff,
+        params.max_mappings,
+        trace,
+        namer,
+    )
+}
+
+/// The first stage: each group's greedy merge, best first.
+pub(crate) fn group_candidates(
+    hyps: &Hypotheses,
+    kernels: &[Gmap],
+    base: &Case,
+    trace: &mut Trace,
+    namer: &Namer,
+) -> Vec<Gmap> {
+    let partitions = partition_by_base_roots(kernels, hyps, base, trace);
     let mut candidates: Vec<Gmap> = Vec::new();
     for (label, group) in partitions {
         let size = group.len();
@@ -406,16 +426,7 @@ pub(crate) fn greedy_merge(
             insert_by_score(&mut candidates, solution);
         }
     }
-    trace.note(|| format!("final merge over {} candidate(s)", candidates.len()));
-    greedy_cream(
-        hyps,
-        kernels,
-        candidates,
-        params.greedy_cutoff,
-        params.max_mappings,
-        trace,
-        namer,
-    )
+    candidates
 }
 
 /// Puts `g` before the first mapping scoring no more than it (CL's `merge`).
@@ -434,85 +445,51 @@ fn careful_sort(mut list: Vec<Gmap>) -> Vec<Gmap> {
     list
 }
 
-/// SME v4's `partition-mappings-via-roots` and `fold-in-attributes`.
+/// SME v4's `partition-mappings-via-roots`: every kernel joins the group of
+/// each top-level base expression its root lies in, best first (ties in the
+/// order SME v4 meets them). SME v4 can also fold attribute kernels into the
+/// kernels sharing their entity pair, but only with
+/// `*minimal-ascend-attributes*` off, and it is on by default, so every
+/// kernel is grouped by its base roots.
 fn partition_by_base_roots(
-    hyps: &Hypotheses,
     kernels: &[Gmap],
+    hyps: &Hypotheses,
     base: &Case,
     trace: &mut Trace,
-    namer: &Namer,
 ) -> Vec<(String, Vec<Gmap>)> {
     let mut roots_memo: FxHashMap<ItemId, Vec<ItemId>> = FxHashMap::default();
     let mut table: Vec<(ItemId, Vec<u32>)> = Vec::new();
     let mut table_at: FxHashMap<ItemId, usize> = FxHashMap::default();
-    let mut attributes: Vec<(Option<MhId>, Gmap)> = Vec::new();
     // SME v4 pushes kernels as it makes them, so it walks them newest first.
     for (k, kernel) in kernels.iter().enumerate().rev() {
-        let root = kernel.roots[0];
-        let item = hyps.mhs[root as usize].base;
+        let item = hyps.mhs[kernel.roots[0] as usize].base;
         for root_expr in base_roots(base, item, &mut roots_memo) {
-            if base.items[root_expr as usize].info.kind == PredicateKind::Attribute
-                && base.items[root_expr as usize].functor().is_some()
-            {
-                let key = hyps.args[root as usize].first().copied();
-                match attributes.iter_mut().find(|(k2, _)| *k2 == key) {
-                    Some((_, g)) => *g = kernel.merge(hyps, g),
-                    None => attributes.push((key, kernel.clone())),
-                }
-            } else {
-                let at = *table_at.entry(root_expr).or_insert_with(|| {
-                    table.push((root_expr, Vec::new()));
-                    table.len() - 1
-                });
-                let list = &mut table[at].1;
-                if !list.contains(&(k as u32)) {
-                    let score = kernel.score;
-                    let pos = list
-                        .iter()
-                        .position(|&x| kernels[x as usize].score <= score)
-                        .unwrap_or(list.len());
-                    list.insert(pos, k as u32);
-                }
+            let at = *table_at.entry(root_expr).or_insert_with(|| {
+                table.push((root_expr, Vec::new()));
+                table.len() - 1
+            });
+            let list = &mut table[at].1;
+            if !list.contains(&(k as u32)) {
+                let score = kernel.score;
+                let pos = list
+                    .iter()
+                    .position(|&x| kernels[x as usize].score <= score)
+                    .unwrap_or(list.len());
+                list.insert(pos, k as u32);
             }
         }
     }
+    // SME v4 pushes each new group onto its table.
     table.reverse();
-    attributes.reverse();
-    let mut out = Vec::new();
-    for (root_expr, list) in table {
-        let updated: Vec<Gmap> = list
-            .iter()
-            .map(|&k| fold_in_attributes(hyps, &kernels[k as usize], &attributes))
-            .collect();
-        out.push((format!("{}", base.term(root_expr)), careful_sort(updated)));
-    }
-    for (key, g) in attributes {
-        let label = match key {
-            Some(m) => format!("attributes of {}", namer.mh(m)),
-            None => "attributes without an argument pair".to_owned(),
-        };
-        out.push((label, vec![g]));
-    }
+    let out: Vec<(String, Vec<Gmap>)> = table
+        .into_iter()
+        .map(|(root_expr, list)| {
+            let group = list.iter().map(|&k| kernels[k as usize].clone()).collect();
+            (base.term(root_expr).to_string(), careful_sort(group))
+        })
+        .collect();
     trace.note(|| format!("{} group(s) by base root", out.len()));
     out
-}
-
-/// A kernel with the attribute kernels of its entity pairs merged in.
-fn fold_in_attributes(
-    hyps: &Hypotheses,
-    kernel: &Gmap,
-    attributes: &[(Option<MhId>, Gmap)],
-) -> Gmap {
-    let mut g = kernel.clone();
-    for &m in &kernel.members {
-        if hyps.mhs[m as usize].kind != MhKind::Entity {
-            continue;
-        }
-        if let Some((_, a)) = attributes.iter().find(|(k, _)| *k == Some(m)) {
-            g = g.merge(hyps, a);
-        }
-    }
-    g
 }
 
 /// The top-level expressions of the base containing `item` (itself if it is one).
