@@ -5,6 +5,14 @@
 //! ([`Pool`]), with readers for SME's description groups (`.dgr`) and
 //! vocabularies (`.vcb`) and for cases written as `.krf` facts.
 //!
+//! The Structure-Mapping Engine follows SME v4 (Forbus et al. 2017) step by
+//! step and reproduces SME v4's own outputs on its example cases (see
+//! `tests/sme_v4_outputs.rs`); [`explain_match`] says how each mapping was
+//! merged. Numbers and strings stand for themselves: as arguments they align
+//! only with an equal number or string, never with another entity, so no
+//! mapping puts 3 in correspondence with 4 and inferences carry numbers
+//! unchanged.
+//!
 //! It does not own what the cases mean: the Preference Reasoner builds cases
 //! from the user's facts and decides what to do with the inferences.
 //!
