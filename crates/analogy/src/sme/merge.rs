@@ -197,40 +197,46 @@ impl Gmap {
         })
     }
 
-    /// SME v4's `merge-mapping-pair`: the union, its commutative choices
-    /// narrowed by the union's nogoods and settled where one is left.
-    pub(crate) fn merge(&self, hyps: &Hypotheses, other: &Gmap) -> Gmap {
+    /// SME v4's `merge-mapping-pair`, in place: the union, its commutative
+    /// choices narrowed by the union's nogoods and settled where one is left.
+    pub(crate) fn absorb(&mut self, hyps: &Hypotheses, other: &Gmap) {
         // SME v4 finds an existing mapping built from the same kernels instead of making one.
         if is_subset(&other.kernels, &self.kernels) {
-            return self.clone();
+            return;
         }
         if is_subset(&self.kernels, &other.kernels) {
-            return other.clone();
+            *self = other.clone();
+            return;
         }
-        let mut g = self.clone();
         for &m in &other.members {
-            g.add(hyps, m);
+            self.add(hyps, m);
         }
-        g.kernels.extend_from_slice(&other.kernels);
-        g.kernels.sort_unstable();
-        g.kernels.dedup();
+        self.kernels.extend_from_slice(&other.kernels);
+        self.kernels.sort_unstable();
+        self.kernels.dedup();
         for &r in &other.roots {
-            if !g.roots.contains(&r) {
-                g.roots.push(r);
+            if !self.roots.contains(&r) {
+                self.roots.push(r);
             }
         }
-        g.commutatives.extend(other.commutatives.iter().cloned());
-        let mut table = std::mem::take(&mut g.commutatives);
+        if self.commutatives.is_empty() && other.commutatives.is_empty() {
+            return;
+        }
+        self.commutatives.extend(other.commutatives.iter().cloned());
+        let mut table = std::mem::take(&mut self.commutatives);
         for entry in &mut table {
             if let CtEntry::Open { sets, .. } = entry {
                 for s in sets.iter_mut() {
-                    s.choices.retain(|&c| !g.nogood(hyps, c));
+                    s.choices.retain(|&c| !self.nogood(hyps, c));
                 }
             }
         }
-        g.commutatives = table;
-        g.settle_commutatives(hyps);
-        g
+        self.commutatives = table;
+        self.settle_commutatives(hyps);
+    }
+
+    fn has_kernel(&self, k: u32) -> bool {
+        self.kernels.binary_search(&k).is_ok()
     }
 
     /// Integrates every open entry whose arguments each have one choice left.
@@ -398,7 +404,7 @@ pub(crate) fn greedy_merge(
     greedy_cream(
         hyps,
         kernels,
-        candidates,
+        candidates.iter().collect(),
         params.greedy_cutoff,
         params.max_mappings,
         trace,
@@ -407,23 +413,25 @@ pub(crate) fn greedy_merge(
 }
 
 /// The first stage: each group's greedy merge, best first.
-pub(crate) fn group_candidates(
+fn group_candidates(
     hyps: &Hypotheses,
     kernels: &[Gmap],
     base: &Case,
     trace: &mut Trace,
     namer: &Namer,
 ) -> Vec<Gmap> {
-    let partitions = partition_by_base_roots(kernels, hyps, base, trace);
+    let groups = groups_by_base_root(kernels, hyps, base);
+    trace.note(|| format!("{} group(s) by base root", groups.len()));
     let mut candidates: Vec<Gmap> = Vec::new();
-    for (label, group) in partitions {
-        let size = group.len();
-        trace.note(|| format!("group {label}: {size} kernel(s)"));
+    let mut seen: FxHashSet<Vec<u32>> = FxHashSet::default();
+    for (root_expr, list) in groups {
+        let size = list.len();
+        trace.note(|| format!("group {}: {size} kernel(s)", base.term(root_expr)));
+        let group = careful_sort(list.iter().map(|&k| &kernels[k as usize]).collect());
         for solution in greedy_cream(hyps, kernels, group, 0.0, size, trace, namer) {
-            if candidates.iter().any(|c| c.kernels == solution.kernels) {
-                continue;
+            if seen.insert(solution.kernels.clone()) {
+                insert_by_score(&mut candidates, solution);
             }
-            insert_by_score(&mut candidates, solution);
         }
     }
     candidates
@@ -439,7 +447,7 @@ fn insert_by_score(list: &mut Vec<Gmap>, g: Gmap) {
 }
 
 /// SME v4's `careful-candidate-sort`: best first, ties in reverse of the given order.
-fn careful_sort(mut list: Vec<Gmap>) -> Vec<Gmap> {
+fn careful_sort(mut list: Vec<&Gmap>) -> Vec<&Gmap> {
     list.reverse();
     list.sort_by(|a, b| b.score.total_cmp(&a.score));
     list
@@ -451,12 +459,11 @@ fn careful_sort(mut list: Vec<Gmap>) -> Vec<Gmap> {
 /// kernels sharing their entity pair, but only with
 /// `*minimal-ascend-attributes*` off, and it is on by default, so every
 /// kernel is grouped by its base roots.
-fn partition_by_base_roots(
+fn groups_by_base_root(
     kernels: &[Gmap],
     hyps: &Hypotheses,
     base: &Case,
-    trace: &mut Trace,
-) -> Vec<(String, Vec<Gmap>)> {
+) -> Vec<(ItemId, Vec<u32>)> {
     let mut roots_memo: FxHashMap<ItemId, Vec<ItemId>> = FxHashMap::default();
     let mut table: Vec<(ItemId, Vec<u32>)> = Vec::new();
     let mut table_at: FxHashMap<ItemId, usize> = FxHashMap::default();
@@ -469,27 +476,17 @@ fn partition_by_base_roots(
                 table.len() - 1
             });
             let list = &mut table[at].1;
-            if !list.contains(&(k as u32)) {
-                let score = kernel.score;
-                let pos = list
-                    .iter()
-                    .position(|&x| kernels[x as usize].score <= score)
-                    .unwrap_or(list.len());
-                list.insert(pos, k as u32);
-            }
+            let score = kernel.score;
+            let pos = list
+                .iter()
+                .position(|&x| kernels[x as usize].score <= score)
+                .unwrap_or(list.len());
+            list.insert(pos, k as u32);
         }
     }
     // SME v4 pushes each new group onto its table.
     table.reverse();
-    let out: Vec<(String, Vec<Gmap>)> = table
-        .into_iter()
-        .map(|(root_expr, list)| {
-            let group = list.iter().map(|&k| kernels[k as usize].clone()).collect();
-            (base.term(root_expr).to_string(), careful_sort(group))
-        })
-        .collect();
-    trace.note(|| format!("{} group(s) by base root", out.len()));
-    out
+    table
 }
 
 /// The top-level expressions of the base containing `item` (itself if it is one).
@@ -521,26 +518,31 @@ fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId
 fn greedy_cream(
     hyps: &Hypotheses,
     kernels: &[Gmap],
-    candidates: Vec<Gmap>,
+    candidates: Vec<&Gmap>,
     cutoff: f64,
     mut max: usize,
     trace: &mut Trace,
     namer: &Namer,
 ) -> Vec<Gmap> {
     if candidates.len() <= 1 {
-        return candidates;
+        return candidates.into_iter().cloned().collect();
     }
     let mut remaining = careful_sort(candidates);
     let mut solutions: Vec<Gmap> = Vec::new();
     let mut used: Vec<u32> = Vec::new();
+    let mut in_used: FxHashSet<u32> = FxHashSet::default();
     let mut best = -1.0f64;
     while let Some(mut solution) = gather(hyps, &mut remaining, trace, namer) {
-        let old_used = used.clone();
-        used.extend_from_slice(&solution.kernels);
-        for &k in &old_used {
+        let earlier = used.len();
+        for &k in &solution.kernels {
+            if in_used.insert(k) {
+                used.push(k);
+            }
+        }
+        for &k in &used[..earlier] {
             let kernel = &kernels[k as usize];
-            if kernel.consistent(hyps, &solution) {
-                solution = solution.merge(hyps, kernel);
+            if !solution.has_kernel(k) && kernel.consistent(hyps, &solution) {
+                solution.absorb(hyps, kernel);
             }
         }
         if solution.score >= cutoff * best {
@@ -561,22 +563,17 @@ fn greedy_cream(
             break;
         }
     }
-    let mut solutions = careful_sort_chronological(solutions);
+    // Best first, ties in the order they were found.
+    solutions.sort_by(|a, b| b.score.total_cmp(&a.score));
     solutions.retain(|s| s.score >= cutoff * best);
     solutions
-}
-
-/// Solutions best first, ties in the order they were found.
-fn careful_sort_chronological(mut list: Vec<Gmap>) -> Vec<Gmap> {
-    list.sort_by(|a, b| b.score.total_cmp(&a.score));
-    list
 }
 
 /// SME v4's `basic-greedy-gatherer`: the first candidate merged with every
 /// later one consistent with it; the rest stay for the next round.
 fn gather(
     hyps: &Hypotheses,
-    remaining: &mut Vec<Gmap>,
+    remaining: &mut Vec<&Gmap>,
     trace: &mut Trace,
     namer: &Namer,
 ) -> Option<Gmap> {
@@ -584,7 +581,7 @@ fn gather(
         return None;
     }
     let mut rest = std::mem::take(remaining).into_iter();
-    let mut solution = rest.next()?;
+    let mut solution = rest.next()?.clone();
     trace.note(|| {
         format!(
             "  seed: {} entities {}",
@@ -595,15 +592,15 @@ fn gather(
     let mut left = Vec::new();
     let had_more = rest.len() > 0;
     for candidate in rest {
-        if solution.consistent(hyps, &candidate) {
-            solution = solution.merge(hyps, &candidate);
-            trace.note(|| format!("    + {}", namer.gmap(&candidate)));
+        if solution.consistent(hyps, candidate) {
+            solution.absorb(hyps, candidate);
+            trace.note(|| format!("    + {}", namer.gmap(candidate)));
         } else {
             trace.note(|| {
                 format!(
                     "    x {} (inconsistent) {}",
-                    namer.gmap(&candidate),
-                    namer.entities(&candidate)
+                    namer.gmap(candidate),
+                    namer.entities(candidate)
                 )
             });
             left.push(candidate);
