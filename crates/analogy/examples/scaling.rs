@@ -27,17 +27,34 @@ fn data(path: &str) -> PathBuf {
         .join(path)
 }
 
-/// The mean seconds of one match, over enough runs to last about half a second.
-fn time(base: &Case, target: &Case, params: &SmeParams) -> (f64, Match) {
+/// This process's CPU seconds so far (user + system), from `/proc/self/stat`
+/// on Linux; `None` elsewhere. SME v4 recorded CPU seconds, and on a shared
+/// machine wall time also counts other processes.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The fields after the command name, which is in parentheses.
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    // Linux reports these in USER_HZ, 100 per second.
+    Some(ticks / 100.0)
+}
+
+/// The mean wall and CPU seconds of one match, over enough runs to last about a second.
+fn time(base: &Case, target: &Case, params: &SmeParams) -> (f64, Option<f64>, Match) {
     let start = Instant::now();
     let first = match_cases(base, target, params);
     let once = start.elapsed().as_secs_f64();
-    let runs = ((0.5 / once.max(1e-6)) as usize).clamp(1, 200);
+    let runs = ((1.0 / once.max(1e-6)) as usize).clamp(1, 400);
+    let cpu_start = cpu_seconds();
     let start = Instant::now();
     for _ in 0..runs {
         std::hint::black_box(match_cases(base, target, params));
     }
-    (start.elapsed().as_secs_f64() / runs as f64, first)
+    let wall = start.elapsed().as_secs_f64() / runs as f64;
+    let cpu = cpu_start
+        .zip(cpu_seconds())
+        .map(|(a, b)| (b - a) / runs as f64);
+    (wall, cpu, first)
 }
 
 /// The fastest match time SME v4 recorded for this run of the oracle.
@@ -57,15 +74,16 @@ fn recorded_seconds(
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let vocabulary = Vocabulary::read_vcb(&data("random/vocab/randvocab.vcb"))?;
-    println!("SME v4's random oracle pairs");
+    println!("SME v4's random oracle pairs (speed-up: SME v4's recorded CPU time over Candor's)");
     println!(
-        "{:<22} {:<7} {:<6} {:<6} {:<14} {:<34} {:<8}",
+        "{:<22} {:<7} {:<6} {:<6} {:<11} {:<11} {:<34} {:<8}",
         "pair",
         "params",
         "facts",
         "mhs",
-        "Candor s",
-        "SME v4 s, recorded (not measured)",
+        "Candor wall",
+        "Candor CPU",
+        "SME v4 CPU s, recorded (not measured)",
         "speed-up"
     );
     for (base, target, facts) in ORACLE_PAIRS {
@@ -73,13 +91,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let t = read_dgr(&data(&format!("random/dgroup/{target}.dgr")), &vocabulary)?;
         for name in ["default", "sme3b"] {
             let params = SmeParams::named(name)?;
-            let (seconds, m) = time(&b, &t, &params);
+            let (wall, cpu, m) = time(&b, &t, &params);
             let recorded = recorded_seconds(base, target, name)?;
+            let candor = cpu.unwrap_or(wall);
             println!(
-                "{:<22} {name:<7} {facts:<6} {:<6} {seconds:<14.6} {recorded:<34.6} {:.0}x",
+                "{:<22} {name:<7} {facts:<6} {:<6} {wall:<11.6} {:<11} {recorded:<38.6} {:.0}x",
                 format!("{base}/{target}"),
                 m.hypothesis_count,
-                recorded / seconds
+                cpu.map_or("n/a".to_owned(), |c| format!("{c:.6}")),
+                recorded / candor
             );
         }
     }
@@ -88,20 +108,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "Generated pairs (12 relations, target a renamed copy with 10 % noise), default parameters"
     );
     println!(
-        "{:<6} {:<8} {:<9} {:<14} {:<35} {:<9} all entity pairs",
-        "facts", "mhs", "mappings", "Candor s", "SME v4 s, published (not measured)", "speed-up"
+        "{:<6} {:<8} {:<9} {:<11} {:<11} {:<35} {:<9} all entity pairs",
+        "facts",
+        "mhs",
+        "mappings",
+        "Candor wall",
+        "Candor CPU",
+        "SME v4 s, published (not measured)",
+        "speed-up"
     );
     let params = SmeParams::default();
     for (facts, published) in PUBLISHED_SECONDS {
         let pair = synthetic_pair(facts, 0.1, 2017 + facts as u64)?;
-        let (seconds, m) = time(&pair.base, &pair.target, &params);
+        let (wall, cpu, m) = time(&pair.base, &pair.target, &params);
         let best = m.best().ok_or("no mapping")?;
         let recovered = pair.renaming.iter().all(|p| best.entity_pairs.contains(p));
         println!(
-            "{facts:<6} {:<8} {:<9} {seconds:<14.6} {published:<35} {:<9.0} {}",
+            "{facts:<6} {:<8} {:<9} {wall:<11.6} {:<11} {published:<35} {:<9.0} {}",
             m.hypothesis_count,
             m.mappings.len(),
-            published / seconds,
+            cpu.map_or("n/a".to_owned(), |c| format!("{c:.6}")),
+            published / cpu.unwrap_or(wall),
             if recovered { "yes" } else { "NO" }
         );
     }

@@ -22,17 +22,115 @@ use crate::sme::params::SmeParams;
 pub(crate) struct Gmap {
     /// The kernels it was built from (indexes into the kernel list), sorted.
     pub(crate) kernels: Vec<u32>,
-    /// Its hypotheses, in the order they joined.
+    /// Its hypotheses, sorted.
     pub(crate) members: Vec<MhId>,
     /// The root hypotheses of its kernels.
     pub(crate) roots: Vec<MhId>,
     /// The sum of its hypotheses' global scores.
     pub(crate) score: f64,
-    member: FxHashSet<MhId>,
-    base_count: FxHashMap<u32, u32>,
-    target_count: FxHashMap<u32, u32>,
-    extra: FxHashSet<MhId>,
+    /// How many members hold each base key, sorted by key.
+    base_count: Vec<(u32, u32)>,
+    /// How many members hold each target key, sorted by key.
+    target_count: Vec<(u32, u32)>,
+    /// The members' extra nogoods, sorted.
+    extra: Vec<MhId>,
     commutatives: Vec<CtEntry>,
+    /// Members were appended by [`Gmap::grow`]: unsorted, the counts stale.
+    dirty: bool,
+}
+
+/// Counts one more holder of `key`.
+fn bump(counts: &mut Vec<(u32, u32)>, key: u32) {
+    match counts.binary_search_by_key(&key, |&(k, _)| k) {
+        Ok(i) => counts[i].1 += 1,
+        Err(i) => counts.insert(i, (key, 1)),
+    }
+}
+
+/// Each key with how often it occurs, sorted by key.
+fn counted(mut keys: Vec<u32>) -> Vec<(u32, u32)> {
+    keys.sort_unstable();
+    let mut out: Vec<(u32, u32)> = Vec::new();
+    for k in keys {
+        match out.last_mut() {
+            Some((last, n)) if *last == k => *n += 1,
+            _ => out.push((k, 1)),
+        }
+    }
+    out
+}
+
+/// How many hold `key`.
+fn count(counts: &[(u32, u32)], key: u32) -> u32 {
+    counts
+        .binary_search_by_key(&key, |&(k, _)| k)
+        .map_or(0, |i| counts[i].1)
+}
+
+/// Inserts `x` into the sorted `set`; false when it was there.
+fn insert_sorted(set: &mut Vec<MhId>, x: MhId) -> bool {
+    match set.binary_search(&x) {
+        Ok(_) => false,
+        Err(i) => {
+            set.insert(i, x);
+            true
+        }
+    }
+}
+
+/// The members of the solution being gathered, as flat tables, so that
+/// checking a candidate against it costs a lookup per candidate member.
+struct Dense {
+    member: Vec<bool>,
+    base: Vec<u32>,
+    target: Vec<u32>,
+    loaded: Vec<MhId>,
+}
+
+impl Dense {
+    fn new(hyps: &Hypotheses) -> Dense {
+        Dense {
+            member: vec![false; hyps.mhs.len()],
+            base: vec![0; hyps.by_base.len()],
+            target: vec![0; hyps.by_target.len()],
+            loaded: Vec::new(),
+        }
+    }
+
+    /// Mirrors every member of `g` not yet mirrored.
+    fn sync(&mut self, hyps: &Hypotheses, g: &Gmap) {
+        if self.loaded.len() == g.members.len() {
+            return;
+        }
+        for &m in &g.members {
+            if !self.member[m as usize] {
+                self.add(hyps, m);
+            }
+        }
+    }
+
+    fn add(&mut self, hyps: &Hypotheses, m: MhId) {
+        self.member[m as usize] = true;
+        let mh = &hyps.mhs[m as usize];
+        self.base[mh.base_key as usize] += 1;
+        self.target[mh.target_key as usize] += 1;
+        self.loaded.push(m);
+    }
+
+    fn clashes(&self, hyps: &Hypotheses, y: MhId) -> bool {
+        let mh = &hyps.mhs[y as usize];
+        let own = u32::from(self.member[y as usize]);
+        self.base[mh.base_key as usize] > own || self.target[mh.target_key as usize] > own
+    }
+
+    fn clear(&mut self, hyps: &Hypotheses) {
+        for m in self.loaded.drain(..) {
+            self.member[m as usize] = false;
+            let mh = &hyps.mhs[m as usize];
+            self.base[mh.base_key as usize] = 0;
+            self.target[mh.target_key as usize] = 0;
+        }
+    }
 }
 
 /// One commutative hypothesis's argument choices within a mapping.
@@ -65,11 +163,11 @@ impl Gmap {
             members: Vec::new(),
             roots: Vec::new(),
             score: 0.0,
-            member: FxHashSet::default(),
-            base_count: FxHashMap::default(),
-            target_count: FxHashMap::default(),
-            extra: FxHashSet::default(),
+            base_count: Vec::new(),
+            target_count: Vec::new(),
+            extra: Vec::new(),
             commutatives: Vec::new(),
+            dirty: false,
         }
     }
 
@@ -119,32 +217,32 @@ impl Gmap {
     }
 
     fn contains(&self, m: MhId) -> bool {
-        self.member.contains(&m)
+        self.members.binary_search(&m).is_ok()
     }
 
     fn add(&mut self, hyps: &Hypotheses, m: MhId) {
-        if !self.member.insert(m) {
+        if !insert_sorted(&mut self.members, m) {
             return;
         }
-        self.members.push(m);
         let mh = &hyps.mhs[m as usize];
-        *self.base_count.entry(mh.base_key).or_insert(0) += 1;
-        *self.target_count.entry(mh.target_key).or_insert(0) += 1;
+        bump(&mut self.base_count, mh.base_key);
+        bump(&mut self.target_count, mh.target_key);
         self.score += hyps.score[m as usize];
-        self.extra.extend(hyps.extra[m as usize].iter().copied());
+        for &e in &hyps.extra[m as usize] {
+            insert_sorted(&mut self.extra, e);
+        }
     }
 
     /// True when `y` shares a key with a different member.
     fn clashes(&self, hyps: &Hypotheses, y: MhId) -> bool {
         let mh = &hyps.mhs[y as usize];
         let own = u32::from(self.contains(y));
-        self.base_count.get(&mh.base_key).copied().unwrap_or(0) > own
-            || self.target_count.get(&mh.target_key).copied().unwrap_or(0) > own
+        count(&self.base_count, mh.base_key) > own || count(&self.target_count, mh.target_key) > own
     }
 
     /// True when `y` is one of the mapping's nogoods.
     fn nogood(&self, hyps: &Hypotheses, y: MhId) -> bool {
-        self.clashes(hyps, y) || self.extra.contains(&y)
+        self.clashes(hyps, y) || self.extra.binary_search(&y).is_ok()
     }
 
     /// SME v4's `mutually-consistent?` of a hypothesis and a mapping.
@@ -169,7 +267,7 @@ impl Gmap {
             if a.extra.len() <= b.members.len() {
                 a.extra.iter().any(|&y| b.contains(y))
             } else {
-                b.members.iter().any(|&y| a.extra.contains(&y))
+                b.members.iter().any(|&y| a.extra.binary_search(&y).is_ok())
             }
         };
         if crosses(self, other) || crosses(other, self) {
@@ -197,6 +295,28 @@ impl Gmap {
         })
     }
 
+    /// [`Gmap::consistent`] with a solution whose members `dense` mirrors.
+    fn consistent_with_solution(&self, hyps: &Hypotheses, solution: &Gmap, dense: &Dense) -> bool {
+        if self.members.iter().any(|&y| dense.clashes(hyps, y)) {
+            return false;
+        }
+        if self.extra.iter().any(|&y| dense.member[y as usize]) {
+            return false;
+        }
+        if !solution.extra.is_empty()
+            && self
+                .members
+                .iter()
+                .any(|y| solution.extra.binary_search(y).is_ok())
+        {
+            return false;
+        }
+        if self.commutatives.is_empty() && solution.commutatives.is_empty() {
+            return true;
+        }
+        solution.consistent(hyps, self)
+    }
+
     /// SME v4's `merge-mapping-pair`, in place: the union, its commutative
     /// choices narrowed by the union's nogoods and settled where one is left.
     pub(crate) fn absorb(&mut self, hyps: &Hypotheses, other: &Gmap) {
@@ -211,14 +331,7 @@ impl Gmap {
         for &m in &other.members {
             self.add(hyps, m);
         }
-        self.kernels.extend_from_slice(&other.kernels);
-        self.kernels.sort_unstable();
-        self.kernels.dedup();
-        for &r in &other.roots {
-            if !self.roots.contains(&r) {
-                self.roots.push(r);
-            }
-        }
+        self.take_kernels_of(other);
         if self.commutatives.is_empty() && other.commutatives.is_empty() {
             return;
         }
@@ -233,6 +346,64 @@ impl Gmap {
         }
         self.commutatives = table;
         self.settle_commutatives(hyps);
+    }
+
+    /// [`Gmap::absorb`] for a solution mirrored in `dense`, appending
+    /// members without sorting them when no commutative choices are open.
+    fn grow(&mut self, hyps: &Hypotheses, other: &Gmap, dense: &mut Dense) {
+        if is_subset(&other.kernels, &self.kernels) {
+            return;
+        }
+        if !self.commutatives.is_empty()
+            || !other.commutatives.is_empty()
+            || is_subset(&self.kernels, &other.kernels)
+        {
+            self.normalize(hyps);
+            self.absorb(hyps, other);
+            dense.sync(hyps, self);
+            return;
+        }
+        for &m in &other.members {
+            if !dense.member[m as usize] {
+                dense.add(hyps, m);
+                self.members.push(m);
+                self.score += hyps.score[m as usize];
+                for &e in &hyps.extra[m as usize] {
+                    insert_sorted(&mut self.extra, e);
+                }
+                self.dirty = true;
+            }
+        }
+        self.take_kernels_of(other);
+    }
+
+    /// Sorts the members appended by [`Gmap::grow`] and recounts the keys.
+    fn normalize(&mut self, hyps: &Hypotheses) {
+        if !self.dirty {
+            return;
+        }
+        self.members.sort_unstable();
+        let mut base: Vec<u32> = Vec::with_capacity(self.members.len());
+        let mut target: Vec<u32> = Vec::with_capacity(self.members.len());
+        for &m in &self.members {
+            base.push(hyps.mhs[m as usize].base_key);
+            target.push(hyps.mhs[m as usize].target_key);
+        }
+        self.base_count = counted(base);
+        self.target_count = counted(target);
+        self.dirty = false;
+    }
+
+    /// Adds `other`'s kernels and roots to this mapping's.
+    fn take_kernels_of(&mut self, other: &Gmap) {
+        self.kernels.extend_from_slice(&other.kernels);
+        self.kernels.sort_unstable();
+        self.kernels.dedup();
+        for &r in &other.roots {
+            if !self.roots.contains(&r) {
+                self.roots.push(r);
+            }
+        }
     }
 
     fn has_kernel(&self, k: u32) -> bool {
@@ -399,14 +570,15 @@ pub(crate) fn greedy_merge(
     trace: &mut Trace,
     namer: &Namer,
 ) -> Vec<Gmap> {
-    let candidates = group_candidates(hyps, kernels, base, trace, namer);
+    let mut dense = Dense::new(hyps);
+    let candidates = group_candidates(hyps, kernels, base, &mut dense, trace, namer);
     trace.note(|| format!("final merge over {} candidate(s)", candidates.len()));
     greedy_cream(
         hyps,
         kernels,
         candidates.iter().collect(),
-        params.greedy_cutoff,
-        params.max_mappings,
+        (params.greedy_cutoff, params.max_mappings),
+        &mut dense,
         trace,
         namer,
     )
@@ -417,6 +589,7 @@ fn group_candidates(
     hyps: &Hypotheses,
     kernels: &[Gmap],
     base: &Case,
+    dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
 ) -> Vec<Gmap> {
@@ -428,22 +601,17 @@ fn group_candidates(
         let size = list.len();
         trace.note(|| format!("group {}: {size} kernel(s)", base.term(root_expr)));
         let group = careful_sort(list.iter().map(|&k| &kernels[k as usize]).collect());
-        for solution in greedy_cream(hyps, kernels, group, 0.0, size, trace, namer) {
+        for solution in greedy_cream(hyps, kernels, group, (0.0, size), dense, trace, namer) {
             if seen.insert(solution.kernels.clone()) {
-                insert_by_score(&mut candidates, solution);
+                candidates.push(solution);
             }
         }
     }
+    // SME v4 merges each new candidate in before those scoring no more than
+    // it: best first, ties newest first.
+    candidates.reverse();
+    candidates.sort_by(|a, b| b.score.total_cmp(&a.score));
     candidates
-}
-
-/// Puts `g` before the first mapping scoring no more than it (CL's `merge`).
-fn insert_by_score(list: &mut Vec<Gmap>, g: Gmap) {
-    let at = list
-        .iter()
-        .position(|x| x.score <= g.score)
-        .unwrap_or(list.len());
-    list.insert(at, g);
 }
 
 /// SME v4's `careful-candidate-sort`: best first, ties in reverse of the given order.
@@ -519,8 +687,8 @@ fn greedy_cream(
     hyps: &Hypotheses,
     kernels: &[Gmap],
     candidates: Vec<&Gmap>,
-    cutoff: f64,
-    mut max: usize,
+    (cutoff, mut max): (f64, usize),
+    dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
 ) -> Vec<Gmap> {
@@ -532,7 +700,7 @@ fn greedy_cream(
     let mut used: Vec<u32> = Vec::new();
     let mut in_used: FxHashSet<u32> = FxHashSet::default();
     let mut best = -1.0f64;
-    while let Some(mut solution) = gather(hyps, &mut remaining, trace, namer) {
+    while let Some(mut solution) = gather(hyps, &mut remaining, dense, trace, namer) {
         let earlier = used.len();
         for &k in &solution.kernels {
             if in_used.insert(k) {
@@ -541,10 +709,18 @@ fn greedy_cream(
         }
         for &k in &used[..earlier] {
             let kernel = &kernels[k as usize];
-            if !solution.has_kernel(k) && kernel.consistent(hyps, &solution) {
-                solution.absorb(hyps, kernel);
+            if solution.has_kernel(k) {
+                continue;
+            }
+            if !kernel.commutatives.is_empty() {
+                solution.normalize(hyps);
+            }
+            if kernel.consistent_with_solution(hyps, &solution, dense) {
+                solution.grow(hyps, kernel, dense);
             }
         }
+        dense.clear(hyps);
+        solution.normalize(hyps);
         if solution.score >= cutoff * best {
             best = best.max(solution.score);
             trace.note(|| format!("  solution: {}", namer.gmap(&solution)));
@@ -574,6 +750,7 @@ fn greedy_cream(
 fn gather(
     hyps: &Hypotheses,
     remaining: &mut Vec<&Gmap>,
+    dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
 ) -> Option<Gmap> {
@@ -582,6 +759,7 @@ fn gather(
     }
     let mut rest = std::mem::take(remaining).into_iter();
     let mut solution = rest.next()?.clone();
+    dense.sync(hyps, &solution);
     trace.note(|| {
         format!(
             "  seed: {} entities {}",
@@ -592,8 +770,11 @@ fn gather(
     let mut left = Vec::new();
     let had_more = rest.len() > 0;
     for candidate in rest {
-        if solution.consistent(hyps, candidate) {
-            solution.absorb(hyps, candidate);
+        if !candidate.commutatives.is_empty() {
+            solution.normalize(hyps);
+        }
+        if candidate.consistent_with_solution(hyps, &solution, dense) {
+            solution.grow(hyps, candidate, dense);
             trace.note(|| format!("    + {}", namer.gmap(candidate)));
         } else {
             trace.note(|| {
