@@ -13,7 +13,8 @@ pub struct SmeParams {
     pub trickle_down: f64,
     /// The most any one hypothesis may score, if capped.
     pub max_local_score: Option<f64>,
-    /// Mappings scoring below this fraction of the best are dropped.
+    /// While merging, mappings scoring below this fraction of the best are
+    /// dropped (SME v4 applies it to merge-time scores, before rescoring).
     pub greedy_cutoff: f64,
     /// The most mappings a match keeps.
     pub max_mappings: usize,
