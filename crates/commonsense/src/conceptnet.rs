@@ -25,7 +25,7 @@ use crate::progress::{CountingReader, Progress};
 use crate::strings::{text_hash, ShardedStrings};
 
 /// The source label of ConceptNet facts.
-pub const CONCEPTNET_LABEL: &str = "ConceptNet";
+pub const CONCEPTNET_LABEL: &str = candor_kb::source::CONCEPTNET;
 
 /// The bundled subset (`knowledge/commonsense/conceptnet-core.csv`), built into the crate.
 pub const BUNDLED_CONCEPTNET: &str =

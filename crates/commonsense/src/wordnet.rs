@@ -23,7 +23,7 @@ use crate::conceptnet::{ImportSummary, LineProblem};
 use crate::error::CommonsenseError;
 
 /// The source label of WordNet facts.
-pub const WORDNET_LABEL: &str = "WordNet";
+pub const WORDNET_LABEL: &str = candor_kb::source::WORDNET;
 
 /// The weight of WordNet edges (ConceptNet gives its WordNet edges 2.0 too).
 const WORDNET_WEIGHT: f32 = 2.0;

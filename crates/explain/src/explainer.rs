@@ -462,7 +462,7 @@ fn stated_preference(session: &Session, chains: &[Chain]) -> Option<Term> {
                 .case
                 .supports(g)
                 .iter()
-                .any(|s| s.label().as_str() == "Given preference")
+                .any(|s| s.label().as_str() == candor_kb::source::GIVEN_PREFERENCE)
     })
 }
 

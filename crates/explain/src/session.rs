@@ -138,7 +138,7 @@ fn prefer(case: &mut Context, preference: &Term) -> Result<(), ExplainError> {
         }
     }
     if !case.contains(preference) {
-        case.assert(preference.clone(), Source::labelled("Given preference"))?;
+        case.assert(preference.clone(), Source::labelled(candor_kb::source::GIVEN_PREFERENCE))?;
     }
     Ok(())
 }

@@ -261,9 +261,133 @@ fn apply(op: Operation, a: Number, b: Number) -> Option<Number> {
     }
 }
 
-/// The hour of the day a clock time names: `"1pm"` → 13, `"8:30 pm"` → 20.5,
-/// `"13:00"` → 13, `"noon"` → 12, `"midnight"` → 0.
-pub(crate) fn clock_hour(text: &str) -> Option<Number> {
+/// The hour of the day a clock time names, as the `clockHour` built-in
+/// gives it: a whole number when it is on the hour, else a decimal.
+/// `"1pm"` → 13, `"8:30 pm"` → 20.5, `"13:00"` → 13, `"noon"` → 12,
+/// `"midnight"` → 0; `None` for text that is no clock time.
+///
+/// This is the one reader of clock times: the planner's prover and the
+/// dialogue call it rather than keep their own.
+///
+/// ```
+/// use candor_kb::{builtin::clock_hour, Term};
+/// assert_eq!(clock_hour("1pm"), Some(Term::Int(13)));
+/// assert_eq!(clock_hour("8:30 pm").map(|t| t.to_string()), Some("20.5".into()));
+/// assert_eq!(clock_hour("soon"), None);
+/// ```
+pub fn clock_hour(text: &str) -> Option<Term> {
+    clock_number(text).and_then(Number::to_term)
+}
+
+/// [`clock_hour`] as hours and minutes: `"8:30pm"` → `(20, 30)`.
+pub fn clock_time(text: &str) -> Option<(u32, u32)> {
+    let hour = clock_number(text)?.float();
+    let whole = hour.floor();
+    Some((whole as u32, ((hour - whole) * 60.0).round() as u32))
+}
+
+/// What an arithmetic built-in (`sum`, `difference`, `product`, `quotient`,
+/// each `(op A B C)` meaning `C = A op B`) works out from its arguments.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Arithmetic {
+    /// Argument `index` (0, 1 or 2) must be this value.
+    Bind(usize, Term),
+    /// All three were given; whether the relation holds.
+    Check(bool),
+    /// The relation has no solution: division by zero, overflow.
+    Fails,
+    /// Fewer than two arguments were given.
+    Unbound,
+    /// Argument `index` is not a number.
+    NotANumber(usize),
+}
+
+/// Solves `C = A op B` for whichever one of `args` is `None`, with the kb's
+/// number rules (whole numbers stay whole while they can; decimals
+/// otherwise). The single implementation of the kb's and the planner's
+/// arithmetic.
+///
+/// ```
+/// use candor_kb::{builtin::{arithmetic, Arithmetic}, Operation, Term};
+/// let two = Term::Int(2);
+/// let one = Term::Int(1);
+/// // (difference 2 ?x 1): ?x = 1
+/// assert_eq!(
+///     arithmetic(Operation::Difference, [Some(&two), None, Some(&one)]),
+///     Arithmetic::Bind(1, Term::Int(1))
+/// );
+/// ```
+pub fn arithmetic(op: Operation, args: [Option<&Term>; 3]) -> Arithmetic {
+    let mut numbers = [None, None, None];
+    for (i, arg) in args.iter().enumerate() {
+        if let Some(term) = arg {
+            match Number::of(term) {
+                Some(n) => numbers[i] = Some(n),
+                None => return Arithmetic::NotANumber(i),
+            }
+        }
+    }
+    match solve_arithmetic(op, numbers) {
+        None => Arithmetic::Unbound,
+        Some(Solved::Check(holds)) => Arithmetic::Check(holds),
+        Some(Solved::Fails) => Arithmetic::Fails,
+        Some(Solved::Bind(i, value)) => match value.to_term() {
+            Some(term) => Arithmetic::Bind(i, term),
+            None => Arithmetic::Fails,
+        },
+    }
+}
+
+/// Compares two numbers as `<`, `<=`, `>`, `>=` do; `None` when either is
+/// not a number.
+pub fn compare(a: &Term, b: &Term, how: Comparison) -> Option<bool> {
+    Some(Number::of(a)?.compare(Number::of(b)?, how))
+}
+
+/// The classes `direct` reaches through `genls`, breadth-first, each once,
+/// starting with `direct` itself: how `(isa x c)` holds when `x` is directly
+/// an instance of `direct`. `parents(class, add)` calls `add(superclass,
+/// edge)` for each `(genls class superclass)`; each class found comes with the
+/// index of the class it was reached from and that edge, so a caller can
+/// rebuild the chain (the kb keeps fact references for its proofs).
+///
+/// ```
+/// use candor_kb::{builtin::genls_closure, Term};
+/// let up = |c: &Term, add: &mut dyn FnMut(Term, ())| match c.to_string().as_str() {
+///     "Levodopa" => add(Term::sym("Medication"), ()),
+///     "Medication" => add(Term::sym("Drug"), ()),
+///     _ => {}
+/// };
+/// let classes: Vec<String> = genls_closure(Term::sym("Levodopa"), up)
+///     .into_iter()
+///     .map(|(c, _)| c.to_string())
+///     .collect();
+/// assert_eq!(classes, ["Levodopa", "Medication", "Drug"]);
+/// ```
+pub fn genls_closure<E>(
+    direct: Term,
+    mut parents: impl FnMut(&Term, &mut dyn FnMut(Term, E)),
+) -> Vec<(Term, Option<(usize, E)>)> {
+    let mut reached: Vec<(Term, Option<(usize, E)>)> = vec![(direct.clone(), None)];
+    let mut known: rustc_hash::FxHashSet<Term> = rustc_hash::FxHashSet::default();
+    known.insert(direct);
+    let mut i = 0;
+    while i < reached.len() {
+        let from = reached[i].0.clone();
+        let mut found = Vec::new();
+        parents(&from, &mut |up, edge| {
+            if known.insert(up.clone()) {
+                found.push((up, Some((i, edge))));
+            }
+        });
+        reached.extend(found);
+        i += 1;
+    }
+    reached
+}
+
+/// The hour of a clock time as a kb number.
+pub(crate) fn clock_number(text: &str) -> Option<Number> {
     let lower = text.trim().to_ascii_lowercase();
     match lower.as_str() {
         "noon" | "midday" => return Some(Number::Int(12)),
@@ -307,7 +431,7 @@ mod tests {
 
     #[test]
     fn clock_times() {
-        let h = |s| clock_hour(s).map(|n| n.float());
+        let h = |s| clock_number(s).map(|n| n.float());
         assert_eq!(h("1pm"), Some(13.0));
         assert_eq!(h("8pm"), Some(20.0));
         assert_eq!(h("12am"), Some(0.0));

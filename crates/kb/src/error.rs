@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use crate::limits::Limit;
+
 /// A place in a knowledge file.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Location {
@@ -143,16 +145,78 @@ pub enum KbError {
         /// The cycle, such as `A -> B -> A`.
         cycle: String,
     },
-    /// A search limit was reached before the query was answered.
-    #[error("{what} limit of {limit} reached while proving {goal}")]
-    LimitReached {
-        /// Which limit: depth or answers.
-        what: &'static str,
-        /// Its value.
-        limit: usize,
-        /// The goal being proved.
-        goal: String,
+    /// A knowledge folder has no readable `manifest.krf`.
+    #[error("cannot read the manifest of the knowledge folder {dir} (manifest.krf, listing each file with its role as (knowledgeFile \"FILE\" ROLE)): {source}")]
+    NoManifest {
+        /// The folder.
+        dir: String,
+        /// Why it could not be read.
+        source: std::io::Error,
     },
+    /// A manifest entry that is not `(knowledgeFile "FILE" ROLE)`.
+    #[error("{location}: bad manifest entry {entry}: {why}")]
+    BadManifestEntry {
+        /// The entry's text.
+        entry: String,
+        /// What is wrong.
+        why: String,
+        /// Where it stands.
+        location: Location,
+    },
+    /// A manifest entry names a file the folder does not have.
+    #[error("{location}: the manifest lists {path}, which is not there")]
+    MissingKnowledgeFile {
+        /// The missing file.
+        path: String,
+        /// The entry naming it.
+        location: Location,
+    },
+    /// No manifest entry has the role asked for.
+    #[error("{manifest} lists no file with role {role}; its roles are {roles}")]
+    NoFileWithRole {
+        /// The manifest.
+        manifest: String,
+        /// The role asked for.
+        role: String,
+        /// The roles it has, comma-separated.
+        roles: String,
+    },
+    /// One file was asked for a role that several files play.
+    #[error("{manifest} lists {count} files with role {role}, where one was expected")]
+    NotOneFileWithRole {
+        /// The manifest.
+        manifest: String,
+        /// The role asked for.
+        role: String,
+        /// How many files play it.
+        count: usize,
+    },
+    /// Reasoning stopped at one of its [`Limits`](crate::Limits) (or the
+    /// answer limit of a query) before it was done.
+    #[error("{task} stopped: {limit}{}", stop_detail(.growing, .goal))]
+    LimitReached {
+        /// Which limit, with its value.
+        limit: Limit,
+        /// What was stopped: `derive`, or `query GOAL`.
+        task: String,
+        /// The rule that was growing fastest, as `pred at file:line:col`.
+        growing: Option<String>,
+        /// The goal being proved when it stopped.
+        goal: Option<String>,
+    },
+}
+
+fn stop_detail(growing: &Option<String>, goal: &Option<String>) -> String {
+    let mut out = String::new();
+    if let Some(rule) = growing {
+        out.push_str("; the rule growing fastest is ");
+        out.push_str(rule);
+    }
+    if let Some(goal) = goal {
+        out.push_str("; it was proving ");
+        out.push_str(goal);
+    }
+    out
 }
 
 impl KbError {

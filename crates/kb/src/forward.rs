@@ -9,8 +9,9 @@ use rustc_hash::{FxHashMap, FxHashSet};
 use crate::compiled::CGoal;
 use crate::context::Context;
 use crate::error::KbError;
+use crate::limits::{Budget, Limit, Limits, CHECK_EVERY};
 use crate::proof::{Proof, Step};
-use crate::prove::fire_rule;
+use crate::prove::{describe_rule, fire_rule};
 use crate::provenance::{Justification, Support};
 use crate::rule::{Goal, Pred, Rule};
 use crate::store::FactIndex;
@@ -82,8 +83,16 @@ pub struct WhyNot {
 
 impl Context {
     /// Runs every rule forward to a fixpoint, storing derived facts in this
-    /// layer with their justifications.
+    /// layer with their justifications, under the default [`Limits`].
     pub fn derive(&mut self) -> Result<DeriveReport, KbError> {
+        self.derive_with(&Limits::default())
+    }
+
+    /// Runs every rule forward to a fixpoint under `limits`. A limit reached
+    /// is [`KbError::LimitReached`] naming the rule of the current stratum
+    /// that derived the most facts; the facts derived until then stay stored.
+    pub fn derive_with(&mut self, limits: &Limits) -> Result<DeriveReport, KbError> {
+        let mut budget = Budget::new(limits);
         let graph = self.rule_graph()?;
         let mut report = DeriveReport::default();
         let mut backward: Vec<&Arc<Rule>> = graph.backward.values().collect();
@@ -130,26 +139,56 @@ impl Context {
                 .collect();
             let mut delta: Option<std::ops::Range<FactIndex>> = None;
             let mut skipped: FxHashSet<usize> = FxHashSet::default();
+            // New facts per rule of the stratum, to name the one growing fastest.
+            let mut grown = vec![0usize; stratum.len()];
+            let growing = |grown: &[usize]| {
+                grown
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, n)| **n > 0)
+                    .max_by_key(|(i, n)| (**n, std::cmp::Reverse(*i)))
+                    .map(|(i, _)| describe_rule(&stratum[i]))
+            };
+            let stop = |limit: Limit, grown: &[usize]| KbError::LimitReached {
+                limit,
+                task: "derive".into(),
+                growing: growing(grown),
+                goal: None,
+            };
             loop {
                 report.rounds += 1;
-                let mut derived = Vec::new();
+                let mut derived: Vec<(usize, Vec<(Term, Justification)>)> = Vec::new();
                 for (i, rule) in stratum.iter().enumerate() {
                     if skipped.contains(&i) {
                         continue;
                     }
+                    let mut fire = |window| fire_rule(self, &graph, rule, window, &mut budget);
                     let fired = match &delta {
-                        None => fire_rule(self, &graph, rule, None),
-                        Some(_) if nested[i] => fire_rule(self, &graph, rule, None),
+                        None => fire(None),
+                        Some(_) if nested[i] => fire(None),
                         Some(range) => positions[i]
                             .iter()
-                            .map(|&position| {
-                                fire_rule(self, &graph, rule, Some((position, range.clone())))
-                            })
+                            .map(|&position| fire(Some((position, range.clone()))))
                             .collect::<Result<Vec<_>, _>>()
                             .map(|all| all.into_iter().flatten().collect()),
                     };
                     match fired {
-                        Ok(facts) => derived.extend(facts),
+                        Ok(facts) => derived.push((i, facts)),
+                        // Rules of this stratum that grew say more than the
+                        // rules the interrupted solver happened to be applying.
+                        Err(KbError::LimitReached {
+                            limit,
+                            growing: inner,
+                            ..
+                        }) => {
+                            let mut error = stop(limit, &grown);
+                            if let KbError::LimitReached { growing, .. } = &mut error {
+                                if growing.is_none() {
+                                    *growing = inner.or_else(|| Some(describe_rule(rule)));
+                                }
+                            }
+                            return Err(error);
+                        }
                         // A rule that cannot run without a caller's bindings is
                         // for backward chaining; forward chaining leaves it be.
                         Err(error @ (KbError::Unbound { .. } | KbError::BadRule { .. })) => {
@@ -163,14 +202,29 @@ impl Context {
                 let start = self.store.len() as FactIndex;
                 let mut new = 0;
                 let mut revived = false;
-                for (fact, justification) in derived {
-                    match self.add_derived(fact, justification)? {
-                        Added::New => new += 1,
-                        Added::Revived => {
-                            new += 1;
-                            revived = true;
+                let mut added = 0u64;
+                for (i, facts) in derived {
+                    for (fact, justification) in facts {
+                        match self.add_derived(fact, justification)? {
+                            Added::New => new += 1,
+                            Added::Revived => {
+                                new += 1;
+                                revived = true;
+                            }
+                            Added::Known => continue,
                         }
-                        Added::Known => {}
+                        grown[i] += 1;
+                        added += 1;
+                        let checked = budget.add_facts(1).and_then(|()| {
+                            if added.is_multiple_of(CHECK_EVERY) {
+                                budget.check()
+                            } else {
+                                Ok(())
+                            }
+                        });
+                        if let Err(limit) = checked {
+                            return Err(stop(limit, &grown));
+                        }
                     }
                 }
                 report.derived += new;
@@ -232,13 +286,19 @@ impl Context {
     }
 
     /// Why `fact` holds: its justification tree down to given facts, from the
-    /// store if it is there, otherwise from a backward proof.
+    /// store if it is there, otherwise from a backward proof under the
+    /// default [`Limits`].
     pub fn why(&self, fact: &Term) -> Result<Option<Justified>, KbError> {
+        self.why_with(fact, &Limits::default())
+    }
+
+    /// [`why`](Context::why), proving under `limits`.
+    pub fn why_with(&self, fact: &Term, limits: &Limits) -> Result<Option<Justified>, KbError> {
         if self.find(fact).is_some() {
             return Ok(self.justify_stored(fact, &mut FxHashSet::default()));
         }
         Ok(self
-            .first_answer(fact)?
+            .first_answer_with(fact, limits)?
             .and_then(|answer| answer.proofs.into_iter().next())
             .map(|proof| self.justify_proof(&proof)))
     }
@@ -286,7 +346,9 @@ impl Context {
         };
         Justified {
             fact: proof.goal.clone(),
-            label: proof.label().unwrap_or(Symbol::new("Computed")),
+            label: proof
+                .label()
+                .unwrap_or(Symbol::new(crate::source::COMPUTED)),
             rule,
             premises: proof
                 .premises()
@@ -305,12 +367,20 @@ impl Context {
 
     /// Why `goal` has no proof: the first premise that fails, followed down
     /// through the rules that could have concluded it. `None` when it holds.
+    /// Proves under the default [`Limits`].
     pub fn why_not(&self, goal: &Term) -> Result<Option<WhyNot>, KbError> {
-        if self.holds(goal)? {
+        self.why_not_with(goal, &Limits::default())
+    }
+
+    /// [`why_not`](Context::why_not) under `limits`, shared by every proof
+    /// it tries.
+    pub fn why_not_with(&self, goal: &Term, limits: &Limits) -> Result<Option<WhyNot>, KbError> {
+        let mut budget = Budget::new(limits);
+        if self.first_answer_in(goal, &mut budget)?.is_some() {
             return Ok(None);
         }
         let mut chain = vec![goal.clone()];
-        let (failed, reason) = self.first_failure(goal, &mut chain, 0)?;
+        let (failed, reason) = self.first_failure(goal, &mut chain, 0, &mut budget)?;
         Ok(Some(WhyNot {
             goal: goal.clone(),
             failed,
@@ -325,7 +395,11 @@ impl Context {
         goal: &Term,
         chain: &mut Vec<Term>,
         depth: usize,
+        budget: &mut Budget,
     ) -> Result<(Term, String), KbError> {
+        let holds = |goal: &Term, budget: &mut Budget| -> Result<bool, KbError> {
+            Ok(self.first_answer_in(goal, budget)?.is_some())
+        };
         let Some(pred) = Pred::of(goal) else {
             return Ok((goal.clone(), format!("{goal} is not a goal")));
         };
@@ -333,14 +407,14 @@ impl Context {
             "and" => {
                 for (k, conjunct) in goal.args().iter().enumerate() {
                     let prefix = conjunction(goal.args()[..=k].iter().cloned());
-                    if !self.holds(&prefix)? {
+                    if !holds(&prefix, budget)? {
                         let before = conjunction(goal.args()[..k].iter().cloned());
-                        let bound = match self.first_answer(&before)? {
+                        let bound = match self.first_answer_in(&before, budget)? {
                             Some(answer) => substitute(conjunct, &answer.bindings),
                             None => conjunct.clone(),
                         };
                         chain.push(bound.clone());
-                        return self.first_failure(&bound, chain, depth + 1);
+                        return self.first_failure(&bound, chain, depth + 1, budget);
                     }
                 }
                 Ok((goal.clone(), format!("{goal} has no proof")))
@@ -392,7 +466,7 @@ impl Context {
                     let mut held = 0;
                     while held < premises.len() {
                         let prefix = conjunction(premises[..=held].iter().cloned());
-                        if !self.holds(&prefix)? {
+                        if !holds(&prefix, budget)? {
                             break;
                         }
                         held += 1;
@@ -403,7 +477,7 @@ impl Context {
                     }
                 }
                 if let Some((_, body)) = best {
-                    return self.first_failure(&body, chain, depth + 1);
+                    return self.first_failure(&body, chain, depth + 1, budget);
                 }
                 Ok((goal.clone(), format!("no rule for {pred} matches {goal}")))
             }

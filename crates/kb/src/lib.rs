@@ -25,18 +25,21 @@
 
 #![warn(missing_docs)]
 
-mod builtin;
+pub mod builtin;
 mod compiled;
 mod context;
 mod error;
 mod forward;
 mod graph;
+mod knowledge_dir;
+mod limits;
 mod proof;
 mod prove;
 mod provenance;
 mod reader;
 mod rule;
 pub mod sexpr;
+pub mod source;
 mod store;
 mod symbol;
 mod term;
@@ -45,6 +48,8 @@ pub use builtin::{Builtin, Comparison, Operation};
 pub use context::{Checkpoint, Context, LoadSummary};
 pub use error::{KbError, Location, ParseError};
 pub use forward::{DeriveReport, Justified, WhyNot};
+pub use knowledge_dir::{KnowledgeDir, ManifestEntry, MANIFEST_FILE, MANIFEST_PREDICATE};
+pub use limits::{resident_memory, Limit, Limits};
 pub use proof::{Proof, Step, Trace};
 pub use prove::{Answer, Query, QueryOptions};
 pub use provenance::{FactRef, Justification, Source, Support, RULE_FIRED};

@@ -13,11 +13,12 @@ use std::sync::Arc;
 use rustc_hash::{FxHashMap, FxHashSet};
 use smallvec::SmallVec;
 
-use crate::builtin::{clock_hour, solve_arithmetic, Builtin, Number, Solved};
+use crate::builtin::{clock_hour, genls_closure, solve_arithmetic, Builtin, Number, Solved};
 use crate::compiled::{CGoal, PTerm, VarTable};
 use crate::context::Context;
 use crate::error::KbError;
 use crate::graph::RuleGraph;
+use crate::limits::{Budget, Limit, Limits};
 use crate::proof::{Proof, Step};
 use crate::provenance::{FactRef, Justification};
 use crate::rule::{Goal, Pred, Rule};
@@ -30,12 +31,10 @@ type Flow = ControlFlow<()>;
 /// Limits and switches for one query.
 #[derive(Clone, Debug)]
 pub struct QueryOptions {
-    /// How deeply proofs may nest before the query fails with an error.
-    pub max_depth: usize,
     /// How many answers `query` collects before it fails with an error.
     pub max_answers: usize,
-    /// How many goals may be tried before the query fails with an error.
-    pub max_steps: usize,
+    /// Time, steps, tabled answers, memory and depth: see [`Limits`].
+    pub limits: Limits,
     /// Whether answers carry proof trees.
     pub proofs: bool,
     /// Whether answers with the same bindings are given once.
@@ -45,9 +44,8 @@ pub struct QueryOptions {
 impl Default for QueryOptions {
     fn default() -> Self {
         QueryOptions {
-            max_depth: 2_000,
             max_answers: 100_000,
-            max_steps: 10_000_000,
+            limits: Limits::default(),
             proofs: true,
             distinct: true,
         }
@@ -129,32 +127,60 @@ impl Context {
         })?;
         if over {
             return Err(KbError::LimitReached {
-                what: "answer",
-                limit: options.max_answers,
-                goal: goal.to_string(),
+                limit: Limit::Answers(options.max_answers),
+                task: format!("query {goal}"),
+                growing: None,
+                goal: None,
             });
         }
         Ok(answers)
     }
 
-    /// The first answer to `goal`, if there is one.
+    /// The first answer to `goal`, if there is one, under the default limits.
     pub fn first_answer(&self, goal: &Term) -> Result<Option<Answer>, KbError> {
+        self.first_answer_with(goal, &Limits::default())
+    }
+
+    /// The first answer to `goal`, if there is one, under `limits`.
+    pub fn first_answer_with(
+        &self,
+        goal: &Term,
+        limits: &Limits,
+    ) -> Result<Option<Answer>, KbError> {
+        self.first_answer_in(goal, &mut Budget::new(limits))
+    }
+
+    /// The first answer to `goal`, spending from a budget shared with the
+    /// caller's other queries.
+    pub(crate) fn first_answer_in(
+        &self,
+        goal: &Term,
+        budget: &mut Budget,
+    ) -> Result<Option<Answer>, KbError> {
         let query = Query::new(goal)?;
         let mut first = None;
-        self.solve(&query, &[], &QueryOptions::default(), &mut |answer| {
-            first = Some(answer);
-            ControlFlow::Break(())
-        })?;
+        let task = format!("query {goal}");
+        self.solve_in(
+            &query,
+            &[],
+            &QueryOptions::default(),
+            budget,
+            &task,
+            &mut |answer| {
+                first = Some(answer);
+                ControlFlow::Break(())
+            },
+        )?;
         Ok(first)
     }
 
-    /// True when `goal` has a proof.
+    /// True when `goal` has a proof, under the default limits.
     pub fn holds(&self, goal: &Term) -> Result<bool, KbError> {
         Ok(self.first_answer(goal)?.is_some())
     }
 
     /// Solves a compiled query with some variables given, calling `visit`
-    /// with each answer until it breaks.
+    /// with each answer until it breaks, under `options.limits`.
     pub fn solve(
         &self,
         query: &Query,
@@ -162,8 +188,24 @@ impl Context {
         options: &QueryOptions,
         visit: &mut dyn FnMut(Answer) -> ControlFlow<()>,
     ) -> Result<(), KbError> {
+        let task = format!("query {}", query.text);
+        let mut budget = Budget::new(&options.limits);
+        self.solve_in(query, given, options, &mut budget, &task, visit)
+    }
+
+    /// Solves a compiled query spending from `budget`; a limit reached is
+    /// reported as stopping `task`.
+    pub(crate) fn solve_in(
+        &self,
+        query: &Query,
+        given: &[(Symbol, Term)],
+        options: &QueryOptions,
+        budget: &mut Budget,
+        task: &str,
+        visit: &mut dyn FnMut(Answer) -> ControlFlow<()>,
+    ) -> Result<(), KbError> {
         let graph = self.rule_graph()?;
-        let mut solver = Solver::new(self, &graph, options, &query.vars, visit);
+        let mut solver = Solver::new(self, &graph, options, budget, task, &query.vars, visit);
         for (name, value) in given {
             if let Some(slot) = query.vars.iter().position(|v| v == name) {
                 solver.env.slots[slot] = Some((PTerm::Ground(value.clone()), 0));
@@ -172,6 +214,12 @@ impl Context {
         let _ = solver.goal(&query.goal, 0, &Cont::Done, 0)?;
         Ok(())
     }
+}
+
+/// Runs `f` with at least 256 KiB of stack, growing it first if needed: for
+/// the recursion over nested bindings, which can be as deep as the proof.
+fn grow<R>(f: impl FnOnce() -> R) -> R {
+    stacker::maybe_grow(256 * 1024, 4 * 1024 * 1024, f)
 }
 
 /// Variable bindings: each slot is unbound or bound to a term in some frame.
@@ -235,13 +283,13 @@ impl Env {
                         .zip(parts.iter())
                         .all(|(item, part)| self.unify(&PTerm::Ground(item.clone()), 0, part, base))
             }
-            (PTerm::List(xs), PTerm::List(ys)) => {
+            (PTerm::List(xs), PTerm::List(ys)) => grow(|| {
                 xs.len() == ys.len()
                     && xs
                         .iter()
                         .zip(ys.iter())
                         .all(|(x, y)| self.unify(x, ab, y, bb))
-            }
+            }),
             _ => false,
         }
     }
@@ -251,8 +299,9 @@ impl Env {
         match self.deref(term, base) {
             (PTerm::Ground(t), _) => t,
             (PTerm::Var(v), b) => Term::Var(Symbol::new(&format!("_{}", b + v))),
+            // Bindings can nest as deeply as the proof: grow the stack on demand.
             (PTerm::List(items), b) => {
-                Term::List(items.iter().map(|t| self.resolve(t, b)).collect())
+                grow(|| Term::List(items.iter().map(|t| self.resolve(t, b)).collect()))
             }
         }
     }
@@ -262,11 +311,13 @@ impl Env {
         match self.deref(term, base) {
             (PTerm::Ground(t), _) => Some(t),
             (PTerm::Var(_), _) => None,
-            (PTerm::List(items), b) => items
-                .iter()
-                .map(|t| self.ground(t, b))
-                .collect::<Option<Vec<_>>>()
-                .map(|items| Term::List(items.into())),
+            (PTerm::List(items), b) => grow(|| {
+                items
+                    .iter()
+                    .map(|t| self.ground(t, b))
+                    .collect::<Option<Vec<_>>>()
+                    .map(|items| Term::List(items.into()))
+            }),
         }
     }
 }
@@ -357,13 +408,23 @@ struct Fixpoint {
     changed: bool,
 }
 
-struct Solver<'k, 'v> {
+struct Solver<'k, 'b, 'v> {
     kb: &'k Context,
     graph: &'k RuleGraph,
     options: &'k QueryOptions,
+    /// The run's spending against its limits, shared with nested solvers.
+    budget: &'b mut Budget,
+    /// What a limit stops, for its message: `query GOAL` or `derive`.
+    task: &'b str,
+    /// How often each rule was applied (its head unified), by address, to
+    /// name the rule growing fastest when a limit stops the run.
+    applied: FxHashMap<usize, (Arc<Rule>, u64)>,
+    /// How many table answers each rule added, by address.
+    tabled_by: FxHashMap<usize, (Arc<Rule>, u64)>,
+    /// How many rule applications enclose the goal being solved.
+    nesting: usize,
     env: Env,
     items: Vec<Item>,
-    steps: usize,
     tables: FxHashMap<Term, Table>,
     fixpoint: Option<Fixpoint>,
     query_vars: u32,
@@ -389,13 +450,11 @@ pub(crate) fn fire_rule(
     graph: &RuleGraph,
     rule: &Arc<Rule>,
     delta: Option<(usize, Range<FactIndex>)>,
+    budget: &mut Budget,
 ) -> Result<Vec<(Term, Justification)>, KbError> {
-    let options = QueryOptions {
-        max_steps: usize::MAX,
-        ..QueryOptions::default()
-    };
+    let options = QueryOptions::default();
     let mut ignore = |_: Answer| ControlFlow::Continue(());
-    let mut solver = Solver::new(kb, graph, &options, &[], &mut ignore);
+    let mut solver = Solver::new(kb, graph, &options, budget, "derive", &[], &mut ignore);
     solver.forward = Some(Forward {
         delta: delta.map(|(i, range)| (&rule.compiled.body[i] as *const CGoal, range)),
         derived: Vec::new(),
@@ -410,11 +469,13 @@ fn call_term(name: Symbol, args: Vec<Term>) -> Term {
     Term::List(std::iter::once(Term::Sym(name)).chain(args).collect())
 }
 
-impl<'k, 'v> Solver<'k, 'v> {
+impl<'k, 'b, 'v> Solver<'k, 'b, 'v> {
     fn new(
         kb: &'k Context,
         graph: &'k RuleGraph,
         options: &'k QueryOptions,
+        budget: &'b mut Budget,
+        task: &'b str,
         names: &'k [Symbol],
         visit: &'v mut dyn FnMut(Answer) -> ControlFlow<()>,
     ) -> Self {
@@ -424,9 +485,13 @@ impl<'k, 'v> Solver<'k, 'v> {
             kb,
             graph,
             options,
+            budget,
+            task,
+            applied: FxHashMap::default(),
+            tabled_by: FxHashMap::default(),
+            nesting: 0,
             env,
             items: Vec::new(),
-            steps: 0,
             tables: FxHashMap::default(),
             fixpoint: None,
             query_vars: names.len() as u32,
@@ -458,12 +523,8 @@ impl<'k, 'v> Solver<'k, 'v> {
         next: &Cont,
         depth: usize,
     ) -> Result<Flow, KbError> {
-        self.steps += 1;
-        if self.steps > self.options.max_steps {
-            return Err(self.limit("step", self.options.max_steps, goal, base));
-        }
-        if depth > self.options.max_depth {
-            return Err(self.limit("depth", self.options.max_depth, goal, base));
+        if let Err(limit) = self.budget.step() {
+            return Err(self.stopped(limit, Some((goal, base))));
         }
         match goal {
             CGoal::And(goals) => self.seq(goals, base, next, depth),
@@ -516,11 +577,20 @@ impl<'k, 'v> Solver<'k, 'v> {
         }
     }
 
-    fn limit(&self, what: &'static str, limit: usize, goal: &CGoal, base: u32) -> KbError {
+    /// The error for a limit reached while proving `goal`, naming the rule
+    /// that added the most table answers, or else the one applied most.
+    fn stopped(&self, limit: Limit, goal: Option<(&CGoal, u32)>) -> KbError {
+        let busiest = |counts: &FxHashMap<usize, (Arc<Rule>, u64)>| {
+            counts
+                .values()
+                .max_by_key(|(rule, n)| (*n, std::cmp::Reverse(rule.origin.clone())))
+                .map(|(rule, _)| describe_rule(rule))
+        };
         KbError::LimitReached {
-            what,
             limit,
-            goal: self.goal_term(goal, base).to_string(),
+            task: self.task.to_string(),
+            growing: busiest(&self.tabled_by).or_else(|| busiest(&self.applied)),
+            goal: goal.map(|(goal, base)| self.goal_term(goal, base).to_string()),
         }
     }
 
@@ -572,7 +642,7 @@ impl<'k, 'v> Solver<'k, 'v> {
 
     fn cont(&mut self, k: &Cont, depth: usize) -> Result<Flow, KbError> {
         match k {
-            Cont::Done => Ok(self.emit()),
+            Cont::Done => self.emit(),
             Cont::Stop => Ok(ControlFlow::Break(())),
             Cont::Seq { goals, base, next } => self.seq(goals, *base, next, depth),
             Cont::CloseRule {
@@ -641,22 +711,37 @@ impl<'k, 'v> Solver<'k, 'v> {
                 base,
                 start,
             } => {
+                // Building a tabled answer's proof copies the proofs it rests
+                // on, work that grows with the answers: check the limits first.
+                if let Err(limit) = self.budget.check() {
+                    return Err(self.stopped(limit, None));
+                }
                 let answer = self.instance(pred.name, args, *base);
                 let proof = self.build(*start).pop();
+                let mut added = None;
                 if let (Some(table), Some(proof)) = (self.tables.get_mut(*key), proof) {
                     if table.known.insert(answer.clone()) {
+                        if let Step::Rule { rule, .. } = &proof.step {
+                            added = Some(Arc::clone(rule));
+                        }
                         table.answers.push((answer, Arc::new(proof)));
                         if let Some(fix) = &mut self.fixpoint {
                             fix.changed = true;
                         }
+                        if let Err(limit) = self.budget.add_facts(1) {
+                            return Err(self.stopped(limit, None));
+                        }
                     }
+                }
+                if let Some(rule) = added {
+                    count_use(&mut self.tabled_by, rule);
                 }
                 Ok(ControlFlow::Continue(()))
             }
         }
     }
 
-    fn emit(&mut self) -> Flow {
+    fn emit(&mut self) -> Result<Flow, KbError> {
         let bindings: Vec<(Symbol, Term)> = (0..self.query_vars)
             .map(|slot| {
                 (
@@ -668,15 +753,18 @@ impl<'k, 'v> Solver<'k, 'v> {
         if self.options.distinct {
             let key: Vec<Term> = bindings.iter().map(|(_, t)| t.clone()).collect();
             if !self.seen.insert(key) {
-                return ControlFlow::Continue(());
+                return Ok(ControlFlow::Continue(()));
             }
         }
         let proofs = if self.options.proofs {
+            if let Err(limit) = self.budget.check() {
+                return Err(self.stopped(limit, None));
+            }
             self.build(0)
         } else {
             Vec::new()
         };
-        (self.visit)(Answer { bindings, proofs })
+        Ok((self.visit)(Answer { bindings, proofs }))
     }
 
     /// Builds the proof trees recorded from item `from` on.
@@ -795,6 +883,13 @@ impl<'k, 'v> Solver<'k, 'v> {
                 });
             let mut flow = ControlFlow::Continue(());
             if unified {
+                // Each match is a step, so a goal with many matches spends
+                // its budget even when what follows is cheap.
+                if let Err(limit) = self.budget.step() {
+                    error = Some(self.stopped(limit, None));
+                    self.env.undo_to(mark);
+                    return ControlFlow::Break(());
+                }
                 self.items.push(Item::Fact(fact));
                 match self.cont(next, depth + 1) {
                     Ok(f) => flow = f,
@@ -844,13 +939,27 @@ impl<'k, 'v> Solver<'k, 'v> {
                 .zip(args.iter())
                 .all(|(h, a)| self.env.unify(h, frame, a, base));
             let flow = if unified {
-                let k = Cont::CloseRule {
-                    rule,
-                    base: frame,
-                    start: self.items.len(),
-                    next,
+                count_use(&mut self.applied, Arc::clone(rule));
+                // Depth counts rules applied inside rules: what nests terms
+                // and proofs. A right-recursive chain nests one rule a link.
+                self.nesting += 1;
+                let flow = if self.nesting > self.budget.limits.depth {
+                    let mut error = self.stopped(Limit::Depth(self.budget.limits.depth), None);
+                    if let KbError::LimitReached { goal, .. } = &mut error {
+                        *goal = Some(self.instance(pred.name, args, base).to_string());
+                    }
+                    Err(error)
+                } else {
+                    let k = Cont::CloseRule {
+                        rule,
+                        base: frame,
+                        start: self.items.len(),
+                        next,
+                    };
+                    self.seq(&rule.compiled.body, frame, &k, depth + 1)
                 };
-                self.seq(&rule.compiled.body, frame, &k, depth + 1)
+                self.nesting -= 1;
+                flow
             } else {
                 Ok(ControlFlow::Continue(()))
             };
@@ -891,6 +1000,10 @@ impl<'k, 'v> Solver<'k, 'v> {
                     self.env.unify(&PTerm::Ground(value.clone()), 0, arg, base)
                 });
             let flow = if unified {
+                if let Err(limit) = self.budget.step() {
+                    self.env.undo_to(mark);
+                    return Err(self.stopped(limit, None));
+                }
                 self.items.push(Item::Tabled(proof));
                 let flow = self.cont(next, depth + 1);
                 self.items.pop();
@@ -1143,7 +1256,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                 // worth reporting. A symbol such as `afternoon` is simply not a
                 // clock time, so the call fails and other rules may apply.
                 let hour = match self.env.ground(&args[0], base) {
-                    Some(Term::Str(text)) => match clock_hour(&text).and_then(|h| h.to_term()) {
+                    Some(Term::Str(text)) => match clock_hour(&text) {
                         Some(hour) => hour,
                         None => {
                             return Err(KbError::BadArgument {
@@ -1152,7 +1265,7 @@ impl<'k, 'v> Solver<'k, 'v> {
                             })
                         }
                     },
-                    Some(Term::Sym(s)) => match clock_hour(s.as_str()).and_then(|h| h.to_term()) {
+                    Some(Term::Sym(s)) => match clock_hour(s.as_str()) {
                         Some(hour) => hour,
                         None => return fail,
                     },
@@ -1188,10 +1301,11 @@ impl<'k, 'v> Solver<'k, 'v> {
                     ..self.options.clone()
                 };
                 let mut solutions: i64 = 0;
-                self.kb.solve(&query, &[], &options, &mut |_| {
-                    solutions += 1;
-                    ControlFlow::Continue(())
-                })?;
+                self.kb
+                    .solve_in(&query, &[], &options, self.budget, self.task, &mut |_| {
+                        solutions += 1;
+                        ControlFlow::Continue(())
+                    })?;
                 let solutions = PTerm::Ground(Term::Int(solutions));
                 self.succeed_if_unified(
                     &args[0], base, &solutions, 0, builtin, args, base, next, depth,
@@ -1277,23 +1391,13 @@ impl<'k, 'v> Solver<'k, 'v> {
             arity: 2,
         };
         // Breadth-first up the genls hierarchy, remembering how each class was reached.
-        let mut reached: Vec<(Term, Option<(usize, FactRef)>)> = vec![(direct.clone(), None)];
-        let mut known: FxHashSet<Term> = FxHashSet::default();
-        known.insert(direct);
-        let mut i = 0;
-        while i < reached.len() {
-            let from = reached[i].0.clone();
-            let _ = self
-                .kb
-                .for_each_fact(genls, &[(0, &from)], &mut |fact, term| {
-                    let up = term.args()[1].clone();
-                    if known.insert(up.clone()) {
-                        reached.push((up, Some((i, fact))));
-                    }
-                    ControlFlow::Continue(())
-                });
-            i += 1;
-        }
+        let kb = self.kb;
+        let reached = genls_closure(direct, |from, add| {
+            let _ = kb.for_each_fact(genls, &[(0, from)], &mut |fact, term| {
+                add(term.args()[1].clone(), fact);
+                ControlFlow::Continue(())
+            });
+        });
         for (index, (ancestor, _)) in reached.iter().enumerate() {
             if !seen
                 .borrow_mut()
@@ -1333,6 +1437,22 @@ impl<'k, 'v> Solver<'k, 'v> {
             }
         }
         Ok(ControlFlow::Continue(()))
+    }
+}
+
+/// Counts one more use of `rule` in `counts`.
+fn count_use(counts: &mut FxHashMap<usize, (Arc<Rule>, u64)>, rule: Arc<Rule>) {
+    counts
+        .entry(Arc::as_ptr(&rule) as usize)
+        .or_insert_with(|| (rule, 0))
+        .1 += 1;
+}
+
+/// A rule as a limit's message names it: `pred at file:line:col`.
+pub(crate) fn describe_rule(rule: &Rule) -> String {
+    match &rule.origin {
+        Some(origin) => format!("{} at {origin}", rule.pred().name),
+        None => format!("{} ({})", rule.pred().name, rule.head),
     }
 }
 

@@ -9,7 +9,7 @@ use crate::symbol::Symbol;
 use crate::term::Term;
 
 /// The source label of facts derived by forward chaining.
-pub const RULE_FIRED: &str = "Rule fired";
+pub const RULE_FIRED: &str = crate::source::RULE_FIRED;
 
 /// A source that gave a fact: its label (`Given`, `calendar`, `ConceptNet` …),
 /// and optionally a weight, a microtheory and the place it was written.

@@ -12,7 +12,7 @@ use crate::term::{is_symbol_char, looks_numeric, Decimal, Term};
 const MAX_DEPTH: usize = 512;
 
 /// The source label of facts before any `(source "…")`.
-pub const DEFAULT_SOURCE: &str = "Given";
+pub const DEFAULT_SOURCE: &str = crate::source::GIVEN;
 
 /// A term read from text, with where it starts.
 #[derive(Clone, Debug)]

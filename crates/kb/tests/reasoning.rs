@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use candor_kb::{read_term, Context, KbError, QueryOptions};
+use candor_kb::{read_term, Context, KbError, Limits, QueryOptions};
 
 fn kb(text: &str) -> Context {
     let mut kb = Context::new();
@@ -173,7 +173,10 @@ fn runaway_recursion_hits_a_limit_not_a_hang() {
     // Non-tabled growth: each call builds a bigger term.
     let kb = kb("(<- (grow ?x) (grow (s ?x)))");
     let options = QueryOptions {
-        max_steps: 50_000,
+        limits: Limits {
+            steps: 5_000,
+            ..Limits::default()
+        },
         ..QueryOptions::default()
     };
     let err = kb.query_with(&t("(grow z)"), &options).unwrap_err();
@@ -188,7 +191,7 @@ fn answer_limit_is_an_error() {
         ..QueryOptions::default()
     };
     let err = kb.query_with(&t("(n ?x)"), &options).unwrap_err();
-    assert!(err.to_string().contains("answer limit of 2"), "{err}");
+    assert!(err.to_string().contains("2 answers (limit)"), "{err}");
 }
 
 #[test]
