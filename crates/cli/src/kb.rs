@@ -2,8 +2,10 @@
 
 use std::path::PathBuf;
 
-use candor_kb::{read_term, Answer, Justified, Proof, Step, Term};
-use clap::Subcommand;
+use std::time::{Duration, Instant};
+
+use candor_kb::{read_term, Answer, Justified, Limits, Proof, QueryOptions, Step, Term};
+use clap::{Args, Subcommand};
 use serde_json::{json, Value};
 
 use crate::knowledge::load;
@@ -23,6 +25,8 @@ pub enum KbCommand {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Say why a fact holds (after forward chaining), or which premise is missing.
     Why {
@@ -35,6 +39,8 @@ pub enum KbCommand {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// Forward-chain to a fixpoint and print every derived fact with its justification.
     Derive {
@@ -47,16 +53,83 @@ pub enum KbCommand {
         /// Print only how many facts were derived.
         #[arg(long)]
         summary: bool,
+        #[command(flatten)]
+        limits: LimitArgs,
     },
+}
+
+/// How far reasoning may go before it stops with an error naming the limit
+/// and the rule that was growing (defaults: candor_kb::Limits).
+#[derive(Args, Debug, Clone)]
+pub struct LimitArgs {
+    /// Stop after this many seconds (default 60).
+    #[arg(long, value_name = "SECONDS")]
+    time_limit: Option<f64>,
+    /// Stop after trying this many goals (default 200000000).
+    #[arg(long, value_name = "N")]
+    step_limit: Option<u64>,
+    /// Stop after deriving (or tabling) this many facts (default 10000000).
+    #[arg(long, value_name = "N")]
+    fact_limit: Option<usize>,
+    /// Stop when the process uses this many megabytes (default 8192).
+    #[arg(long, value_name = "MB")]
+    memory_limit: Option<u64>,
+    /// Stop when rules nest this deeply (default 2000).
+    #[arg(long, value_name = "N")]
+    depth_limit: Option<usize>,
+}
+
+impl LimitArgs {
+    /// The limits given, the others at their defaults.
+    fn limits(&self) -> Result<Limits, String> {
+        let mut limits = Limits::default();
+        if let Some(seconds) = self.time_limit {
+            limits.time = Duration::try_from_secs_f64(seconds).map_err(|_| {
+                format!("--time-limit {seconds}: give a number of seconds, 0 or more")
+            })?;
+        }
+        if let Some(steps) = self.step_limit {
+            limits.steps = steps;
+        }
+        if let Some(facts) = self.fact_limit {
+            limits.facts = facts;
+        }
+        if let Some(mb) = self.memory_limit {
+            limits.memory = mb.saturating_mul(1 << 20);
+        }
+        if let Some(depth) = self.depth_limit {
+            limits.depth = depth;
+        }
+        Ok(limits)
+    }
+}
+
+/// `limits` with the time already spent since `start` taken off, so that two
+/// stages of one command share one time limit.
+fn remaining(limits: &Limits, start: Instant) -> Limits {
+    Limits {
+        time: limits.time.saturating_sub(start.elapsed()),
+        ..limits.clone()
+    }
 }
 
 /// Runs a `kb` subcommand.
 pub fn run(cmd: KbCommand) -> CmdResult {
     match cmd {
-        KbCommand::Query { files, query, json } => {
+        KbCommand::Query {
+            files,
+            query,
+            json,
+            limits,
+        } => {
+            let limits = limits.limits()?;
             let kb = load(&files)?;
             let goal = read_term(&query, "--query")?;
-            let answers = kb.query(&goal)?;
+            let options = QueryOptions {
+                limits,
+                ..QueryOptions::default()
+            };
+            let answers = kb.query_with(&goal, &options)?;
             if json {
                 let list: Vec<Value> = answers.iter().map(answer_json).collect();
                 println!(
@@ -69,11 +142,18 @@ pub fn run(cmd: KbCommand) -> CmdResult {
                 print_answers(&goal, &answers);
             }
         }
-        KbCommand::Why { files, fact, json } => {
+        KbCommand::Why {
+            files,
+            fact,
+            json,
+            limits,
+        } => {
+            let limits = limits.limits()?;
+            let start = Instant::now();
             let mut kb = load(&files)?;
-            kb.derive()?;
             let fact = read_term(&fact, "--fact")?;
-            match kb.why(&fact)? {
+            kb.derive_with(&limits)?;
+            match kb.why_with(&fact, &remaining(&limits, start))? {
                 Some(justified) if json => {
                     println!(
                         "{}",
@@ -88,7 +168,7 @@ pub fn run(cmd: KbCommand) -> CmdResult {
                     print!("{text}");
                 }
                 None => {
-                    let why_not = kb.why_not(&fact)?;
+                    let why_not = kb.why_not_with(&fact, &remaining(&limits, start))?;
                     if json {
                         let detail = why_not.as_ref().map(|w| {
                             json!({ "failed": w.failed.to_string(), "reason": w.reason,
@@ -113,9 +193,11 @@ pub fn run(cmd: KbCommand) -> CmdResult {
             files,
             json,
             summary,
+            limits,
         } => {
+            let limits = limits.limits()?;
             let mut kb = load(&files)?;
-            let report = kb.derive()?;
+            let report = kb.derive_with(&limits)?;
             if !json {
                 for rule in &report.backward_only {
                     eprintln!("left to backward chaining: {rule}");
