@@ -408,7 +408,27 @@ impl IndexBuilder {
         Ok(stats)
     }
 
+    /// Builds the index in memory: its bytes, which
+    /// [`Index::from_bytes`](crate::Index::from_bytes) opens, with no file.
+    pub fn to_bytes(self) -> Result<(Vec<u8>, IndexStats), CommonsenseError> {
+        let name = Path::new(MEMORY_NAME);
+        let (sink, stats) = self.encode(Sink::Memory(std::io::Cursor::new(Vec::new())), name)?;
+        match sink {
+            Sink::Memory(cursor) => Ok((cursor.into_inner(), stats)),
+            Sink::File(_) => Err(CommonsenseError::io(
+                name,
+                std::io::Error::other("the index was written to a file, not to memory"),
+            )),
+        }
+    }
+
     fn write_to(self, path: &Path) -> Result<IndexStats, CommonsenseError> {
+        let file = File::create(path).map_err(|e| CommonsenseError::io(path, e))?;
+        self.encode(Sink::File(file), path).map(|(_, stats)| stats)
+    }
+
+    /// Encodes the index into `sink`; `path` names it in errors.
+    fn encode(self, sink: Sink, path: &Path) -> Result<(Sink, IndexStats), CommonsenseError> {
         let IndexBuilder {
             shared,
             labels,
@@ -464,8 +484,7 @@ impl IndexBuilder {
             }
             drop(relation);
 
-            let file = File::create(path).map_err(|e| CommonsenseError::io(path, e))?;
-            let mut out = SectionWriter::new(scope, file, path)?;
+            let mut out = SectionWriter::new(scope, sink, path)?;
             out.section(Section::ConceptOffsets, |w| w.u64s(&key_offsets))?;
             out.section(Section::ConceptBytes, |w| w.bytes(&key_bytes))?;
             let relations = shared
@@ -534,13 +553,16 @@ impl IndexBuilder {
                 pool: pool.entries.len() as u32,
                 ..Header::default()
             };
-            let bytes = out.finish(&mut header)?;
-            Ok(IndexStats {
-                concepts: concept_count as u64,
-                edges: edges.len() as u64,
-                relations: relation_order.len() as u64,
-                bytes,
-            })
+            let (sink, bytes) = out.finish(&mut header)?;
+            Ok((
+                sink,
+                IndexStats {
+                    concepts: concept_count as u64,
+                    edges: edges.len() as u64,
+                    relations: relation_order.len() as u64,
+                    bytes,
+                },
+            ))
         })
     }
 }
@@ -643,9 +665,50 @@ fn string_table<'a>(names: impl Iterator<Item = &'a [u8]>) -> (Vec<u64>, Vec<u8>
 /// How many bytes the writer gathers before handing them to be written.
 const WRITE_BUFFER: usize = 1 << 22;
 
-/// What the writing thread hands back: the file, the crc of every byte it
+/// The name errors give an index built in memory.
+pub(crate) const MEMORY_NAME: &str = "<commonsense index in memory>";
+
+/// Where an index is written: a file, or memory.
+enum Sink {
+    File(File),
+    Memory(std::io::Cursor<Vec<u8>>),
+}
+
+impl Sink {
+    fn write_all(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        match self {
+            Sink::File(file) => file.write_all(bytes),
+            Sink::Memory(cursor) => cursor.write_all(bytes),
+        }
+    }
+
+    /// Asks the kernel to start writing a file's new bytes out (see `writeback`).
+    fn start_writeback(&self, offset: u64, len: usize) {
+        if let Sink::File(file) = self {
+            writeback::start(file, offset, len);
+        }
+    }
+
+    /// Writes the header over the placeholder at the start, and makes a
+    /// file durable.
+    fn finish(&mut self, header: &[u8]) -> std::io::Result<()> {
+        match self {
+            Sink::File(file) => {
+                file.seek(SeekFrom::Start(0))?;
+                file.write_all(header)?;
+                file.sync_all()
+            }
+            Sink::Memory(cursor) => {
+                cursor.seek(SeekFrom::Start(0))?;
+                cursor.write_all(header)
+            }
+        }
+    }
+}
+
+/// What the writing thread hands back: the sink, the crc of every byte it
 /// wrote, and its first error.
-type Written = (File, crc32fast::Hasher, std::io::Result<()>);
+type Written = (Sink, crc32fast::Hasher, std::io::Result<()>);
 
 /// Writes sections one after another, keeping the section table. The bytes
 /// go in buffers to a thread of their own, which checksums and writes them,
@@ -663,7 +726,7 @@ struct SectionWriter<'p, 'scope> {
 impl<'p, 'scope> SectionWriter<'p, 'scope> {
     fn new<'env>(
         scope: &'scope std::thread::Scope<'scope, 'env>,
-        mut file: File,
+        mut file: Sink,
         path: &'p Path,
     ) -> Result<SectionWriter<'p, 'scope>, CommonsenseError> {
         file.write_all(&[0u8; HEADER_LEN])
@@ -678,7 +741,7 @@ impl<'p, 'scope> SectionWriter<'p, 'scope> {
                 if result.is_ok() {
                     crc.update(&buffer);
                     result = file.write_all(&buffer);
-                    writeback::start(&file, written_to, buffer.len());
+                    file.start_writeback(written_to, buffer.len());
                     written_to += buffer.len() as u64;
                 }
                 buffer.clear();
@@ -749,7 +812,7 @@ impl<'p, 'scope> SectionWriter<'p, 'scope> {
         Ok(())
     }
 
-    fn finish(mut self, header: &mut Header) -> Result<u64, CommonsenseError> {
+    fn finish(mut self, header: &mut Header) -> Result<(Sink, u64), CommonsenseError> {
         self.flush()?;
         let SectionWriter {
             full,
@@ -769,10 +832,8 @@ impl<'p, 'scope> SectionWriter<'p, 'scope> {
         header.data_crc = crc.finalize();
         header.sections = sections;
         header.header_crc = header.compute_crc();
-        file.seek(SeekFrom::Start(0)).map_err(io)?;
-        file.write_all(&header.encode()).map_err(io)?;
-        file.sync_all().map_err(io)?;
-        Ok(header.file_len)
+        file.finish(&header.encode()).map_err(io)?;
+        Ok((file, header.file_len))
     }
 }
 

@@ -210,6 +210,15 @@ pub fn import_conceptnet(
     summary
 }
 
+/// The bundled subset as an index in memory: no file is written or left
+/// behind. What a session uses when no index file is given.
+pub fn bundled_index() -> Result<crate::Index, CommonsenseError> {
+    let mut builder = IndexBuilder::new();
+    import_bundled(&mut builder)?;
+    let (bytes, _) = builder.to_bytes()?;
+    crate::Index::from_bytes(bytes)
+}
+
 /// Imports the bundled subset.
 pub fn import_bundled(builder: &mut IndexBuilder) -> Result<ImportSummary, CommonsenseError> {
     let options = ImportOptions {

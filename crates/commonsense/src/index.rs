@@ -19,6 +19,20 @@ use crate::format::{
     EdgeRecord, Header, Section, EDGE_LEN, HEADER_LEN, MAGIC, NONE, SECTION_COUNT, VERSION,
 };
 
+/// The error for bytes too short to hold a header: a truncated index when
+/// they start like one.
+fn short(path: PathBuf, start: &[u8], len: u64) -> CommonsenseError {
+    if start.len() >= 8 && start[..8] == MAGIC {
+        CommonsenseError::Truncated {
+            path,
+            expected: HEADER_LEN as u64,
+            found: len,
+        }
+    } else {
+        CommonsenseError::NotAnIndex { path }
+    }
+}
+
 /// A concept's number in one index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ConceptId(pub u32);
@@ -77,9 +91,26 @@ pub struct EdgeDetails<'i> {
     pub surface_end: Option<&'i str>,
 }
 
-/// The concept map's bytes, shared with the mapping.
+/// An index's bytes: a read-only mapping of its file, or bytes built in memory.
+enum Bytes {
+    Mapped(Mmap),
+    Owned(Vec<u8>),
+}
+
+impl std::ops::Deref for Bytes {
+    type Target = [u8];
+
+    fn deref(&self) -> &[u8] {
+        match self {
+            Bytes::Mapped(map) => map,
+            Bytes::Owned(bytes) => bytes,
+        }
+    }
+}
+
+/// The concept map's bytes, shared with the index's.
 struct FstBytes {
-    map: Arc<Mmap>,
+    map: Arc<Bytes>,
     range: Range<usize>,
 }
 
@@ -89,10 +120,10 @@ impl AsRef<[u8]> for FstBytes {
     }
 }
 
-/// An open index file.
+/// An open index: a mapped file, or bytes in memory.
 pub struct Index {
     path: PathBuf,
-    map: Arc<Mmap>,
+    map: Arc<Bytes>,
     header: Header,
     sections: [Range<usize>; SECTION_COUNT],
     concepts: fst::Map<FstBytes>,
@@ -123,20 +154,30 @@ impl Index {
             let mut start = Vec::new();
             std::io::Read::read_to_end(&mut std::io::Read::take(&file, 8), &mut start)
                 .map_err(|e| CommonsenseError::io(&path, e))?;
-            return Err(if start.len() == 8 && start == MAGIC {
-                CommonsenseError::Truncated {
-                    path,
-                    expected: HEADER_LEN as u64,
-                    found: len,
-                }
-            } else {
-                CommonsenseError::NotAnIndex { path }
-            });
+            return Err(short(path, &start, len));
         }
         // SAFETY: the mapping is read-only and every read of it is bounds-checked;
         // like any mmap reader, we rely on nobody truncating the file while it is open.
         let map = unsafe { Mmap::map(&file) }.map_err(|e| CommonsenseError::io(&path, e))?;
-        let map = Arc::new(map);
+        Index::from_storage(path, Bytes::Mapped(map))
+    }
+
+    /// Opens and checks an index held in memory, such as
+    /// [`IndexBuilder::to_bytes`](crate::IndexBuilder::to_bytes) gives or
+    /// [`bundled_index`](crate::bundled_index) builds. Errors name it as
+    /// `<commonsense index in memory>`.
+    pub fn from_bytes(bytes: Vec<u8>) -> Result<Index, CommonsenseError> {
+        let path = PathBuf::from(crate::builder::MEMORY_NAME);
+        if bytes.len() < HEADER_LEN {
+            return Err(short(path, &bytes, bytes.len() as u64));
+        }
+        Index::from_storage(path, Bytes::Owned(bytes))
+    }
+
+    /// Checks the header and sections of an index's bytes.
+    fn from_storage(path: PathBuf, bytes: Bytes) -> Result<Index, CommonsenseError> {
+        let len = bytes.len() as u64;
+        let map = Arc::new(bytes);
         let header_bytes: &[u8; HEADER_LEN] = map
             .get(..HEADER_LEN)
             .and_then(|b| b.try_into().ok())
@@ -261,7 +302,8 @@ impl Index {
         Ok(())
     }
 
-    /// The file this index was opened from.
+    /// The file this index was opened from (`<commonsense index in memory>`
+    /// for one opened from bytes).
     pub fn file(&self) -> &Path {
         &self.path
     }
@@ -526,4 +568,58 @@ impl Index {
 /// A little-endian u64 from exactly eight bytes (0 from any other length).
 fn le_u64(bytes: &[u8]) -> u64 {
     bytes.try_into().map_or(0, u64::from_le_bytes)
+}
+
+#[cfg(test)]
+mod memory_tests {
+    use super::*;
+    use crate::conceptnet::{bundled_index, import_bundled};
+    use crate::IndexBuilder;
+
+    #[test]
+    fn the_bundled_index_in_memory_answers_like_its_file() {
+        let in_memory = bundled_index().unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("core.idx");
+        let mut builder = IndexBuilder::new();
+        import_bundled(&mut builder).unwrap();
+        builder.write(&path).unwrap();
+        let on_disk = Index::open(&path).unwrap();
+        in_memory.verify().unwrap();
+        assert_eq!(in_memory.concept_count(), on_disk.concept_count());
+        assert_eq!(in_memory.edge_count(), on_disk.edge_count());
+        assert_eq!(std::fs::read(&path).unwrap(), {
+            let mut builder = IndexBuilder::new();
+            import_bundled(&mut builder).unwrap();
+            builder.to_bytes().unwrap().0
+        });
+        let wednesday = in_memory.concept("Wednesday").unwrap();
+        let weekday = in_memory.concept("weekday").unwrap();
+        assert!(in_memory
+            .isa_closure(wednesday, 2)
+            .unwrap()
+            .iter()
+            .any(|(c, _)| *c == weekday));
+        assert_eq!(in_memory.file(), Path::new("<commonsense index in memory>"));
+    }
+
+    #[test]
+    fn bad_bytes_are_named_errors() {
+        assert!(matches!(
+            Index::from_bytes(b"not an index".to_vec()),
+            Err(CommonsenseError::NotAnIndex { .. })
+        ));
+        let mut builder = IndexBuilder::new();
+        import_bundled(&mut builder).unwrap();
+        let (bytes, _) = builder.to_bytes().unwrap();
+        let cut = bytes[..bytes.len() - 1].to_vec();
+        assert!(matches!(
+            Index::from_bytes(cut),
+            Err(CommonsenseError::Truncated { .. })
+        ));
+        assert!(matches!(
+            Index::from_bytes(bytes[..40].to_vec()),
+            Err(CommonsenseError::Truncated { .. })
+        ));
+    }
 }

@@ -2,7 +2,7 @@
 //! looks concepts up in.
 //!
 //! It owns the ConceptNet 5 assertion importer (`conceptnet`), the WordNet 3.0
-//! importer (`wordnet`), the single-file memory-mapped index (`IndexBuilder`
+//! importer (`wordnet`), the single-file index (`IndexBuilder`
 //! writes it, `Index` reads it), look-ups of a concept's edges, its `IsA`
 //! closure and paths between concepts (`search`), merging indexes
 //! (`IndexBuilder::add_index`), and the mapping of edges to kb facts with
@@ -11,14 +11,12 @@
 //! It does not own reasoning over those facts (candor-kb, candor-explain) nor
 //! the bundled subset's content (`knowledge/commonsense/conceptnet-core.csv`).
 //!
+//! An index opens from its file (`Index::open`, memory-mapped) or from bytes
+//! (`Index::from_bytes`, such as `IndexBuilder::to_bytes` gives);
+//! `bundled_index` builds the bundled subset in memory, with no file.
+//!
 //! ```
-//! use candor_commonsense::{import_bundled, Index, IndexBuilder};
-//! let dir = tempfile::tempdir().unwrap();
-//! let path = dir.path().join("core.idx");
-//! let mut builder = IndexBuilder::new();
-//! import_bundled(&mut builder).unwrap();
-//! builder.write(&path).unwrap();
-//! let index = Index::open(&path).unwrap();
+//! let index = candor_commonsense::bundled_index().unwrap();
 //! let wednesday = index.concept("Wednesday").unwrap();
 //! let weekday = index.concept("weekday").unwrap();
 //! assert!(index.isa_closure(wednesday, 2).unwrap().iter().any(|(c, _)| *c == weekday));
@@ -42,8 +40,8 @@ mod writeback;
 pub use builder::{IndexBuilder, IndexStats, NewEdge};
 pub use concept::{concept_key, split_key, ConceptUri, PartOfSpeech};
 pub use conceptnet::{
-    import_bundled, import_conceptnet, import_conceptnet_reader, ImportOptions, ImportSummary,
-    Languages, LineProblem, BUNDLED_CONCEPTNET, CONCEPTNET_LABEL,
+    bundled_index, import_bundled, import_conceptnet, import_conceptnet_reader, ImportOptions,
+    ImportSummary, Languages, LineProblem, BUNDLED_CONCEPTNET, CONCEPTNET_LABEL,
 };
 pub use error::CommonsenseError;
 pub use facts::{assert_facts, symbol_text, CommonsenseFact, ConceptNames};
