@@ -39,23 +39,15 @@
 //!
 //! ```
 //! # use std::sync::Arc;
-//! # use candor_commonsense::{import_bundled, Index, IndexBuilder};
-//! use candor_explain::{Explainer, Outcome, PlanContext};
+//! use candor_explain::{task_knowledge, Explainer, Outcome, PlanContext};
 //! # let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../");
-//! # let dir = tempfile::tempdir().unwrap();
-//! # let path = dir.path().join("core.idx");
-//! # let mut builder = IndexBuilder::new();
-//! # import_bundled(&mut builder).unwrap();
-//! # builder.write(&path).unwrap();
-//! let index = Arc::new(Index::open(&path).unwrap());
-//! let lexicon = candor_dialogue::Lexicon::load_knowledge_dir(
-//!     format!("{root}knowledge/pill-sorting")).unwrap();
+//! let index = Arc::new(candor_commonsense::bundled_index().unwrap());
+//! let folder = candor_kb::KnowledgeDir::open(format!("{root}knowledge/pill-sorting")).unwrap();
+//! let lexicon = candor_dialogue::Lexicon::load_knowledge_dir(folder.dir()).unwrap();
 //! let explainer = Explainer::new(index, lexicon).unwrap();
-//! let mut kb = candor_kb::Context::new();
-//! for file in ["knowledge/pill-sorting/vocabulary.krf",
-//!              "knowledge/pill-sorting/medication-rules.krf", "scenarios/paper/state8.krf"] {
-//!     kb.load_file(format!("{root}{file}")).unwrap();
-//! }
+//! // The task's facts and rules (the manifest's `task` files), then the case.
+//! let mut kb = task_knowledge(&folder).unwrap();
+//! kb.load_file(format!("{root}scenarios/paper/state8.krf")).unwrap();
 //! let query = candor_kb::read_term("(onDate Levodopa Wednesday)", "<doc>").unwrap();
 //! let answers = explainer.explain(&Arc::new(kb), &query, &PlanContext::new(), 3).unwrap();
 //! let Outcome::Justified(explanations) = &answers[0].outcome else { panic!() };
@@ -83,4 +75,7 @@ pub use explainer::{Explained, Explainer, Explanation, MissingPremise, Outcome};
 pub use help::HelpAnswer;
 pub use judge::Verdict;
 pub use plan::{Alternative, HelpJustification, PlanContext};
-pub use rules::{ExplanationRules, LookupBounds, BUNDLED_ORIGIN, BUNDLED_RULES};
+pub use rules::{
+    task_knowledge, ExplanationRules, LookupBounds, BUNDLED_ORIGIN, BUNDLED_RULES, RULES_ROLE,
+    TASK_ROLE,
+};

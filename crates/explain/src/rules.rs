@@ -17,6 +17,20 @@ pub const BUNDLED_RULES: &str =
 /// Where the bundled rules come from, as errors name them.
 pub const BUNDLED_ORIGIN: &str = "knowledge/pill-sorting/explanation-rules.krf";
 
+/// The role of the explanation rules file in a knowledge folder's `manifest.krf`.
+pub const RULES_ROLE: &str = "explanation";
+
+/// The role of the files a case is explained over (the task's facts and
+/// rules) in a knowledge folder's `manifest.krf`: `candor explain` and the
+/// agent's "Why?" both load these, so they reason over the same facts.
+pub const TASK_ROLE: &str = "task";
+
+/// The task knowledge of a knowledge folder (the files of [`TASK_ROLE`]) in
+/// one new context, for a case to be loaded into a child of.
+pub fn task_knowledge(dir: &candor_kb::KnowledgeDir) -> Result<candor_kb::Context, ExplainError> {
+    Ok(dir.context(&[TASK_ROLE])?)
+}
+
 /// The microtheory of rules that restate case facts in the explanation vocabulary.
 const VOCABULARY: &str = "ExplanationVocabulary";
 /// The microtheory of commonsense rules and constraints chained forward.
@@ -78,6 +92,12 @@ impl ExplanationRules {
     /// The rules bundled with Candor.
     pub fn bundled() -> Result<ExplanationRules, ExplainError> {
         ExplanationRules::from_krf(BUNDLED_RULES, BUNDLED_ORIGIN)
+    }
+
+    /// Reads the rules of a knowledge folder: its file with the manifest role
+    /// [`RULES_ROLE`].
+    pub fn load_dir(dir: &candor_kb::KnowledgeDir) -> Result<ExplanationRules, ExplainError> {
+        ExplanationRules::load_file(dir.file(RULES_ROLE)?)
     }
 
     /// Reads the rules from a `.krf` file.

@@ -138,7 +138,10 @@ fn prefer(case: &mut Context, preference: &Term) -> Result<(), ExplainError> {
         }
     }
     if !case.contains(preference) {
-        case.assert(preference.clone(), Source::labelled(candor_kb::source::GIVEN_PREFERENCE))?;
+        case.assert(
+            preference.clone(),
+            Source::labelled(candor_kb::source::GIVEN_PREFERENCE),
+        )?;
     }
     Ok(())
 }

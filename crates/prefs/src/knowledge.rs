@@ -6,12 +6,19 @@ use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::Arc;
 
-use candor_kb::{Context, Pred, Symbol, Term};
+use candor_kb::{Context, KnowledgeDir, Pred, Symbol, Term};
 use rustc_hash::FxHashMap;
 
 use crate::error::PrefsError;
 
-/// The files of the pill-sorting domain the reasoner loads, in order.
+/// The role, in a knowledge folder's `manifest.krf`, of the files the
+/// reasoner loads (the vocabulary, the lexicon, the medication and HTN rules
+/// and `preferences.krf`, in the pill-sorting folder).
+pub const KNOWLEDGE_ROLE: &str = "preferences";
+
+/// The pill-sorting folder's files of [`KNOWLEDGE_ROLE`], for callers not yet
+/// reading the manifest (`candor prefs`, the learning tests); a test keeps
+/// it equal to the manifest. New code asks [`KnowledgeDir::files`].
 pub const DOMAIN_FILES: [&str; 5] = [
     "vocabulary.krf",
     "lexicon.krf",
@@ -49,13 +56,15 @@ pub struct PrefsKnowledge {
 }
 
 impl PrefsKnowledge {
-    /// Loads the domain files of `dir` (see [`DOMAIN_FILES`]).
+    /// Loads the files of the knowledge folder `dir` whose manifest role is
+    /// [`KNOWLEDGE_ROLE`].
     pub fn load_dir(dir: impl AsRef<Path>) -> Result<PrefsKnowledge, PrefsError> {
-        let mut kb = Context::new();
-        for file in DOMAIN_FILES {
-            kb.load_file(dir.as_ref().join(file))?;
-        }
-        PrefsKnowledge::from_context(Arc::new(kb))
+        PrefsKnowledge::load(&KnowledgeDir::open(dir)?)
+    }
+
+    /// Loads the files of an open knowledge folder whose role is [`KNOWLEDGE_ROLE`].
+    pub fn load(dir: &KnowledgeDir) -> Result<PrefsKnowledge, PrefsError> {
+        PrefsKnowledge::from_context(Arc::new(dir.context(&[KNOWLEDGE_ROLE])?))
     }
 
     /// Reads the reasoner's facts from a context that holds the domain knowledge.
@@ -229,6 +238,15 @@ mod tests {
         let mut kb = Context::new();
         kb.load_str(text, "<test>")?;
         PrefsKnowledge::from_context(Arc::new(kb))
+    }
+
+    #[test]
+    fn the_domain_files_are_the_manifests_preferences_files() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
+        let folder = KnowledgeDir::open(dir).unwrap();
+        let listed: Vec<std::path::PathBuf> =
+            DOMAIN_FILES.iter().map(|f| folder.dir().join(f)).collect();
+        assert_eq!(folder.files(KNOWLEDGE_ROLE).unwrap(), listed);
     }
 
     const BASE: &str = "(analogyConfidenceThreshold 0.6) (populationPoolWeight 0.8)

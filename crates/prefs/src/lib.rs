@@ -55,7 +55,7 @@ pub use episode::{
 };
 pub use error::PrefsError;
 pub use file_store::FileStore;
-pub use knowledge::{PrefsKnowledge, SortOrderSign, DOMAIN_FILES};
+pub use knowledge::{PrefsKnowledge, SortOrderSign, DOMAIN_FILES, KNOWLEDGE_ROLE};
 pub use pools::{OwnerPools, Reminder};
 pub use reasoner::{
     Forgetting, Hypothesis, Question, Reasoner, SourceExplanation, Statement, POPULATION,

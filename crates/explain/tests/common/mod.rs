@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
 
-use candor_commonsense::{import_bundled, Index, IndexBuilder};
+use candor_commonsense::Index;
 use candor_dialogue::Lexicon;
 use candor_explain::{Explainer, PlanContext};
 use candor_kb::{read_term, Context, Term};
@@ -18,19 +18,10 @@ pub fn term(text: &str) -> Term {
     read_term(text, "<test>").unwrap()
 }
 
-/// The bundled commonsense subset as an index, built once per test binary.
+/// The bundled commonsense subset as an index in memory, built once per test binary.
 pub fn index() -> Arc<Index> {
-    static INDEX: OnceLock<(tempfile::TempDir, Arc<Index>)> = OnceLock::new();
-    let (_, index) = INDEX.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("core.idx");
-        let mut builder = IndexBuilder::new();
-        import_bundled(&mut builder).unwrap();
-        builder.write(&path).unwrap();
-        let index = Arc::new(Index::open(&path).unwrap());
-        (dir, index)
-    });
-    Arc::clone(index)
+    static INDEX: OnceLock<Arc<Index>> = OnceLock::new();
+    Arc::clone(INDEX.get_or_init(|| Arc::new(candor_commonsense::bundled_index().unwrap())))
 }
 
 /// The explainer with the bundled rules and the pill-sorting lexicon.
@@ -41,13 +32,8 @@ pub fn explainer() -> Explainer {
 
 /// The domain and a case file.
 pub fn case(file: &str) -> Arc<Context> {
-    let mut kb = Context::new();
-    for domain in [
-        "knowledge/pill-sorting/vocabulary.krf",
-        "knowledge/pill-sorting/medication-rules.krf",
-    ] {
-        kb.load_file(repo(domain)).unwrap();
-    }
+    let folder = candor_kb::KnowledgeDir::open(repo("knowledge/pill-sorting")).unwrap();
+    let mut kb = candor_explain::task_knowledge(&folder).unwrap();
     kb.load_file(repo(file)).unwrap();
     Arc::new(kb)
 }
