@@ -444,7 +444,10 @@ mod tests {
 
     #[test]
     fn public_clock_readers_agree() {
-        assert_eq!(clock_hour("8:30pm"), Some(Term::Dec(Decimal::new(20.5).unwrap())));
+        assert_eq!(
+            clock_hour("8:30pm"),
+            Some(Term::Dec(Decimal::new(20.5).unwrap()))
+        );
         assert_eq!(clock_time("8:30pm"), Some((20, 30)));
         assert_eq!(clock_time("noon"), Some((12, 0)));
         assert_eq!(clock_time("25:00"), None);
@@ -454,7 +457,10 @@ mod tests {
     fn public_arithmetic_reports_what_it_cannot_do() {
         let one = Term::Int(1);
         let word = Term::sym("one");
-        assert_eq!(arithmetic(Operation::Sum, [Some(&one), None, None]), Arithmetic::Unbound);
+        assert_eq!(
+            arithmetic(Operation::Sum, [Some(&one), None, None]),
+            Arithmetic::Unbound
+        );
         assert_eq!(
             arithmetic(Operation::Sum, [Some(&one), Some(&word), None]),
             Arithmetic::NotANumber(1)
