@@ -157,6 +157,11 @@ impl Context {
             };
             loop {
                 report.rounds += 1;
+                // A round can be long with few steps (copying terms that grow
+                // every round), so each round reads the clock.
+                if let Err(limit) = budget.check() {
+                    return Err(stop(limit, &grown));
+                }
                 let mut derived: Vec<(usize, Vec<(Term, Justification)>)> = Vec::new();
                 for (i, rule) in stratum.iter().enumerate() {
                     if skipped.contains(&i) {
