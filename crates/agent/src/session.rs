@@ -21,7 +21,7 @@ use crate::error::AgentError;
 use crate::grid::Grid;
 use crate::hooks::{ExplainRequest, ExplanationOut, Hooks, PlanOutcome};
 use crate::learning::Learning;
-use crate::protocol::{parse_event, Action, Event, EventKind, Point};
+use crate::protocol::{Action, BadLine, Event, EventKind, EventLines, Point};
 use crate::speech::{text_of, Phrases};
 use crate::store::{preference_key, LogKind, PersonId, Provenance, UserStore};
 
@@ -100,6 +100,8 @@ pub struct Session {
     said_done: bool,
     /// What opening the session had to report, said with the first event's actions.
     at_open: Vec<Action>,
+    /// The event lines read so far, for checking each line's time.
+    lines: EventLines,
 }
 
 /// Files of the domain folder that are not about the task itself: the words
@@ -208,6 +210,7 @@ impl Session {
             reported_unavailable: Vec::new(),
             said_done: false,
             at_open: Vec::new(),
+            lines: EventLines::new(),
         };
         session.load_stored_preferences()?;
         let mut at_open = Vec::new();
@@ -315,19 +318,31 @@ impl Session {
         self.grid.draw(&day, &initials)
     }
 
-    /// Handles one event line (numbered from 1): a malformed line gets an
-    /// error action and the session goes on.
+    /// Handles one event line (numbered from 1): a malformed line, or one
+    /// whose time is absurd or goes back, gets an error action and the
+    /// session goes on.
     pub fn handle_line(&mut self, text: &str, line: usize) -> Vec<Action> {
-        match parse_event(text, line) {
+        match self.lines.read(text, line) {
             Ok(event) => self.handle(&event),
-            Err(error) => {
-                self.log(LogKind::Event, None, text);
-                let mut actions = std::mem::take(&mut self.at_open);
-                actions.push(error.to_action());
-                self.log_actions(&mut actions);
-                actions
-            }
+            Err(error) => self.handle_bad_line(&error, text),
         }
+    }
+
+    /// Handles one event line given as bytes, which may not be UTF-8.
+    pub fn handle_line_bytes(&mut self, bytes: &[u8], line: usize) -> Vec<Action> {
+        match self.lines.read_bytes(bytes, line) {
+            Ok(event) => self.handle(&event),
+            Err(error) => self.handle_bad_line(&error, &String::from_utf8_lossy(bytes)),
+        }
+    }
+
+    /// Answers a line that is not an event with its error action; `text` is logged.
+    fn handle_bad_line(&mut self, error: &BadLine, text: &str) -> Vec<Action> {
+        self.log(LogKind::Event, None, text);
+        let mut actions = std::mem::take(&mut self.at_open);
+        actions.push(error.to_action());
+        self.log_actions(&mut actions);
+        actions
     }
 
     /// Handles one event and returns what the robot does.

@@ -5,6 +5,10 @@
 //! fields with the same value (fields it leaves out are not checked); an
 //! expected `traceLabels` list must all appear among the action's trace
 //! labels.
+//!
+//! Each scenario is its own person in the user database, named after it
+//! (`paper/state8` is `paper-state8`), as README's commands name them: a
+//! preference one scenario teaches is then never in force in another.
 
 mod common;
 
@@ -56,6 +60,17 @@ fn matches(expected: &Value, actual: &Value) -> Result<(), String> {
     Ok(())
 }
 
+/// The person a scenario is in the user database: its path under
+/// `scenarios/` with `-` for `/`, such as `paper-state8`.
+fn person_of(events: &Path) -> String {
+    events
+        .strip_prefix(common::scenario(""))
+        .unwrap_or(events)
+        .to_string_lossy()
+        .trim_end_matches(".events.jsonl")
+        .replace(['/', '\\'], "-")
+}
+
 fn play(events: &Path) -> Result<(), String> {
     let name = events
         .to_string_lossy()
@@ -76,7 +91,7 @@ fn play(events: &Path) -> Result<(), String> {
         knowledge_dir: common::knowledge(),
         case,
         db: Some(dir.path().join("users.db")),
-        person: "user".into(),
+        person: person_of(events),
     };
     let mut session = Session::open(&config, hooks).map_err(|e| e.to_string())?;
     let mut actual = Vec::new();
