@@ -206,11 +206,19 @@ fn print_answer(answer: &Explained) {
         Outcome::Justified(explanations) => {
             for (n, explanation) in explanations.iter().enumerate() {
                 let score = &explanation.score;
+                // The trace shows the chain's facts and, beside them, looked-up
+                // commonsense for context: say both, so the count is what is printed.
+                let context = explanation.trace.lines.len().saturating_sub(score.facts);
                 println!(
-                    "\nExplanation {} of {}: {} facts, reliability {:.2}{}",
+                    "\nExplanation {} of {}: {} facts in the chain{}, reliability {:.2}{}",
                     n + 1,
                     explanations.len(),
                     score.facts,
+                    if context > 0 {
+                        format!(" and {context} commonsense facts beside them")
+                    } else {
+                        String::new()
+                    },
                     score.reliability,
                     if score.through_deciding_preference {
                         ", through the deciding preference"

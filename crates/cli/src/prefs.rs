@@ -18,8 +18,8 @@ use crate::knowledge::bundled_dir;
 pub enum PrefsCommand {
     /// List a person's preferences, each with its source and why it is held.
     Show {
-        /// The person.
-        #[arg(long)]
+        /// The person's name in the user database.
+        #[arg(long = "person", alias = "user", value_name = "PERSON")]
         user: String,
         /// The user database, as `candor run` and `chat` use it (default:
         /// $XDG_DATA_HOME/candor/users.db); a `.krf` file is read as a
@@ -36,8 +36,8 @@ pub enum PrefsCommand {
     /// Forget one preference, the cases that showed it and what was inferred
     /// from them; print all that, what was withdrawn with it and what must be re-planned.
     Forget {
-        /// The person.
-        #[arg(long)]
+        /// The person's name in the user database.
+        #[arg(long = "person", alias = "user", value_name = "PERSON")]
         user: String,
         /// The preference, such as '(prefers user (sortOrder byDay))'.
         pref: String,

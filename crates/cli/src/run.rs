@@ -4,6 +4,7 @@
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
+use candor_agent::protocol::raw_lines;
 use candor_agent::{store, Action, Hooks, Session, SessionConfig};
 use clap::Args;
 
@@ -114,12 +115,11 @@ pub fn run(args: RunArgs) -> CmdResult {
     )?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    for (i, line) in input.lines().enumerate() {
-        let line = line.map_err(|e| format!("{}: line {}: {e}", args.events, i + 1))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        for action in session.handle_line(&line, i + 1) {
+    // Lines are read as bytes: a line that is not UTF-8 is that line's
+    // error, not the end of the session.
+    for item in raw_lines(input) {
+        let (line, bytes) = item.map_err(|e| format!("{}: {e}", args.events))?;
+        for action in session.handle_line_bytes(&bytes, line) {
             let text = if args.json {
                 action.to_json_line()
             } else {
@@ -158,11 +158,11 @@ mod tests {
         );
         let error = Action::Error {
             line: Some(3),
-            message: "line 3: not an event".into(),
+            message: "not an event: missing field `med`".into(),
         };
         assert_eq!(
             readable(&error),
-            "error at event line 3: line 3: not an event"
+            "error at event line 3: not an event: missing field `med`"
         );
     }
 }

@@ -78,10 +78,15 @@ fn a_two_week_organizer_is_fourteen_days_of_facts() {
     );
     let case = dir.path().join("two-weeks.krf");
     std::fs::write(&case, CASE).unwrap();
-    let (case, knowledge) = (case.to_str().unwrap(), knowledge.to_str().unwrap());
+    let db = dir.path().join("users.db");
+    let (case, knowledge, db) = (
+        case.to_str().unwrap(),
+        knowledge.to_str().unwrap(),
+        db.to_str().unwrap(),
+    );
 
     let (ok, out, err) = candor(
-        &["run", case, "--knowledge", knowledge],
+        &["run", case, "--knowledge", knowledge, "--db", db],
         "{\"t\": 30, \"event\": \"hesitated\", \"seconds\": 16}\n",
     );
     assert!(ok, "{err}");

@@ -62,13 +62,17 @@ fn edges_carry_the_wordnet_label_part_of_speech_and_gloss() {
     assert_eq!(edge.weight, 2.0);
 }
 
+// Ignored, not silently passed, where WordNet is absent: `.ci/run` installs
+// it and runs this test with `--ignored`.
 #[test]
+#[ignore = "needs WordNet 3.0 in /usr/share/wordnet (apt-get install wordnet-base); run with --ignored"]
 fn debian_wordnet_takes_wednesday_to_weekday_and_pill_to_medicine() {
     let folder = Path::new("/usr/share/wordnet");
-    if !folder.join("data.noun").exists() {
-        eprintln!("skipped: /usr/share/wordnet is not installed (apt-get install wordnet-base)");
-        return;
-    }
+    assert!(
+        folder.join("data.noun").exists(),
+        "{}/data.noun is missing: install WordNet 3.0 with apt-get install wordnet-base",
+        folder.display()
+    );
     let dir = tempfile::tempdir().unwrap();
     let mut builder = IndexBuilder::new();
     let summary = import_wordnet(folder, &mut builder).unwrap();

@@ -18,7 +18,7 @@ const WEEK: f64 = 7.0 * 86_400.0;
 /// The paper's correction, as the reasoner stores it.
 const CORRECTION: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../scenarios/correction/levodopa-right-before.episode.krf"
+    "/../../scenarios/correction/levodopa-right-before.episode"
 );
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -487,8 +487,8 @@ mod tests {
 
     fn levodopa_correction() -> Episode {
         Episode::parse_krf(
-            include_str!("../../../scenarios/correction/levodopa-right-before.episode.krf"),
-            "levodopa-right-before.episode.krf",
+            include_str!("../../../scenarios/correction/levodopa-right-before.episode"),
+            "levodopa-right-before.episode",
         )
         .unwrap()
     }

@@ -19,10 +19,9 @@ pub fn term(text: &str) -> Term {
 }
 
 /// Last week's correction: Levodopa immediately before physical therapy,
-/// not one slot before (scenarios/correction/levodopa-right-before.episode.krf).
+/// not one slot before (scenarios/correction/levodopa-right-before.episode).
 pub fn levodopa_correction(person: &str) -> Episode {
-    let mut e =
-        Episode::parse_krf(LEVODOPA_CORRECTION, "levodopa-right-before.episode.krf").unwrap();
+    let mut e = Episode::parse_krf(LEVODOPA_CORRECTION, "levodopa-right-before.episode").unwrap();
     e.name = format!("{person}-week1-correction");
     e.person = person.into();
     e.at = WEEK1;
@@ -32,5 +31,5 @@ pub fn levodopa_correction(person: &str) -> Episode {
 /// The paper's correction, as stored.
 const LEVODOPA_CORRECTION: &str = include_str!(concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../scenarios/correction/levodopa-right-before.episode.krf"
+    "/../../scenarios/correction/levodopa-right-before.episode"
 ));
