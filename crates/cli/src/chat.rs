@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
+use candor_agent::protocol::MAX_SECONDS;
 use candor_agent::{Action, Event, EventKind};
 use clap::Args;
 use rustyline::error::ReadlineError;
@@ -65,9 +66,13 @@ fn read_typed(line: &str) -> Typed {
             }
             _ => Typed::Usage("place|remove MEDICATION DAY SLOT, such as: place levodopa wed noon"),
         },
+        // A wait is added to the session's clock, so it is bounded as an
+        // event line's time is: an absurd one would stamp every later action.
         ["wait", seconds] => match seconds.parse::<f64>() {
-            Ok(seconds) if seconds >= 0.0 => Typed::Event(EventKind::Hesitated { seconds }),
-            _ => Typed::Usage("wait SECONDS, such as: wait 8"),
+            Ok(seconds) if (0.0..=MAX_SECONDS).contains(&seconds) => {
+                Typed::Event(EventKind::Hesitated { seconds })
+            }
+            _ => Typed::Usage("wait SECONDS (up to a week), such as: wait 8"),
         },
         ["wait"] => Typed::Usage("wait SECONDS, such as: wait 8"),
         ["look", target] => Typed::Event(EventKind::Gaze {
@@ -227,6 +232,8 @@ mod tests {
         );
         assert!(matches!(read_typed("place levodopa"), Typed::Usage(_)));
         assert!(matches!(read_typed("wait soon"), Typed::Usage(_)));
+        assert!(matches!(read_typed("wait 1e308"), Typed::Usage(_)));
+        assert!(matches!(read_typed("wait -3"), Typed::Usage(_)));
         assert_eq!(read_typed("quit"), Typed::Quit);
     }
 }
