@@ -1,5 +1,20 @@
-//! The dialogue context: what the robot last said, the term it said, and the
-//! grid, against which "that pill", "it" and a bare "Why?" are resolved.
+//! The dialogue context: what the robot last said, the term it said, the
+//! pill the person last handled and the grid, against which "that pill",
+//! "it" and a bare "Why?" are resolved.
+//!
+//! # The focus contract
+//!
+//! "it", "that pill", "that one" and a bare "Why?" are about the focus,
+//! which is, in this order:
+//! 1. the pill the person just placed or removed, when the caller has said
+//!    so with [`DialogueContext::after_handling`] since the robot last spoke;
+//! 2. what the robot's last term is about ([`DialogueContext::after_saying`]),
+//!    by the `argumentRoles` of its predicate;
+//! 3. the last pill of [`DialogueContext::grid`] (the order they were placed in).
+//!
+//! When "it" is said and none of these gives a medication, the understander
+//! does not guess: it asks back, `(ambiguous ACT med (anyOf …) TERM)`, with
+//! the medications on the grid as candidates (see [`crate::understand`]).
 
 use candor_kb::{read_knowledge, Statement, Symbol, Term};
 
@@ -27,6 +42,9 @@ pub struct DialogueContext {
     pub last_term: Option<Term>,
     /// The pills on the grid, in the order they were placed.
     pub grid: Vec<Placement>,
+    /// The pill the person placed or removed last, when that happened
+    /// after the robot last spoke: the focus of "it" and "that pill".
+    pub last_handled: Option<Placement>,
 }
 
 /// The medication, day and slot a context is about; each may be unknown.
@@ -48,15 +66,26 @@ impl DialogueContext {
         DialogueContext::default()
     }
 
-    /// The context after the robot said `text` meaning `term`.
+    /// The context after the robot said `text` meaning `term`: its words
+    /// are now the focus, before any pill handled earlier.
     pub fn after_saying(mut self, text: &str, term: Term) -> DialogueContext {
         self.last_utterance = Some(text.to_owned());
         self.last_term = Some(term);
+        self.last_handled = None;
+        self
+    }
+
+    /// The context after the person placed or removed `pill`: it is now the
+    /// focus of "it", "that pill" and a bare "Why?", before the robot's last
+    /// words (which still give "yes" and "thanks" their object).
+    pub fn after_handling(mut self, pill: Placement) -> DialogueContext {
+        self.last_handled = Some(pill);
         self
     }
 
     /// Reads a context from `.krf` text: `(robotSaid "TEXT")`,
-    /// `(robotTerm TERM)` and `(pillAt MED DAY SLOT)` facts; `origin` names
+    /// `(robotTerm TERM)`, `(pillAt MED DAY SLOT)` and `(personHandled MED
+    /// DAY SLOT)` (the pill just placed or removed) facts; `origin` names
     /// the text in errors.
     pub fn from_krf(text: &str, origin: &str) -> Result<DialogueContext, DialogueError> {
         let mut ctx = DialogueContext::new();
@@ -84,6 +113,16 @@ impl DialogueContext {
                 (Some("pillAt"), _) => {
                     return Err(bad("pillAt takes a medication, a day and a slot"))
                 }
+                (Some("personHandled"), [Term::Sym(med), Term::Sym(day), Term::Sym(slot)]) => {
+                    ctx.last_handled = Some(Placement {
+                        med: *med,
+                        day: *day,
+                        slot: *slot,
+                    })
+                }
+                (Some("personHandled"), _) => {
+                    return Err(bad("personHandled takes a medication, a day and a slot"))
+                }
                 _ => {}
             }
         }
@@ -93,6 +132,15 @@ impl DialogueContext {
     /// What the robot's last term is about, with indexes read as day and slot
     /// names; when the robot has said nothing, the last pill placed.
     pub fn focus(&self, lexicon: &Lexicon) -> Focus {
+        if let Some(pill) = self.last_handled {
+            // The person's own action is more recent than anything said.
+            return Focus {
+                med: Some(pill.med),
+                day: Some(pill.day),
+                slot: Some(pill.slot),
+                slot_said: true,
+            };
+        }
         let Some(term) = &self.last_term else {
             return self
                 .grid

@@ -9,6 +9,7 @@ use candor_kb::{Context, Pred, Symbol, Term};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::error::DialogueError;
+use crate::grammar::Rule;
 use crate::spelling::SpellingIndex;
 use crate::template::Template;
 
@@ -51,6 +52,9 @@ pub enum Meaning {
     Cue(Symbol),
     /// "it", "that pill": resolved from the dialogue context.
     Anaphor,
+    /// "the first one" (1), "the last one" (-1): an answer to a question
+    /// that listed candidates.
+    Ordinal(i64),
     /// "pill", "tablet".
     PillNoun,
     /// A word that carries no content of its own.
@@ -102,6 +106,22 @@ pub struct Lexicon {
     pub(crate) argument_roles: FxHashMap<Symbol, Vec<Symbol>>,
     pub(crate) confirm_templates: FxHashMap<Symbol, Template>,
     pub(crate) confirm_distance_phrase: BTreeMap<i64, String>,
+    /// The understander's rules, lowest priority first.
+    pub(crate) rules: Vec<Rule>,
+    /// (role, phrase tokens): an unknown word right after the phrase names one of the role.
+    pub(crate) unknown_after: Vec<(Symbol, Vec<String>)>,
+    /// (role, phrase tokens): an unknown word right before the phrase names one of the role.
+    pub(crate) unknown_before: Vec<(Symbol, Vec<String>)>,
+    /// The predicate of an unknown name's term, by role (`med` → `unknownMedication`).
+    pub(crate) unknown_name_term: FxHashMap<Symbol, Symbol>,
+    pub(crate) unknown_name_templates: FxHashMap<Symbol, Template>,
+    pub(crate) clarify_templates: FxHashMap<Symbol, Template>,
+    /// The word that joins the last two candidates of a question ("or").
+    pub(crate) clarify_or: String,
+    /// The clock time a slot said alone is entered at in the calendar.
+    pub(crate) slot_usual_time: FxHashMap<Symbol, String>,
+    /// The dialogue-level predicates the lexicon declares (`dialogueTerm`).
+    pub(crate) dialogue_terms: Vec<Symbol>,
 }
 
 impl Lexicon {
@@ -314,7 +334,57 @@ impl Lexicon {
             Ok(())
         })?;
 
-        Ok(Lexicon {
+        let mut rules = Vec::new();
+        facts.each("understandRule", 5, |fact, args| {
+            rules.push(Rule::read(args).map_err(|why| facts.bad(fact, &why))?);
+            Ok(())
+        })?;
+        rules.sort_by_key(|r| r.priority);
+        let names_phrase = |name: &str| -> Check<Vec<(Symbol, Vec<String>)>> {
+            let mut out = Vec::new();
+            facts.each(name, 2, |fact, args| {
+                let tokens: Vec<String> = facts
+                    .string(fact, &args[1])?
+                    .split_whitespace()
+                    .map(str::to_owned)
+                    .collect();
+                if tokens.is_empty() {
+                    return Err(facts.bad(fact, "the phrase is empty"));
+                }
+                out.push((facts.sym(fact, &args[0])?, tokens));
+                Ok(())
+            })?;
+            Ok(out)
+        };
+        let unknown_after = names_phrase("unknownNameAfter")?;
+        let unknown_before = names_phrase("unknownNameBefore")?;
+        let mut unknown_name_term = FxHashMap::default();
+        facts.each("unknownNameTerm", 2, |fact, args| {
+            unknown_name_term.insert(facts.sym(fact, &args[0])?, facts.sym(fact, &args[1])?);
+            Ok(())
+        })?;
+        for (role, _) in unknown_after.iter().chain(&unknown_before) {
+            if !unknown_name_term.contains_key(role) {
+                return Err(DialogueError::Missing {
+                    what: format!("unknownNameTerm for the role {}", role.as_str()),
+                });
+            }
+        }
+        let unknown_name_templates = facts.templates_by_sym("unknownNameTemplate")?;
+        let clarify_templates = facts.templates_by_sym("clarifyTemplate")?;
+        let mut clarify_or = String::from("or");
+        facts.each("clarifyOr", 1, |fact, args| {
+            facts.string(fact, &args[0])?.clone_into(&mut clarify_or);
+            Ok(())
+        })?;
+        let slot_usual_time = facts.strings_by_sym("slotUsualTime")?;
+        let mut dialogue_terms = Vec::new();
+        facts.each("dialogueTerm", 2, |fact, args| {
+            dialogue_terms.push(facts.sym(fact, &args[0])?);
+            Ok(())
+        })?;
+
+        let lexicon = Lexicon {
             phrases,
             spelling: SpellingIndex::new(single_words.iter().map(String::as_str)),
             contractions,
@@ -341,7 +411,18 @@ impl Lexicon {
             argument_roles,
             confirm_templates,
             confirm_distance_phrase,
-        })
+            rules,
+            unknown_after,
+            unknown_before,
+            unknown_name_term,
+            unknown_name_templates,
+            clarify_templates,
+            clarify_or,
+            slot_usual_time,
+            dialogue_terms,
+        };
+        lexicon.check_usual_times(origin)?;
+        Ok(lexicon)
     }
 
     /// The words an explanation says for the argument of `term` in `role`
@@ -356,6 +437,32 @@ impl Lexicon {
             term.args().get(at)?,
             crate::roles::Register::Explanation,
         )
+    }
+
+    /// Each `slotUsualTime` must be a clock time in its own slot, or the
+    /// calendar would file an activity under another time of day.
+    fn check_usual_times(&self, origin: &str) -> Result<(), DialogueError> {
+        for (slot, time) in &self.slot_usual_time {
+            let read = crate::reading::read(self, time);
+            let clock = match read.units.as_slice() {
+                [unit] => unit.time,
+                _ => None,
+            };
+            let fits = clock.is_some_and(|c| self.slot_of_hour(c.hour) == *slot);
+            if !fits {
+                return Err(DialogueError::BadLexicon {
+                    origin: origin.to_owned(),
+                    fact: format!("(slotUsualTime {} {time:?})", slot.as_str()),
+                    why: "the time should be a clock time such as \"9am\" within that slot".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The dialogue-level predicates the lexicon declares with `dialogueTerm`.
+    pub fn dialogue_terms(&self) -> &[Symbol] {
+        &self.dialogue_terms
     }
 
     /// The hint levels, in the order the lexicon first gives their templates.
@@ -611,6 +718,7 @@ impl LexiconFacts<'_> {
             "order" => Meaning::Order(one_sym()?),
             "cue" => Meaning::Cue(one_sym()?),
             "distance" => Meaning::Distance(one_int()?),
+            "ordinal" => Meaning::Ordinal(one_int()?),
             "number" => Meaning::Number(one_int()?),
             "meridiem" => match one_sym()?.as_str() {
                 "am" => Meaning::Meridiem(false),

@@ -67,10 +67,13 @@
 //! assert_eq!(why.term.to_string(), "(onDate Levodopa Wednesday)");
 //! ```
 
+mod clarify;
 mod confirm;
 mod context;
 mod error;
 pub mod explain;
+mod fill;
+mod grammar;
 mod lexicon;
 mod reading;
 mod realize;
@@ -79,12 +82,13 @@ mod spelling;
 mod template;
 mod understand;
 
+pub use clarify::{clarify, needs_clarifying};
 pub use confirm::confirm;
 pub use context::{DialogueContext, Focus, Placement};
 pub use error::DialogueError;
 pub use explain::{explain, Explanation};
 pub use lexicon::{Lexicon, Meaning, KNOWLEDGE_FILES};
-pub use reading::{ClockTime, MAX_TOKENS};
+pub use reading::{ClockTime, UnknownName, MAX_TOKENS};
 pub use realize::{say, Utterance};
 pub use template::Template;
-pub use understand::{understand, Act, Understanding, ALL_ACTS};
+pub use understand::{term_kinds, understand, Act, TermKind, Understanding, ALL_ACTS};

@@ -71,7 +71,24 @@ pub struct Reading {
     pub corrections: Vec<(String, String)>,
     /// True when the utterance had more than [`MAX_TOKENS`] tokens.
     pub truncated: bool,
+    /// Runs of unknown words, with the words around them, so that the
+    /// understander can tell "aspirin" in "take aspirin" names a medication.
+    pub unknown_names: Vec<UnknownName>,
 }
+
+/// A run of consecutive words the lexicon does not know, in its clause.
+#[derive(Clone, Debug, Default)]
+pub struct UnknownName {
+    /// The words, joined by spaces.
+    pub words: String,
+    /// Up to [`NAME_CONTEXT`] words before it in its clause, in order.
+    pub before: Vec<String>,
+    /// Up to [`NAME_CONTEXT`] words after it in its clause, in order.
+    pub after: Vec<String>,
+}
+
+/// How many words around an unknown name are kept for telling what it names.
+pub const NAME_CONTEXT: usize = 3;
 
 enum Token {
     Word(String),
@@ -84,6 +101,7 @@ pub fn read(lexicon: &Lexicon, text: &str) -> Reading {
     let tokens = tokenize(lexicon, text, &mut reading);
     let mut clause = 0;
     let mut i = 0;
+    let mut unknown_at = Vec::new();
     while i < tokens.len() {
         let Token::Word(word) = &tokens[i] else {
             clause += 1;
@@ -110,6 +128,7 @@ pub fn read(lexicon: &Lexicon, text: &str) -> Reading {
         match read_numeral(lexicon, word) {
             Some(unit) => reading.units.push(Unit { clause, ..unit }),
             None => {
+                unknown_at.push(i);
                 if !reading.unknown.contains(word) {
                     reading.unknown.push(word.clone());
                 }
@@ -118,7 +137,41 @@ pub fn read(lexicon: &Lexicon, text: &str) -> Reading {
         i += 1;
     }
     assemble_times(lexicon, &mut reading.units);
+    reading.unknown_names = unknown_names(&tokens, &unknown_at);
     reading
+}
+
+/// Groups the unknown tokens at `at` (ascending) into runs, with the words
+/// around each run up to a clause boundary.
+fn unknown_names(tokens: &[Token], at: &[usize]) -> Vec<UnknownName> {
+    let word = |i: usize| match tokens.get(i) {
+        Some(Token::Word(w)) => Some(w.clone()),
+        _ => None,
+    };
+    let mut names = Vec::new();
+    let mut k = 0;
+    while k < at.len() {
+        let start = at[k];
+        let mut end = start;
+        while k + 1 < at.len() && at[k + 1] == end + 1 {
+            k += 1;
+            end = at[k];
+        }
+        k += 1;
+        let words: Vec<String> = (start..=end).filter_map(word).collect();
+        let mut before: Vec<String> = (start.saturating_sub(NAME_CONTEXT)..start)
+            .rev()
+            .map_while(word)
+            .collect();
+        before.reverse();
+        let after = (end + 1..end + 1 + NAME_CONTEXT).map_while(word).collect();
+        names.push(UnknownName {
+            words: words.join(" "),
+            before,
+            after,
+        });
+    }
+    names
 }
 
 fn matches_at(tokens: &[Token], phrase: &[String]) -> bool {

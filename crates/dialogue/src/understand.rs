@@ -1,14 +1,36 @@
 //! Understanding: an utterance and its dialogue context become a dialogue
-//! act with a term. The words come from the lexicon; this module holds only
-//! the grammar of which act a set of meanings makes.
+//! act with a term. The words and the grammar both come from the lexicon
+//! (`word` facts and `understandRule` facts); this module is the machinery
+//! that tries the rules in order and fills their terms (see the `roles`
+//! of the `fill` module), asks back when a part is ambiguous and takes the
+//! answer to such a question.
+//!
+//! Besides the acts' terms of the crate documentation, an [`Act::Unknown`]
+//! understanding may carry one of these terms, which the caller answers
+//! instead of "I didn't understand":
+//! - `(unknownMedication "aspirin")`, `(unknownDay "funday")`,
+//!   `(unknownSlot "teatime")`, `(unknownActivity "pickleball")`: a word the
+//!   lexicon does not know, said where a medication, day, time of day or
+//!   activity goes (by the lexicon's `unknownNameAfter`/`unknownNameBefore`
+//!   facts). The focus is never put in its place.
+//! - `(ambiguous ACT ROLE (anyOf CANDIDATE …) TERM)`: what the person said
+//!   would be ACT with TERM, but ROLE (`med`) has several candidates, or
+//!   "it" was said with nothing in focus (then the candidates are the
+//!   medications on the grid, possibly none). TERM has `?ROLE` open. Said
+//!   back with [`crate::clarify`] ("Which medication do you mean: Levodopa
+//!   or Metformin?") and put in the context with `after_saying`, the next
+//!   utterance may answer it: a candidate's name ("Levodopa"), or an
+//!   ordinal ("the first one") gives ACT with TERM completed.
 
 use std::fmt;
 
 use candor_kb::{Symbol, Term};
 
-use crate::context::{DialogueContext, Focus};
+use crate::context::DialogueContext;
+use crate::fill::Scene;
+use crate::grammar::Rule;
 use crate::lexicon::{Lexicon, Meaning};
-use crate::reading::{read, Reading, Unit};
+use crate::reading::{read, Unit};
 
 /// The kinds of dialogue act.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -112,19 +134,20 @@ impl Understanding {
 
 /// The meanings an utterance mentions, with the index of the unit each is in.
 #[derive(Default)]
-struct Mentions {
-    meds: Vec<(Symbol, usize)>,
-    colours: Vec<Symbol>,
-    shapes: Vec<Symbol>,
-    days: Vec<(Symbol, usize)>,
-    slots: Vec<(Symbol, usize)>,
-    times: Vec<(crate::reading::ClockTime, usize)>,
-    activities: Vec<Symbol>,
-    distances: Vec<i64>,
-    orders: Vec<Symbol>,
-    anaphor: bool,
+pub(crate) struct Mentions {
+    pub meds: Vec<(Symbol, usize)>,
+    pub colours: Vec<Symbol>,
+    pub shapes: Vec<Symbol>,
+    pub days: Vec<(Symbol, usize)>,
+    pub slots: Vec<(Symbol, usize)>,
+    pub times: Vec<(crate::reading::ClockTime, usize)>,
+    pub activities: Vec<Symbol>,
+    pub distances: Vec<i64>,
+    pub orders: Vec<Symbol>,
+    pub ordinals: Vec<i64>,
+    pub anaphor: bool,
     /// Cues with the index of the unit they are in.
-    cues: Vec<(Symbol, usize)>,
+    pub cues: Vec<(Symbol, usize)>,
 }
 
 impl Mentions {
@@ -145,6 +168,7 @@ impl Mentions {
                     Meaning::Activity(s) => m.activities.push(s),
                     Meaning::Distance(d) => m.distances.push(d),
                     Meaning::Order(s) => m.orders.push(s),
+                    Meaning::Ordinal(n) => m.ordinals.push(n),
                     Meaning::Anaphor => m.anaphor = true,
                     Meaning::Cue(c) => m.cues.push((c, i)),
                     _ => {}
@@ -154,24 +178,23 @@ impl Mentions {
         m
     }
 
-    fn has(&self, cue: &str) -> bool {
-        self.cues.iter().any(|(c, _)| c.as_str() == cue)
+    pub fn has(&self, cue: Symbol) -> bool {
+        self.cues.iter().any(|(c, _)| *c == cue)
     }
 
-    fn first(&self, cue: &str) -> Option<usize> {
-        self.cues
-            .iter()
-            .find(|(c, _)| c.as_str() == cue)
-            .map(|(_, i)| *i)
-    }
-
-    fn placement(&self) -> bool {
-        !self.days.is_empty() || !self.slots.is_empty()
+    /// The index of the unit the cue is first said in.
+    pub fn first(&self, cue: Symbol) -> Option<usize> {
+        self.cues.iter().find(|(c, _)| *c == cue).map(|(_, i)| *i)
     }
 
     /// The medications named outright or by colour and shape.
-    fn named_meds(&self, lexicon: &Lexicon) -> Vec<Symbol> {
-        let mut meds: Vec<Symbol> = self.meds.iter().map(|(m, _)| *m).collect();
+    pub fn named_meds(&self, lexicon: &Lexicon) -> Vec<Symbol> {
+        let mut meds: Vec<Symbol> = Vec::new();
+        for (med, _) in &self.meds {
+            if !meds.contains(med) {
+                meds.push(*med);
+            }
+        }
         if meds.is_empty() && (!self.colours.is_empty() || !self.shapes.is_empty()) {
             let colour = self.colours.first().copied();
             let shape = self.shapes.first().copied();
@@ -184,7 +207,6 @@ impl Mentions {
                 meds = lexicon.meds_looking(None, shape);
             }
         }
-        meds.dedup();
         meds
     }
 }
@@ -194,267 +216,106 @@ pub fn understand(lexicon: &Lexicon, text: &str, context: &DialogueContext) -> U
     let reading = read(lexicon, text);
     let mentions = Mentions::of(&reading.units, lexicon);
     let focus = context.focus(lexicon);
-    let (act, term) = classify(lexicon, &reading, &mentions, &focus, context);
+    let scene = Scene {
+        lexicon,
+        reading: &reading,
+        m: &mentions,
+        focus: &focus,
+        context,
+    };
+    let (act, term) = classify(&scene);
     Understanding {
         act,
         term,
-        unknown: reading.unknown,
-        corrections: reading.corrections,
+        unknown: reading.unknown.clone(),
+        corrections: reading.corrections.clone(),
         truncated: reading.truncated,
     }
 }
 
-fn classify(
-    lexicon: &Lexicon,
-    reading: &Reading,
-    m: &Mentions,
-    focus: &Focus,
-    context: &DialogueContext,
-) -> (Act, Term) {
-    let med = || resolved_med(lexicon, m, focus);
-    if let Some(term) = hint_term(lexicon, m) {
-        return (Act::Hint, term);
-    }
-    if m.has("whyNot") {
-        return (Act::WhyNot, query(lexicon, m, focus, false));
-    }
-    if m.has("why") {
-        return (Act::Why, query(lexicon, m, focus, true));
-    }
-    if m.has("help") {
-        let term = match m.named_meds(lexicon).first() {
-            Some(med) => app("requestsHelp", [sym("user"), Term::Sym(*med)]),
-            None => app("requestsHelp", [sym("user")]),
-        };
-        return (Act::HelpRequest, term);
-    }
-    if let Some(&distance) = m.distances.first() {
-        let pref = app("medicationBeforeActivityBy", [med(), Term::Int(distance)]);
-        return (Act::StatedPreference, prefers(pref));
-    }
-    if let Some(&order) = m.orders.first() {
-        return (
-            Act::StatedPreference,
-            prefers(app("sortOrder", [Term::Sym(order)])),
-        );
-    }
-    if m.has("start") {
-        if let Some(first) = sort_first(lexicon, m) {
-            return (Act::StatedPreference, prefers(app("sortFirst", [first])));
-        }
-    }
-    if let Some(&activity) = m.activities.first() {
-        if !m.days.is_empty() || !m.times.is_empty() {
-            return (Act::Calendar, calendar(m, activity));
-        }
-    }
-    let negated = m.has("negation") || m.has("move");
-    let wants_other = (m.has("want") || m.has("prefer"))
-        && m.anaphor
-        && focus.slot.is_some()
-        && m.slots.iter().any(|(s, _)| Some(*s) != focus.slot);
-    if m.placement() && (negated || wants_other) {
-        return (Act::Correction, correction(lexicon, reading, m, focus));
-    }
-    if (m.has("prefer") || m.has("want")) && !m.slots.is_empty() {
-        let pref = app("takenAt", [med(), Term::Sym(m.slots[0].0)]);
-        return (Act::StatedPreference, prefers(pref));
-    }
-    let reply = [
-        ("acknowledge", Act::Acknowledge, "acknowledges"),
-        ("affirm", Act::Affirm, "affirms"),
-        ("deny", Act::Deny, "denies"),
-    ]
-    .into_iter()
-    .filter_map(|(cue, act, pred)| m.first(cue).map(|at| (at, act, pred)))
-    .min_by_key(|(at, _, _)| *at);
-    if let Some((_, act, pred)) = reply {
-        let term = match &context.last_term {
-            Some(said) => app(pred, [sym("user"), said.clone()]),
-            None => app(pred, [sym("user")]),
-        };
-        return (act, term);
-    }
-    let words = reading.unknown.iter().map(|w| Term::string(w));
-    (Act::Unknown, app("unknown", words))
-}
-
-/// The robot's own hints, read back into their action terms.
-fn hint_term(lexicon: &Lexicon, m: &Mentions) -> Option<Term> {
-    let day = m.days.first().and_then(|(d, _)| lexicon.day_index(*d));
-    let slot = m.slots.first().and_then(|(s, _)| lexicon.slot_index(*s));
-    let index = |i: Option<i64>, var: &str| i.map(Term::Int).unwrap_or_else(|| Term::var(var));
-    let med = m
-        .named_meds(lexicon)
-        .first()
-        .map(|s| Term::Sym(*s))
-        .unwrap_or_else(|| Term::var("med"));
-    let action = |name: &str, med: Term| app(name, [med, index(day, "day"), index(slot, "slot")]);
-    if m.has("tryAdd") {
-        Some(action("addPill", med))
-    } else if m.has("tryRemove") {
-        Some(action("removePill", med))
-    } else if m.has("missing") {
-        Some(action("addPill", Term::var("med")))
-    } else if m.has("extra") {
-        Some(action("removePill", Term::var("med")))
-    } else if m.has("keepGoing") {
-        Some(app("encourage", [sym("user")]))
-    } else {
-        None
-    }
-}
-
-/// The query a why or why-not asks: `(inSlot MED DAY SLOT)` when it is about
-/// a time of day, `(onDate MED DAY)` otherwise.
-fn query(lexicon: &Lexicon, m: &Mentions, focus: &Focus, bare_uses_said: bool) -> Term {
-    let med = resolved_med(lexicon, m, focus);
-    let day = m.days.first().map(|(d, _)| *d).or(focus.day);
-    let said_slot = m.slots.first().map(|(s, _)| *s);
-    let nothing_named = m.days.is_empty() && m.meds.is_empty() && said_slot.is_none();
-    let slot = said_slot.or_else(|| {
-        (bare_uses_said && nothing_named && focus.slot_said)
-            .then_some(focus.slot)
-            .flatten()
-    });
-    let day = or_var(day, "day");
-    match slot {
-        Some(slot) => app("inSlot", [med, day, Term::Sym(slot)]),
-        None => app("onDate", [med, day]),
-    }
-}
-
-fn resolved_med(lexicon: &Lexicon, m: &Mentions, focus: &Focus) -> Term {
-    or_var(m.named_meds(lexicon).first().copied().or(focus.med), "med")
-}
-
-fn sort_first(lexicon: &Lexicon, m: &Mentions) -> Option<Term> {
-    let meds = m.named_meds(lexicon);
-    match meds.as_slice() {
-        [one] => Some(Term::Sym(*one)),
-        [] => m.days.first().map(|(d, _)| Term::Sym(*d)),
-        many => Some(app("anyOf", many.iter().map(|s| Term::Sym(*s)))),
-    }
-}
-
-fn calendar(m: &Mentions, activity: Symbol) -> Term {
-    let day = m.days.first().map(|(d, _)| *d);
-    let mut name = String::new();
-    let kind = activity.as_str();
-    let mut chars = kind.chars();
-    if let Some(c) = chars.next() {
-        name.extend(c.to_lowercase());
-        name.push_str(chars.as_str());
-    }
-    if let Some(day) = day {
-        name.push_str(day.as_str());
-    }
-    let event = Term::sym(&name);
-    let mut facts = vec![app("isa", [event.clone(), Term::Sym(activity)])];
-    if let Some(day) = day {
-        facts.push(app("onDay", [event.clone(), Term::Sym(day)]));
-    }
-    match m.times.first() {
-        Some((time, _)) => facts.push(app("atTime", [event, Term::string(&time.spoken())])),
-        None => {
-            if let Some((slot, _)) = m.slots.first() {
-                facts.push(app("atSlot", [event, Term::Sym(*slot)]));
-            }
-        }
-    }
-    app("and", facts)
-}
-
-/// `(correction (pillAt M D S) (pillAt M D S))`: the placement refused and
-/// the one wanted. Days and slots in a clause with a negation are refused,
-/// the others wanted; what neither names comes from the context.
-fn correction(lexicon: &Lexicon, reading: &Reading, m: &Mentions, focus: &Focus) -> Term {
-    let parts = clause_parts(&reading.units);
-    let negated_parts: Vec<usize> = m
-        .cues
-        .iter()
-        .filter(|(c, _)| c.as_str() == "negation")
-        .map(|(_, i)| parts[*i])
-        .collect();
-    let refused = |unit: &usize| negated_parts.contains(&parts[*unit]);
-    let pick = |list: &[(Symbol, usize)], want_refused: bool| {
-        list.iter()
-            .find(|(_, u)| refused(u) == want_refused)
-            .map(|(s, _)| *s)
-    };
-    let med = resolved_med(lexicon, m, focus);
-    let refused_day = pick(&m.days, true);
-    let refused_slot = pick(&m.slots, true);
-    let wanted_day = pick(&m.days, false);
-    let wanted_slot = pick(&m.slots, false);
-    let rejected_day = refused_day.or(focus.day);
-    let rejected_slot = refused_slot.or(focus.slot);
-    // What the person refused and did not replace is left open in the wish.
-    let wish_day = wanted_day.or(if refused_day.is_some() {
-        None
-    } else {
-        rejected_day
-    });
-    let wish_slot = wanted_slot.or(if refused_slot.is_some() {
-        None
-    } else {
-        rejected_slot
-    });
-    let placement = |day: Option<Symbol>, slot: Option<Symbol>| {
-        app(
-            "pillAt",
-            [med.clone(), or_var(day, "day"), or_var(slot, "slot")],
+/// The act and term of the first rule that holds, an answer to a question
+/// the robot asked, or the words not understood.
+fn classify(scene: &Scene) -> (Act, Term) {
+    let chosen = chosen_rule(scene);
+    // A reply, a bare name or "the first one" after a question back answers it.
+    let may_answer = chosen.is_none_or(|rule| {
+        matches!(
+            rule.act,
+            Act::Acknowledge | Act::Affirm | Act::Deny | Act::HelpRequest
         )
-    };
-    app(
-        "correction",
-        [
-            placement(rejected_day, rejected_slot),
-            placement(wish_day, wish_slot),
-        ],
-    )
-}
-
-/// For each unit, the part of the utterance it is in: clauses, split again
-/// where a wish begins ("… in the morning i want it at noon"), unless the
-/// wish is itself negated ("i don't want it").
-fn clause_parts(units: &[Unit]) -> Vec<usize> {
-    let mut parts = Vec::with_capacity(units.len());
-    let mut part = 0;
-    let mut clause = units.first().map_or(0, |u| u.clause);
-    let mut previous_negation = false;
-    for unit in units {
-        let cue = |name: &str| {
-            unit.meanings
-                .iter()
-                .any(|m| matches!(m, Meaning::Cue(c) if c.as_str() == name))
-        };
-        if unit.clause != clause {
-            part += 1;
-            clause = unit.clause;
-        } else if (cue("want") || cue("prefer")) && !previous_negation {
-            part += 1;
-        }
-        parts.push(part);
-        if !unit.meanings.iter().all(|m| matches!(m, Meaning::Function)) || unit.time.is_some() {
-            previous_negation = cue("negation");
+    });
+    if may_answer {
+        if let Some(answered) = scene.answer() {
+            return answered;
         }
     }
-    parts
+    if let Some(rule) = chosen {
+        return scene.build(rule);
+    }
+    let words = scene.reading.unknown.iter().map(|w| Term::string(w));
+    (Act::Unknown, Term::app("unknown", words))
 }
 
-fn or_var(value: Option<Symbol>, var: &str) -> Term {
-    value.map(Term::Sym).unwrap_or_else(|| Term::var(var))
+/// The rule of lowest priority whose conditions hold; among rules of the
+/// same priority, the one whose cue is said first.
+fn chosen_rule<'l>(scene: &Scene<'l, '_>) -> Option<&'l Rule> {
+    let rules = &scene.lexicon.rules;
+    let first_match = rules.iter().position(|r| scene.holds(r))?;
+    let priority = rules[first_match].priority;
+    rules[first_match..]
+        .iter()
+        .take_while(|r| r.priority == priority)
+        .filter(|r| scene.holds(r))
+        .min_by_key(|r| {
+            r.cues()
+                .iter()
+                .filter_map(|c| scene.m.first(*c))
+                .min()
+                .unwrap_or(usize::MAX)
+        })
 }
 
-fn prefers(what: Term) -> Term {
-    app("prefers", [sym("user"), what])
+/// One kind of term the understander can emit: the act, the rule that
+/// gives it (none for the machinery's own terms) and the predicates in it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TermKind {
+    /// The act an understanding of this kind has.
+    pub act: Act,
+    /// The lexicon's `understandRule` that emits it, or `None` for the
+    /// terms the machinery makes itself (`unknown`, `unknownMedication`, …,
+    /// `ambiguous`).
+    pub rule: Option<Symbol>,
+    /// Every predicate the term can contain, outermost first.
+    pub predicates: Vec<Symbol>,
 }
 
-fn sym(name: &str) -> Term {
-    Term::sym(name)
-}
-
-fn app(functor: &str, args: impl IntoIterator<Item = Term>) -> Term {
-    Term::app(functor, args)
+/// Every kind of term [`understand`] can emit with `lexicon`: one per
+/// `understandRule`, the question back (`ambiguous`, which once answered is
+/// one of the rules' kinds), each `unknownNameTerm` and `unknown`. A caller
+/// checks it handles each; a contract test checks each predicate is known
+/// to the knowledge.
+pub fn term_kinds(lexicon: &Lexicon) -> Vec<TermKind> {
+    let mut kinds: Vec<TermKind> = lexicon
+        .rules
+        .iter()
+        .map(|rule| TermKind {
+            act: rule.act,
+            rule: Some(rule.name),
+            predicates: rule.predicates(),
+        })
+        .collect();
+    let machinery = |name: &str| TermKind {
+        act: Act::Unknown,
+        rule: None,
+        predicates: vec![Symbol::new(name)],
+    };
+    let mut ambiguous = machinery("ambiguous");
+    ambiguous.predicates.push(Symbol::new("anyOf"));
+    kinds.push(ambiguous);
+    let mut unknown_names: Vec<Symbol> = lexicon.unknown_name_term.values().copied().collect();
+    unknown_names.sort();
+    unknown_names.dedup();
+    kinds.extend(unknown_names.iter().map(|p| machinery(p.as_str())));
+    kinds.push(machinery("unknown"));
+    kinds
 }

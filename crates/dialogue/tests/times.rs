@@ -26,7 +26,8 @@ fn spoken_times_become_calendar_times() {
         ("at one o'clock", "1pm"),
         ("at 00:30", "12:30am"),
         ("at 12am", "12am"),
-        ("at noon", ""),
+        // A time of day said alone is the slot's usual clock time (slotUsualTime).
+        ("at noon", "12pm"),
         ("at eight in the evening", "8pm"),
         ("at eight in the morning", "8am"),
         ("at half past", ""),
