@@ -51,6 +51,12 @@ impl Scene<'_, '_> {
             Condition::AnyCue(cs) => cs.iter().any(|c| self.m.has(*c)),
             Condition::Mentioned(role) => self.mentioned(*role),
             Condition::Any(inner) => inner.iter().any(|c| self.condition(c)),
+            Condition::AboutFocusMed => {
+                match (self.focus.med, self.m.named_meds(self.lexicon).as_slice()) {
+                    (Some(focus), [named, ..]) => *named == focus,
+                    _ => true,
+                }
+            }
             Condition::FocusSlotDiffers => {
                 self.focus.slot.is_some()
                     && self

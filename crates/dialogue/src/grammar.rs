@@ -100,6 +100,7 @@ pub(crate) enum Condition {
     Mentioned(Role),
     Any(Vec<Condition>),
     FocusSlotDiffers,
+    AboutFocusMed,
 }
 
 /// One `understandRule` fact.
@@ -168,7 +169,7 @@ fn collect_cues(condition: &Condition, out: &mut Vec<Symbol>) {
         Condition::Cue(c) => out.push(*c),
         Condition::AnyCue(cs) => out.extend(cs.iter().copied()),
         Condition::Any(inner) => inner.iter().for_each(|c| collect_cues(c, out)),
-        Condition::Mentioned(_) | Condition::FocusSlotDiffers => {}
+        Condition::Mentioned(_) | Condition::FocusSlotDiffers | Condition::AboutFocusMed => {}
     }
 }
 
@@ -221,8 +222,9 @@ fn read_condition(term: &Term) -> Result<Condition, String> {
                 .collect::<Result<_, _>>()?,
         )),
         Some("focusSlotDiffers") => Ok(Condition::FocusSlotDiffers),
+        Some("aboutFocusMed") => Ok(Condition::AboutFocusMed),
         _ => Err(format!(
-            "{term} is not a condition (cue, anyCue, mentioned, any, focusSlotDiffers)"
+            "{term} is not a condition (cue, anyCue, mentioned, any, focusSlotDiffers, aboutFocusMed)"
         )),
     }
 }
