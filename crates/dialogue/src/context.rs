@@ -16,7 +16,7 @@
 //! does not guess: it asks back, `(ambiguous ACT med (anyOf …) TERM)`, with
 //! the medications on the grid as candidates (see [`crate::understand`]).
 
-use candor_kb::{read_knowledge, Statement, Symbol, Term};
+use candor_kb::{read_terms, KbError, Symbol, Term};
 
 use crate::error::DialogueError;
 use crate::lexicon::{Lexicon, Meaning};
@@ -86,13 +86,14 @@ impl DialogueContext {
     /// Reads a context from `.krf` text: `(robotSaid "TEXT")`,
     /// `(robotTerm TERM)`, `(pillAt MED DAY SLOT)` and `(personHandled MED
     /// DAY SLOT)` (the pill just placed or removed) facts; `origin` names
-    /// the text in errors.
+    /// the text in errors. The robot's term may have variables
+    /// (`(robotTerm (ambiguous … (takenAt ?med bedtime)))`).
     pub fn from_krf(text: &str, origin: &str) -> Result<DialogueContext, DialogueError> {
         let mut ctx = DialogueContext::new();
-        for item in read_knowledge(text, origin)? {
-            let Statement::Fact(fact) = item.statement else {
-                continue;
-            };
+        // Terms, not knowledge: what the robot said may have open parts,
+        // such as the ?med of a question back.
+        for item in read_terms(text, origin).map_err(KbError::from)? {
+            let fact = item.term;
             let bad = |why: &str| DialogueError::BadContext {
                 origin: format!("{}:{}", origin, item.location.line),
                 fact: fact.to_string(),

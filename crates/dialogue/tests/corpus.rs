@@ -1,5 +1,5 @@
-//! The utterance corpus: every line's utterance, understood in its context,
-//! gives the line's act and term.
+//! The utterance corpus and the everyday paraphrases: every line's
+//! utterance, understood in its context, gives the line's act and term.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -19,10 +19,10 @@ fn lexicon() -> Lexicon {
     .expect("the lexicon loads")
 }
 
-#[test]
-fn every_corpus_utterance_gives_its_act_and_term() {
-    let lexicon = lexicon();
-    let text = std::fs::read_to_string(data("corpus.tsv")).expect("corpus.tsv is readable");
+/// Understands every line of `file` (CONTEXT, UTTERANCE, ACT, TERM) and
+/// returns the number of lines, the acts they expect and the failures.
+fn check(lexicon: &Lexicon, file: &str) -> (usize, Vec<Act>, Vec<String>) {
+    let text = std::fs::read_to_string(data(file)).expect("the utterance file is readable");
     let mut contexts: HashMap<String, DialogueContext> = HashMap::new();
     let mut failures = Vec::new();
     let mut acts_seen = Vec::new();
@@ -33,19 +33,19 @@ fn every_corpus_utterance_gives_its_act_and_term() {
         }
         let fields: Vec<&str> = line.split('\t').collect();
         let [context_name, utterance, act, term] = fields[..] else {
-            panic!("corpus.tsv:{}: expected 4 tab-separated fields", number + 1);
+            panic!("{file}:{}: expected 4 tab-separated fields", number + 1);
         };
         let context = contexts.entry(context_name.to_owned()).or_insert_with(|| {
             let path = data(&format!("contexts/{context_name}.krf"));
             let text = std::fs::read_to_string(&path).expect("context file is readable");
             DialogueContext::from_krf(&text, &path.display().to_string()).expect("context loads")
         });
-        let got = understand(&lexicon, utterance, context);
-        let want_act = Act::from_name(act).expect("the corpus names a known act");
+        let got = understand(lexicon, utterance, context);
+        let want_act = Act::from_name(act).expect("the file names a known act");
         acts_seen.push(want_act);
         if got.act != want_act || got.term.to_string() != term {
             failures.push(format!(
-                "corpus.tsv:{}: {utterance:?} in {context_name}: want {act} {term}, got {} {}",
+                "{file}:{}: {utterance:?} in {context_name}: want {act} {term}, got {} {}",
                 number + 1,
                 got.act,
                 got.term
@@ -53,6 +53,12 @@ fn every_corpus_utterance_gives_its_act_and_term() {
         }
         count += 1;
     }
+    (count, acts_seen, failures)
+}
+
+#[test]
+fn every_corpus_utterance_gives_its_act_and_term() {
+    let (count, acts_seen, failures) = check(&lexicon(), "corpus.tsv");
     assert!(
         count >= 200,
         "the corpus has {count} utterances, fewer than 200"
@@ -63,6 +69,20 @@ fn every_corpus_utterance_gives_its_act_and_term() {
             "the corpus has no {act} utterance"
         );
     }
+    assert!(
+        failures.is_empty(),
+        "{} of {count} failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+/// The paraphrases the study drives the understander with, and more in the
+/// same spirit: everyday wording, not the lexicon's own phrases.
+#[test]
+fn everyday_paraphrases_give_their_act_and_term() {
+    let (count, _, failures) = check(&lexicon(), "paraphrases.tsv");
+    assert!(count >= 60, "{count} paraphrases, fewer than 60");
     assert!(
         failures.is_empty(),
         "{} of {count} failed:\n{}",
