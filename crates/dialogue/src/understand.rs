@@ -290,8 +290,9 @@ pub struct TermKind {
 }
 
 /// Every kind of term [`understand`] can emit with `lexicon`: one per
-/// `understandRule`, the question back (`ambiguous`, which once answered is
-/// one of the rules' kinds), each `unknownNameTerm` and `unknown`. A caller
+/// `understandRule`, the question back (`(ambiguous ACT ROLE (anyOf …)
+/// TERM)`, whose TERM is of a rule's kind for ACT, as is its answer), each
+/// `unknownNameTerm` and `unknown`. A caller
 /// checks it handles each; a contract test checks each predicate is known
 /// to the knowledge.
 pub fn term_kinds(lexicon: &Lexicon) -> Vec<TermKind> {
