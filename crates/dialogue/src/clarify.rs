@@ -8,6 +8,7 @@ use candor_kb::{Symbol, Term};
 
 use crate::error::DialogueError;
 use crate::lexicon::Lexicon;
+use crate::roles::either;
 
 /// Says `term`: an `(ambiguous ACT ROLE (anyOf C …) TERM)` as the question
 /// of ROLE's `clarifyTemplate`, or an unknown name such as
@@ -54,15 +55,6 @@ pub fn clarify(lexicon: &Lexicon, term: &Term) -> Result<String, DialogueError> 
         _ => Err(unspeakable(
             "only questions back and unknown names are clarified",
         )),
-    }
-}
-
-/// "A", "A or B", "A, B or C".
-fn either(names: &[String], or: &str) -> String {
-    match names {
-        [] => String::new(),
-        [one] => one.clone(),
-        [init @ .., last] => format!("{} {or} {last}", init.join(", ")),
     }
 }
 

@@ -32,7 +32,20 @@ pub(crate) fn role_words(
     register: Register,
 ) -> Option<String> {
     match role {
-        "med" | "what" => value.as_sym().map(|s| lexicon.spoken(s)),
+        "med" | "what" => match value.functor().map(Symbol::as_str) {
+            // (anyOf A B): "A or B", as the understander gives for "the green pills".
+            Some("anyOf") => {
+                let names: Option<Vec<String>> = value
+                    .args()
+                    .iter()
+                    .map(|a| a.as_sym().map(|s| lexicon.spoken(s)))
+                    .collect();
+                names
+                    .filter(|n| !n.is_empty())
+                    .map(|n| either(&n, &lexicon.clarify_or))
+            }
+            _ => value.as_sym().map(|s| lexicon.spoken(s)),
+        },
         "day" => match value {
             Term::Int(i) => lexicon.day(*i).map(|d| lexicon.spoken(d)),
             Term::Sym(s) => Some(lexicon.spoken(*s)),
@@ -59,10 +72,21 @@ pub(crate) fn role_words(
         "order" => value
             .as_sym()
             .and_then(|o| lexicon.order_phrase.get(&o).cloned()),
-        _ => Some(match value {
-            Term::Str(s) => s.to_string(),
-            other => other.to_string(),
-        }),
+        // Other roles (a number, a clock time) as written; never a variable or a term.
+        _ => match value {
+            Term::Str(s) => Some(s.to_string()),
+            Term::Int(_) | Term::Dec(_) => Some(value.to_string()),
+            _ => None,
+        },
+    }
+}
+
+/// "A", "A or B", "A, B or C", with the lexicon's word for "or".
+pub(crate) fn either(names: &[String], or: &str) -> String {
+    match names {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} {or} {last}", init.join(", ")),
     }
 }
 

@@ -107,7 +107,7 @@ fn every_predicate_the_understander_can_emit_exists_in_the_knowledge() {
 /// The calendar vocabulary is the one the medication rules read: a clock
 /// time and a day, never a slot.
 #[test]
-fn calendar_statements_use_only_atTime_and_onDay() {
+fn calendar_statements_use_only_clock_times_and_days() {
     let lexicon = lexicon();
     let calendar: HashSet<&str> = term_kinds(&lexicon)
         .iter()
