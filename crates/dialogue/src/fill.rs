@@ -377,11 +377,12 @@ impl Scene<'_, '_> {
     /// left open in the wish.
     fn correction_part(&self, role: Role) -> Option<Symbol> {
         let m = self.m;
-        let parts = clause_parts(&self.reading.units);
+        let lexicon = self.lexicon;
+        let parts = clause_parts(lexicon, &self.reading.units);
         let negated_parts: Vec<usize> = m
             .cues
             .iter()
-            .filter(|(c, _)| c.as_str() == "negation")
+            .filter(|(c, _)| lexicon.refusal_cues.contains(c))
             .map(|(_, i)| parts[*i])
             .collect();
         let refused = |unit: &usize| negated_parts.contains(&parts[*unit]);
@@ -432,27 +433,28 @@ fn event_name(activity: Symbol, day: Option<Symbol>) -> Symbol {
 
 /// For each unit, the part of the utterance it is in: clauses, split again
 /// where a wish begins ("… in the morning i want it at noon"), unless the
-/// wish is itself negated ("i don't want it").
-fn clause_parts(units: &[Unit]) -> Vec<usize> {
+/// wish is itself refused ("i don't want it"); the lexicon's `wishCue` and
+/// `refusalCue` facts say which cues those are.
+fn clause_parts(lexicon: &Lexicon, units: &[Unit]) -> Vec<usize> {
     let mut parts = Vec::with_capacity(units.len());
     let mut part = 0;
     let mut clause = units.first().map_or(0, |u| u.clause);
-    let mut previous_negation = false;
+    let mut previous_refusal = false;
     for unit in units {
-        let cue = |name: &str| {
+        let has = |cues: &[Symbol]| {
             unit.meanings
                 .iter()
-                .any(|m| matches!(m, Meaning::Cue(c) if c.as_str() == name))
+                .any(|m| matches!(m, Meaning::Cue(c) if cues.contains(c)))
         };
         if unit.clause != clause {
             part += 1;
             clause = unit.clause;
-        } else if (cue("want") || cue("prefer")) && !previous_negation {
+        } else if has(&lexicon.wish_cues) && !previous_refusal {
             part += 1;
         }
         parts.push(part);
         if !unit.meanings.iter().all(|m| matches!(m, Meaning::Function)) || unit.time.is_some() {
-            previous_negation = cue("negation");
+            previous_refusal = has(&lexicon.refusal_cues);
         }
     }
     parts

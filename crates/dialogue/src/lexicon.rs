@@ -122,6 +122,10 @@ pub struct Lexicon {
     pub(crate) slot_usual_time: FxHashMap<Symbol, String>,
     /// The dialogue-level predicates the lexicon declares (`dialogueTerm`).
     pub(crate) dialogue_terms: Vec<Symbol>,
+    /// Cues that refuse what their part of a correction names (`refusalCue`).
+    pub(crate) refusal_cues: Vec<Symbol>,
+    /// Cues that start the wished-for part of a correction (`wishCue`).
+    pub(crate) wish_cues: Vec<Symbol>,
 }
 
 impl Lexicon {
@@ -384,6 +388,17 @@ impl Lexicon {
             Ok(())
         })?;
 
+        let cues = |name: &str| -> Check<Vec<Symbol>> {
+            let mut out = Vec::new();
+            facts.each(name, 1, |fact, args| {
+                out.push(facts.sym(fact, &args[0])?);
+                Ok(())
+            })?;
+            Ok(out)
+        };
+        let refusal_cues = cues("refusalCue")?;
+        let wish_cues = cues("wishCue")?;
+
         let lexicon = Lexicon {
             phrases,
             spelling: SpellingIndex::new(single_words.iter().map(String::as_str)),
@@ -420,6 +435,8 @@ impl Lexicon {
             clarify_or,
             slot_usual_time,
             dialogue_terms,
+            refusal_cues,
+            wish_cues,
         };
         lexicon.check_usual_times(origin)?;
         Ok(lexicon)
