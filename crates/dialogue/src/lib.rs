@@ -6,10 +6,12 @@
 //! numbers as words, 12- and 24-hour times), the dialogue acts and their
 //! terms, the dialogue context that resolves "it", "that pill" and a bare
 //! "Why?", and the realizers for hints and explanations. It does not own
-//! the words: every word, phrase and template is a fact of
+//! the words or the grammar: every word, phrase, template and every rule of
+//! which act an utterance makes (`understandRule`) is a fact of
 //! `knowledge/pill-sorting/lexicon.krf` (with the days, slots and clock
 //! hours of `vocabulary.krf`), loaded through candor-kb and indexed once by
-//! [`Lexicon`]. It does not decide what to say (the Hint
+//! [`Lexicon`]. What stays in Rust is the machinery: tokenizing, matching
+//! phrases, trying the rules, filling their roles and resolving references. It does not decide what to say (the Hint
 //! Engine does), what a preference implies (the Preference Reasoner) or
 //! why something holds (the Explanation Synthesizer).
 //!
@@ -34,9 +36,24 @@
 //! | `acknowledge` | "Oh, right. Thank you." | `(acknowledges user TERM)`, TERM the robot's last term (or `(acknowledges user)`) |
 //! | `affirm` | "yes", "that's right" | `(affirms user TERM)` |
 //! | `deny` | "no, not quite" | `(denies user TERM)` |
-//! | `calendar` | "I have a dance class Friday at 6pm" | `(and (isa danceClassFriday DanceClass) (onDay danceClassFriday Friday) (atTime danceClassFriday "6pm"))`; `(atSlot EV SLOT)` when only a time of day is given |
+//! | `calendar` | "I have a dance class Friday at 6pm" | `(and (isa danceClassFriday DanceClass) (onDay danceClassFriday Friday) (atTime danceClassFriday "6pm"))`; a time of day said alone is its `slotUsualTime` ("in the morning" is `"9am"`), so the calendar is only ever `isa`, `onDay` and `atTime` |
 //! | `hint` | "Try placing a Levodopa pill in the morning on Wednesday." | `(addPill Levodopa 3 0)`: the robot's own hints read back; "Is anything missing on Wednesday?" gives `(addPill ?med 3 ?slot)`, "Keep going." `(encourage user)` |
 //! | `unknown` | "flibber the jabberwock" | `(unknown "flibber" "jabberwock")`: the words not understood |
+//! | `unknown` | "I prefer to take aspirin at bedtime" | `(unknownMedication "aspirin")`; also `unknownDay`, `unknownSlot`, `unknownActivity`: a name the lexicon does not know where one goes, never replaced by the focus |
+//! | `unknown` | "I take it just before my walk" with nothing in focus | `(ambiguous statedPreference med (anyOf) (prefers user (medicationBeforeActivityBy ?med 0)))`: a question back; "Levodopa" or "the first one" said next answers it with the act and term completed |
+//!
+//! [`term_kinds`] lists every kind of term [`understand`] can emit with a
+//! lexicon (act, rule, predicates), for a caller's contract test; [`clarify`]
+//! says the `unknown…` and `ambiguous` terms ("I don't know a medication
+//! called aspirin.", "Which medication do you mean: Levodopa or
+//! Metformin?").
+//!
+//! # What "it" means
+//!
+//! "it", "that pill" and a bare "Why?" are about the pill the person just
+//! placed or removed ([`DialogueContext::after_handling`]), else what the
+//! robot last said ([`DialogueContext::after_saying`]), else the last pill
+//! on the grid; see [`DialogueContext`].
 //!
 //! Clock times fall into slots by the lexicon's `slotStartsAt` facts (1pm is
 //! noon, 6pm evening, 8pm bedtime); "eight in the evening" is 8pm, and an
@@ -88,7 +105,7 @@ pub use context::{DialogueContext, Focus, Placement};
 pub use error::DialogueError;
 pub use explain::{explain, Explanation};
 pub use lexicon::{Lexicon, Meaning, KNOWLEDGE_FILES};
-pub use reading::{ClockTime, UnknownName, MAX_TOKENS};
+pub use reading::{ClockTime, MAX_TOKENS};
 pub use realize::{say, Utterance};
 pub use template::Template;
 pub use understand::{term_kinds, understand, Act, TermKind, Understanding, ALL_ACTS};

@@ -81,9 +81,9 @@ pub struct Reading {
 pub struct UnknownName {
     /// The words, joined by spaces.
     pub words: String,
-    /// Up to [`NAME_CONTEXT`] words before it in its clause, in order.
+    /// Up to `NAME_CONTEXT` words before it in its clause, in order.
     pub before: Vec<String>,
-    /// Up to [`NAME_CONTEXT`] words after it in its clause, in order.
+    /// Up to `NAME_CONTEXT` words after it in its clause, in order.
     pub after: Vec<String>,
 }
 
