@@ -157,6 +157,7 @@ pub fn run_understand(args: UnderstandArgs) -> Result<(), Box<dyn std::error::Er
         let mut out = serde_json::json!({
             "act": got.act.name(),
             "term": got.term.to_string(),
+            "rule": got.rule.map(|r| r.as_str()),
             "facts": got.facts().iter().map(ToString::to_string).collect::<Vec<_>>(),
             "unknown": got.unknown,
             "corrections": got.corrections.iter().map(|(from, to)| serde_json::json!({"written": from, "read": to})).collect::<Vec<_>>(),

@@ -231,7 +231,12 @@ fn read_condition(term: &Term) -> Result<Condition, String> {
 
 fn check_template(term: &Term) -> Result<(), String> {
     match term.functor().map(Symbol::as_str) {
-        Some("fill" | "open") => one_role(term).map(|_| ()),
+        Some("fill" | "open") => match one_role(term)? {
+            Role::Anaphor | Role::Placement => Err(format!(
+                "{term}: anaphor and placement are tested with (mentioned …), not filled"
+            )),
+            _ => Ok(()),
+        },
         _ => match term {
             Term::Var(v) => Err(format!(
                 "?{v}: a rule's term says (open ROLE) for a variable"

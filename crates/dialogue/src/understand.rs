@@ -112,6 +112,9 @@ pub struct Understanding {
     /// The act's term; parts that neither the words nor the context gave are
     /// variables (`?med`, `?day`, `?slot`).
     pub term: Term,
+    /// The lexicon's `understandRule` that gave the act, `None` when
+    /// nothing matched or the utterance answered a question back.
+    pub rule: Option<Symbol>,
     /// Words not found in the lexicon.
     pub unknown: Vec<String>,
     /// Misspellings repaired, as (written, read as).
@@ -223,10 +226,11 @@ pub fn understand(lexicon: &Lexicon, text: &str, context: &DialogueContext) -> U
         focus: &focus,
         context,
     };
-    let (act, term) = classify(&scene);
+    let (act, term, rule) = classify(&scene);
     Understanding {
         act,
         term,
+        rule,
         unknown: reading.unknown.clone(),
         corrections: reading.corrections.clone(),
         truncated: reading.truncated,
@@ -234,8 +238,9 @@ pub fn understand(lexicon: &Lexicon, text: &str, context: &DialogueContext) -> U
 }
 
 /// The act and term of the first rule that holds, an answer to a question
-/// the robot asked, or the words not understood.
-fn classify(scene: &Scene) -> (Act, Term) {
+/// the robot asked, or the words not understood; with the rule that gave
+/// them, if a rule did.
+fn classify(scene: &Scene) -> (Act, Term, Option<Symbol>) {
     let chosen = chosen_rule(scene);
     // A reply, a bare name or "the first one" after a question back answers it.
     let may_answer = chosen.is_none_or(|rule| {
@@ -245,15 +250,16 @@ fn classify(scene: &Scene) -> (Act, Term) {
         )
     });
     if may_answer {
-        if let Some(answered) = scene.answer() {
-            return answered;
+        if let Some((act, term)) = scene.answer() {
+            return (act, term, None);
         }
     }
     if let Some(rule) = chosen {
-        return scene.build(rule);
+        let (act, term) = scene.build(rule);
+        return (act, term, Some(rule.name));
     }
     let words = scene.reading.unknown.iter().map(|w| Term::string(w));
-    (Act::Unknown, Term::app("unknown", words))
+    (Act::Unknown, Term::app("unknown", words), None)
 }
 
 /// The rule of lowest priority whose conditions hold; among rules of the
