@@ -30,6 +30,10 @@ pub(crate) struct Scene<'l, 'a> {
     pub m: &'a Mentions,
     pub focus: &'a Focus,
     pub context: &'a DialogueContext,
+    /// The medications named, worked out once: every rule asks.
+    pub named: Vec<Symbol>,
+    /// The correction part of each unit, worked out when first asked.
+    pub parts: std::cell::OnceCell<Vec<usize>>,
 }
 
 /// A term being built, with the first unknown name or ambiguity met.
@@ -51,12 +55,10 @@ impl Scene<'_, '_> {
             Condition::AnyCue(cs) => cs.iter().any(|c| self.m.has(*c)),
             Condition::Mentioned(role) => self.mentioned(*role),
             Condition::Any(inner) => inner.iter().any(|c| self.condition(c)),
-            Condition::AboutFocusMed => {
-                match (self.focus.med, self.m.named_meds(self.lexicon).as_slice()) {
-                    (Some(focus), [named, ..]) => *named == focus,
-                    _ => true,
-                }
-            }
+            Condition::AboutFocusMed => match (self.focus.med, self.named.as_slice()) {
+                (Some(focus), [named, ..]) => *named == focus,
+                _ => true,
+            },
             Condition::FocusSlotDiffers => {
                 self.focus.slot.is_some()
                     && self
@@ -74,7 +76,7 @@ impl Scene<'_, '_> {
         let m = self.m;
         match role {
             Role::Med | Role::NamedMed => {
-                !m.named_meds(self.lexicon).is_empty() || self.unknown_name("med").is_some()
+                !self.named.is_empty() || self.unknown_name("med").is_some()
             }
             Role::Day | Role::SaidDay | Role::RefusedDay | Role::WishDay | Role::DayIndex => {
                 !m.days.is_empty() || self.unknown_name("day").is_some()
@@ -129,7 +131,7 @@ impl Scene<'_, '_> {
         };
         match role {
             Role::Med => {
-                let named = m.named_meds(lexicon);
+                let named = &self.named;
                 match named.as_slice() {
                     [one] => known_sym(*one),
                     [] => or_unknown(
@@ -143,12 +145,12 @@ impl Scene<'_, '_> {
                     many => Value::Ambiguous(many.to_vec()),
                 }
             }
-            Role::NamedMed => match m.named_meds(lexicon).first() {
+            Role::NamedMed => match self.named.first() {
                 Some(med) => known_sym(*med),
                 None => or_unknown("med", Value::Absent),
             },
             Role::First => {
-                let named = m.named_meds(lexicon);
+                let named = &self.named;
                 match named.as_slice() {
                     [one] => known_sym(*one),
                     [] => match m.days.first() {
@@ -353,7 +355,7 @@ impl Scene<'_, '_> {
         let role = role.as_sym()?;
         let candidates: Vec<Symbol> = candidates.args().iter().filter_map(Term::as_sym).collect();
         let named = match role.as_str() {
-            "med" => self.m.named_meds(self.lexicon).first().copied(),
+            "med" => self.named.first().copied(),
             "day" => self.m.days.first().map(|(d, _)| *d),
             "slot" => self.m.slots.first().map(|(s, _)| *s),
             _ => None,
@@ -378,7 +380,9 @@ impl Scene<'_, '_> {
     fn correction_part(&self, role: Role) -> Option<Symbol> {
         let m = self.m;
         let lexicon = self.lexicon;
-        let parts = clause_parts(lexicon, &self.reading.units);
+        let parts = self
+            .parts
+            .get_or_init(|| clause_parts(lexicon, &self.reading.units));
         let negated_parts: Vec<usize> = m
             .cues
             .iter()

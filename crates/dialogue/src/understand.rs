@@ -225,6 +225,8 @@ pub fn understand(lexicon: &Lexicon, text: &str, context: &DialogueContext) -> U
         m: &mentions,
         focus: &focus,
         context,
+        named: mentions.named_meds(lexicon),
+        parts: std::cell::OnceCell::new(),
     };
     let (act, term, rule) = classify(&scene);
     Understanding {
