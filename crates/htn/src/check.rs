@@ -14,7 +14,7 @@ use crate::prover::Prover;
 use crate::state::State;
 
 fn bad(why: String) -> HtnError {
-    HtnError::BadPlan(why)
+    HtnError::PlanRejected(why)
 }
 
 fn flat_terms(tree: &TaskTree, env: &Env, base: u32, out: &mut Vec<Term>) -> Option<()> {

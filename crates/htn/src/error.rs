@@ -87,7 +87,17 @@ pub enum HtnError {
     /// The knowledge base refused something.
     #[error(transparent)]
     Kb(#[from] candor_kb::KbError),
-    /// A plan that its problem does not license.
+    /// The plan checker found a plan that its problem does not license.
+    #[error("invalid plan: {0}")]
+    PlanRejected(String),
+    /// The search found no plan; why it stopped says whether a limit did.
+    #[error("{0}")]
+    NoPlan(crate::limits::StopReason),
+    /// The knowledge base names no root task to plan.
+    #[error("the knowledge base names no (htnRootTask …)")]
+    NoRootTask,
+    /// The pill binding's failures as text (no root task, or no plan),
+    /// until its rewrite returns `NoRootTask` and `NoPlan` instead.
     #[error("invalid plan: {0}")]
     BadPlan(String),
     /// Arithmetic or a function that cannot be evaluated at planning time.

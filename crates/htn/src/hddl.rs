@@ -43,10 +43,10 @@ fn typed_list(items: &[Sx]) -> Result<Vec<(Sx, Symbol)>> {
             let Some(t) = items.get(i + 1) else {
                 return Err(bad(&items[i], "a type name must follow `-`"));
             };
-            if t.list().is_some() {
-                return Err(t.unsupported("`either` types"));
-            }
-            let ty = Symbol::new(t.sym().unwrap_or("object"));
+            let ty = match t.list() {
+                Some(members) => either_type(t, members)?.0,
+                None => Symbol::new(t.sym().unwrap_or("object")),
+            };
             out.extend(pending.drain(..).map(|n| (n, ty)));
             i += 2;
         } else {
@@ -56,6 +56,47 @@ fn typed_list(items: &[Sx]) -> Result<Vec<(Sx, Symbol)>> {
     }
     out.extend(pending.into_iter().map(|n| (n, Symbol::new("object"))));
     Ok(out)
+}
+
+/// `(either a b …)` as a type of its own, named by its members, with
+/// those members.
+fn either_type(sx: &Sx, members: &[Sx]) -> Result<(Symbol, Vec<Symbol>)> {
+    let ok = members.first().is_some_and(|m| m.is("either"))
+        && members.len() > 1
+        && members[1..].iter().all(|m| m.sym().is_some());
+    if !ok {
+        return Err(bad(sx, "a list type must be (either t1 t2 …)"));
+    }
+    let names: Vec<Symbol> = members[1..]
+        .iter()
+        .filter_map(Sx::sym)
+        .map(Symbol::new)
+        .collect();
+    let shown: Vec<&str> = names.iter().map(|n| n.as_str()).collect();
+    Ok((Symbol::new(&format!("(either {})", shown.join(" "))), names))
+}
+
+/// Every `- (either …)` type written anywhere in `sx`, as parent links from
+/// each member to the union, so that an object of a member type is of the union.
+fn collect_either_types(sx: &Sx, parents: &mut FxHashMap<Symbol, Vec<Symbol>>) -> Result<()> {
+    let Some(items) = sx.list() else {
+        return Ok(());
+    };
+    for (i, item) in items.iter().enumerate() {
+        if let (true, Some(members)) = (i > 0 && items[i - 1].is("-"), item.list()) {
+            let (union, names) = either_type(item, members)?;
+            for n in names {
+                let ps = parents.entry(n).or_default();
+                if !ps.contains(&union) {
+                    ps.push(union);
+                }
+            }
+            parents.entry(union).or_default();
+        } else {
+            collect_either_types(item, parents)?;
+        }
+    }
+    Ok(())
 }
 
 fn keyword_args(items: &[Sx]) -> FxHashMap<String, &Sx> {
@@ -155,6 +196,42 @@ impl Formulas<'_> {
             },
             args: args.into(),
         })
+    }
+
+    /// A method's or task network's `:constraints`: a conjunction of
+    /// `(= a b)`, `(not (= a b))`, `(typeof ?v - t)` and `(not (typeof ?v - t))`
+    /// (`sortof` is the same), as pandaPIparser reads them.
+    fn constraint(&mut self, sx: &Sx) -> Result<Cond> {
+        let Some(items) = sx.list() else {
+            return Err(bad(sx, "a constraint is a list"));
+        };
+        let Some(head) = items.first().and_then(Sx::sym) else {
+            return Ok(Cond::True);
+        };
+        let rest = &items[1..];
+        match head.to_ascii_lowercase().as_str() {
+            "and" => Ok(Cond::And(
+                rest.iter()
+                    .map(|c| self.constraint(c))
+                    .collect::<Result<_>>()?,
+            )),
+            "=" => self.cond(sx),
+            "not" => match rest {
+                [inner] => Ok(Cond::Not(Box::new(self.constraint(inner)?))),
+                _ => Err(bad(sx, "not takes one constraint")),
+            },
+            "typeof" | "sortof" => match typed_list(rest)?.as_slice() {
+                [(v, ty)] => Ok(type_atom(*ty, self.vars.pat(&v.to_term()))),
+                _ => Err(bad(
+                    sx,
+                    "typeof takes one typed variable, as (typeof ?v - t)",
+                )),
+            },
+            other => Err(bad(
+                sx,
+                format!("`{other}` is not a constraint (=, not =, typeof, and)"),
+            )),
+        }
     }
 
     fn cond(&mut self, sx: &Sx) -> Result<Cond> {
@@ -416,6 +493,9 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
     };
     let sections: Vec<&Sx> = items.iter().skip(2).collect();
     for s in &sections {
+        collect_either_types(s, &mut parents)?;
+    }
+    for s in &sections {
         let parts = s.list().unwrap_or_default();
         let Some(kind) = parts.first().and_then(Sx::sym) else {
             continue;
@@ -520,9 +600,6 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                     .and_then(Sx::sym)
                     .ok_or_else(|| bad(s, "a method needs a name"))?;
                 let kw = keyword_args(&parts[2..]);
-                if kw.contains_key(":constraints") {
-                    return Err(s.unsupported("method :constraints"));
-                }
                 let params = f.params(kw.get(":parameters"))?;
                 let task = kw
                     .get(":task")
@@ -539,6 +616,12 @@ pub fn read_hddl_domain(text: &str, file: &str) -> Result<HddlDomain> {
                 let pre = match kw.get(":precondition") {
                     Some(p) => f.cond(p)?,
                     None => Cond::True,
+                };
+                // Constraints on the method's variables hold like its
+                // precondition; arranging puts them after what binds them.
+                let pre = match kw.get(":constraints") {
+                    Some(c) => Cond::And(vec![pre, f.constraint(c)?]),
+                    None => pre,
                 };
                 let tree = network_of(&mut f.vars, s, &kw)?;
                 // Typed when its precondition is arranged, once atoms are

@@ -8,6 +8,7 @@ use std::ops::ControlFlow;
 use candor_kb::{Builtin, Comparison, Operation, Pred, Symbol, Term};
 
 use crate::domain::{Axiom, Cond, Domain, Expr, Fun};
+use crate::limits::Budget;
 use crate::pattern::{Env, Pat, Slot};
 use crate::state::State;
 use crate::tables::Tables;
@@ -48,6 +49,11 @@ pub struct Prover<'a> {
     /// Whether answers record the facts they used; off inside negations,
     /// whose facts are never kept.
     recording: bool,
+    /// The search's limits, which proofs count against.
+    budget: Option<&'a Budget>,
+    /// The rules being expanded, outermost first: what was growing when a
+    /// limit stops a proof.
+    open_rules: Vec<Pred>,
 }
 
 const MAX_AXIOM_DEPTH: u32 = 400;
@@ -64,7 +70,54 @@ impl<'a> Prover<'a> {
             steps: 0,
             tables: None,
             recording: true,
+            budget: None,
+            open_rules: Vec::new(),
         }
+    }
+
+    /// The same prover, counting its steps against `budget` and stopping
+    /// (with no further answers) when a limit is reached.
+    pub fn with_budget(mut self, budget: &'a Budget) -> Prover<'a> {
+        self.budget = Some(budget);
+        self
+    }
+
+    /// True when the budget this prover counts against has run out; its
+    /// answers since then are incomplete and must not be used.
+    pub fn stopped(&self) -> bool {
+        self.budget.is_some_and(Budget::stopped)
+    }
+
+    fn out_of_budget(&self) -> bool {
+        let Some(b) = self.budget else { return false };
+        if !b.step() {
+            return false;
+        }
+        if self.open_rules.is_empty() {
+            // No rule is open: what grew is the search around this proof.
+            return true;
+        }
+        b.note_growing(|| {
+            let mut counts: Vec<(Pred, usize)> = Vec::new();
+            for p in &self.open_rules {
+                match counts.iter_mut().find(|(q, _)| q == p) {
+                    Some((_, n)) => *n += 1,
+                    None => counts.push((*p, 1)),
+                }
+            }
+            let (p, n) = counts
+                .iter()
+                .max_by_key(|(_, n)| *n)
+                .copied()
+                .unwrap_or((self.open_rules[0], 0));
+            format!(
+                "the rule for `{}/{}` ({n} of {} open rule applications)",
+                p.name.as_str(),
+                p.arity,
+                self.open_rules.len()
+            )
+        });
+        true
     }
 
     /// A prover that reuses the answers of static derived predicates from `tables`.
@@ -124,6 +177,9 @@ impl<'a> Prover<'a> {
         let mut out = Vec::new();
         let mut seen = 0usize;
         let _ = search(self, &mut |p| {
+            if p.stopped() {
+                return Flow::Break(());
+            }
             seen += 1;
             if seen <= skip {
                 return Flow::Continue(());
@@ -182,6 +238,9 @@ impl<'a> Prover<'a> {
         k: &mut dyn FnMut(&mut Prover<'a>) -> Flow,
     ) -> Flow {
         self.steps += 1;
+        if self.out_of_budget() {
+            return Flow::Break(());
+        }
         match cond {
             Cond::True => k(self),
             Cond::Atom { pred, args } => self.atom(*pred, args, base, k),
@@ -433,7 +492,13 @@ impl<'a> Prover<'a> {
             }
             for axiom in axioms {
                 self.depth += 1;
-                let r = self.axiom(pred, axiom, args, base, k);
+                self.open_rules.push(pred);
+                // Rules nest up to MAX_AXIOM_DEPTH deep; each level continues
+                // on a fresh stack segment rather than overflow a small thread stack.
+                let r = stacker::maybe_grow(64 << 10, 1 << 20, || {
+                    self.axiom(pred, axiom, args, base, k)
+                });
+                self.open_rules.pop();
                 self.depth -= 1;
                 r?;
             }

@@ -1,5 +1,6 @@
 //! SHOP3's logistics and depots examples: Candor finds a valid plan for
-//! every problem, the same plan as SHOP3 where the search order is the same.
+//! every problem; how many are SHOP3's plan exactly, or its steps in
+//! another order, is asserted as measured.
 
 use std::path::Path;
 
@@ -64,7 +65,18 @@ fn solve(domain: &Domain, problem: &Problem) -> Vec<String> {
         .collect()
 }
 
-fn run(domain_file: &str, problem_files: &[String], plans_file: &str) -> (usize, usize) {
+/// How Candor's plans compare with SHOP3's.
+#[derive(Debug, PartialEq, Eq)]
+struct Agreement {
+    /// The same steps in the same order.
+    equal: usize,
+    /// The same steps in another order.
+    permutations: usize,
+    /// Problems.
+    total: usize,
+}
+
+fn run(domain_file: &str, problem_files: &[String], plans_file: &str) -> Agreement {
     let dom = domain(domain_file);
     let want = expected(plans_file);
     let mut problems = Vec::new();
@@ -73,6 +85,7 @@ fn run(domain_file: &str, problem_files: &[String], plans_file: &str) -> (usize,
     }
     assert_eq!(problems.len(), want.len(), "one expected plan per problem");
     let mut same = 0;
+    let mut permutations = 0;
     for (i, p) in problems.iter().enumerate() {
         let w = match want
             .iter()
@@ -85,6 +98,12 @@ fn run(domain_file: &str, problem_files: &[String], plans_file: &str) -> (usize,
         if &got == w {
             same += 1;
         } else {
+            let (mut a, mut b) = (got.clone(), w.clone());
+            a.sort();
+            b.sort();
+            if a == b {
+                permutations += 1;
+            }
             let at = got.iter().zip(w).position(|(a, b)| a != b).unwrap_or(0);
             eprintln!(
                 "{}: differs from SHOP3 at step {at} of {}: {:?} vs {:?}",
@@ -95,7 +114,11 @@ fn run(domain_file: &str, problem_files: &[String], plans_file: &str) -> (usize,
             );
         }
     }
-    (same, problems.len())
+    Agreement {
+        equal: same,
+        permutations,
+        total: problems.len(),
+    }
 }
 
 #[test]
@@ -104,13 +127,20 @@ fn logistics_plans_are_valid_and_match_shop3() {
         .iter()
         .map(|n| format!("logistic/Log_ran_problems_{n}.shop"))
         .collect();
-    let (same, total) = run("logistic/logistic.shop", &files, "logistic/plans.sexp");
-    eprintln!("logistics: {same}/{total} equal to SHOP3");
+    let agreement = run("logistic/logistic.shop", &files, "logistic/plans.sexp");
+    eprintln!("logistics: {agreement:?}");
     // Every plan is valid (checked in `solve`). SHOP3 interleaves the
-    // problems' :unordered deliveries in an order Candor does not reproduce,
-    // so the plans are permutations of SHOP3's rather than equal to them.
-    assert_eq!(total, 100);
-    assert!(same >= 1);
+    // problems' :unordered deliveries in an order Candor does not
+    // reproduce: one plan is SHOP3's, three more are its steps in another
+    // order, and the rest deliver in another order with other steps.
+    assert_eq!(
+        agreement,
+        Agreement {
+            equal: 1,
+            permutations: 3,
+            total: 100
+        }
+    );
 }
 
 #[test]
@@ -118,8 +148,13 @@ fn depots_plans_are_valid_and_match_shop3() {
     let files: Vec<String> = (1..=22)
         .map(|n| format!("depots/pfile{n:02}.shop"))
         .collect();
-    let (same, total) = run("depots/depots.shop", &files, "depots/plans.sexp");
-    eprintln!("depots: {same}/{total} equal to SHOP3");
-    assert_eq!(total, 22);
-    assert_eq!(same, total);
+    let agreement = run("depots/depots.shop", &files, "depots/plans.sexp");
+    assert_eq!(
+        agreement,
+        Agreement {
+            equal: 22,
+            permutations: 0,
+            total: 22
+        }
+    );
 }
