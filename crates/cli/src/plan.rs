@@ -39,8 +39,14 @@ pub struct PlanArgs {
     #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
     pub time_limit: f64,
     /// Stop after this many search nodes.
-    #[arg(long, value_name = "N", default_value_t = 50_000_000)]
+    #[arg(long, value_name = "N", default_value_t = candor_htn::limits::defaults::NODES)]
     pub node_limit: u64,
+    /// Stop after this many proof steps (goals tried inside preconditions).
+    #[arg(long, value_name = "N", default_value_t = candor_htn::limits::defaults::PROOF_STEPS)]
+    pub proof_step_limit: u64,
+    /// Stop when the process holds this many MiB of memory.
+    #[arg(long, value_name = "MIB", default_value_t = candor_htn::limits::defaults::MEMORY >> 20)]
+    pub memory_limit: u64,
     /// Check every plan with the built-in checker before printing it.
     #[arg(long)]
     pub check: bool,
@@ -63,6 +69,8 @@ pub fn run(args: PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
         },
         max_nodes: args.node_limit,
         max_time: Some(Duration::from_secs_f64(args.time_limit.max(0.0))),
+        max_proof_steps: args.proof_step_limit,
+        max_memory: Some(args.memory_limit.saturating_mul(1 << 20)),
     };
     if args.domain.is_dir() {
         return run_pills(&args, &options);
@@ -97,9 +105,10 @@ pub fn run(args: PlanArgs) -> Result<(), Box<dyn std::error::Error>> {
         let outcome = plan(&domain, problem, state, &options);
         if args.stats {
             eprintln!(
-                "{}: {} search nodes, {} plan(s), {:.3} s",
+                "{}: {} search nodes, {} proof steps, {} plan(s), {:.3} s",
                 problem.name,
                 outcome.nodes,
+                outcome.proof_steps,
                 outcome.plans.len(),
                 started.elapsed().as_secs_f64()
             );
@@ -134,10 +143,36 @@ fn print_plan(args: &PlanArgs, name: &str, p: &Plan) {
 }
 
 fn run_pills(args: &PlanArgs, options: &Options) -> Result<(), Box<dyn std::error::Error>> {
+    // A knowledge folder plans the case and one alternative per stated
+    // preference; the options that ask for other plans or for the SHOP/HDDL
+    // checker do not apply, and are refused rather than ignored.
+    for (given, flag) in [
+        (args.all.is_some(), "--all"),
+        (args.check, "--check"),
+        (args.cheapest, "--cheapest"),
+    ] {
+        if given {
+            return Err(format!(
+                "{flag} does not apply to a knowledge folder ({}): it plans the case and its alternatives",
+                args.domain.display()
+            )
+            .into());
+        }
+    }
+    let started = Instant::now();
     let pill = load_pill_domain(&args.domain)?;
     let mut ctx = Context::child(&Arc::new(pill.knowledge));
     ctx.load_file(&args.problem)?;
     let plans = plan_with_alternatives(&pill.domain, &Arc::new(ctx), options)?;
+    if args.stats {
+        eprintln!(
+            "{}: {} plan(s) (the case's and {} alternative(s)), {:.3} s",
+            args.problem.display(),
+            1 + plans.alternatives.len(),
+            plans.alternatives.len(),
+            started.elapsed().as_secs_f64()
+        );
+    }
     if args.json {
         let all: Vec<_> = std::iter::once(("planFor", &plans.main))
             .chain(plans.alternatives.iter().map(|a| ("alternativePlanFor", a)))
