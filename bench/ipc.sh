@@ -90,15 +90,19 @@ for d in "$dir"/*/; do
     out=$work/$name.$stem
     c_ok=0; h_ok=0
     start=$(now)
-    if timeout --kill-after=5 "$limit" "$candor" plan --ipc --time-limit "$limit" "$dom" "$d/$p" >"$out.candor" 2>"$out.candor.err"; then
+    # Both get the same wall-clock allowance (a second over the limit, for
+    # process start on a busy machine); a plan counts only within the limit.
+    if timeout --kill-after=5 "$((limit + 1))" "$candor" plan --ipc --time-limit "$limit" "$dom" "$d/$p" >"$out.candor" 2>"$out.candor.err"; then
       ct=$(echo "$(now) - $start" | bc)
-      if verify "$dom" "$d/$p" "$out.candor"; then c_ok=1; else rejected=$((rejected + 1)); echo "rejected: Candor's plan for $name/$stem ($out.candor)" >&2; fi
+      if [ "$(echo "$ct > $limit" | bc)" = 1 ]; then :
+      elif verify "$dom" "$d/$p" "$out.candor"; then c_ok=1; else rejected=$((rejected + 1)); echo "rejected: Candor's plan for $name/$stem ($out.candor)" >&2; fi
     fi
     start=$(now)
-    if (cd "$scratch/HyperTensioN" && timeout --kill-after=5 "$limit" ruby -s Hype.rb -IPC "$dom" "$d/$p" typredicate pullup dejavu run) >"$out.ht" 2>"$out.ht.err" &&
+    if (cd "$scratch/HyperTensioN" && timeout --kill-after=5 "$((limit + 1))" ruby -s Hype.rb -IPC "$dom" "$d/$p" typredicate pullup dejavu run) >"$out.ht" 2>"$out.ht.err" &&
        grep -q '^==>' "$out.ht"; then
       ht=$(echo "$(now) - $start" | bc)
-      if verify "$dom" "$d/$p" "$out.ht"; then h_ok=1; else rejected=$((rejected + 1)); echo "rejected: HyperTensioN's plan for $name/$stem ($out.ht)" >&2; fi
+      if [ "$(echo "$ht > $limit" | bc)" = 1 ]; then :
+      elif verify "$dom" "$d/$p" "$out.ht"; then h_ok=1; else rejected=$((rejected + 1)); echo "rejected: HyperTensioN's plan for $name/$stem ($out.ht)" >&2; fi
     fi
     cs=$((cs + c_ok)); hs=$((hs + h_ok))
     if [ $c_ok = 1 ] && [ $h_ok = 1 ]; then
