@@ -288,7 +288,7 @@ fn the_planner_gives_the_papers_plan_and_alternative() {
 }
 
 #[test]
-fn a_confirmed_time_of_day_replaces_the_medication_knowledge() {
+fn a_confirmed_time_of_day_moves_the_dose_within_the_prescription() {
     let mut session = common::session("medication-knowledge/vitamin-d-at-bedtime.krf", None);
     said(
         &mut session,
@@ -296,20 +296,27 @@ fn a_confirmed_time_of_day_replaces_the_medication_knowledge() {
         "No, I prefer to take Vitamin D at bedtime.",
     );
     said(&mut session, 2.0, "yes");
-    let old = read_term("(takenAt VitaminD morning)", "<t>").unwrap();
-    let new = read_term("(takenAt VitaminD bedtime)", "<t>").unwrap();
-    assert!(
-        !session.kb().contains(&old),
-        "the old time of day is still known"
-    );
-    assert!(session.kb().contains(&new));
+    let preference = read_term("(prefers user (takenAt VitaminD bedtime))", "<t>").unwrap();
     let labels: Vec<String> = session
         .kb()
-        .supports(&new)
+        .supports(&preference)
         .iter()
         .map(|s| s.label().to_string())
         .collect();
     assert_eq!(labels, ["Given preference"]);
+    // The prescription's own time stays known; the schedule follows the
+    // person, one dose a day as prescribed.
+    let prescribed = read_term("(takenAt VitaminD morning)", "<t>").unwrap();
+    assert!(session.kb().contains(&prescribed));
+    let goal = read_term("(scheduledAt VitaminD ?slot)", "<t>").unwrap();
+    let scheduled: Vec<String> = session
+        .kb()
+        .query(&goal)
+        .unwrap()
+        .iter()
+        .filter_map(|a| a.binding("slot").map(|t| t.to_string()))
+        .collect();
+    assert_eq!(scheduled, ["bedtime"]);
     let plan = session.plan().expect("a plan");
     assert!(
         plan.steps

@@ -512,9 +512,6 @@ fn symbols_named_in_rust() -> Vec<(String, String)> {
 const NOT_KNOWLEDGE: &[(&str, &str)] = &[
     // Source labels: provenance the reasoner attaches to facts, not
     // predicates (issue 18 moves them to constants in candor-kb).
-    ("and", "rule-body connective the kb builds"),
-    ("or", "rule-body connective the kb builds"),
-    ("Computed", "source label of a derived fact"),
     ("Given", "source label"),
     ("Plan step", "source label of a planned step"),
     // The planner's own languages (SHOP3, HDDL) and its printed forms.
@@ -624,7 +621,7 @@ const BELOW_THE_AGENT: &[&str] = &[
 const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
     // 1 in crates/analogy
     ("analogy", &["sageAssimilationThreshold"]),
-    // 20 in crates/assist
+    // 24 in crates/assist
     (
         "assist",
         &[
@@ -637,11 +634,15 @@ const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
             "fadeAfterStepsRightAlone",
             "focusActionType",
             "gazeAt",
+            "gridAction",
             "helpRequests",
             "hesitationSeconds",
             "needCue",
             "needLevel",
+            "organizerProblem",
             "pillAt",
+            "pillCount",
+            "pillsIn",
             "progressRate",
             "provides",
             "secondsSinceProgress",
@@ -652,7 +653,7 @@ const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
     ),
     // 2 in crates/commonsense
     ("commonsense", &["IsA", "word"]),
-    // 31 in crates/dialogue
+    // 39 in crates/dialogue
     (
         "dialogue",
         &[
@@ -660,32 +661,40 @@ const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
             "argumentRoles",
             "atTime",
             "bareHourPmUpTo",
+            "clarifyOr",
+            "clarifyTemplate",
             "colourOf",
             "conclusionTemplate",
             "confirmDistancePhrase",
             "confirmTemplate",
             "contraction",
             "dayIndex",
+            "dialogueTerm",
             "distancePhrase",
             "explanationSlotPhrase",
             "explanationTemplate",
             "hintPoints",
             "hintTemplate",
             "inSlot",
-            "medicationBeforeActivityBy",
-            "onDate",
             "onDay",
             "orderPhrase",
             "pillAt",
             "preferenceTemplate",
             "prefers",
+            "refusalCue",
             "shapeOf",
             "slotIndex",
             "slotMeridiem",
             "slotPhrase",
             "slotStartsAt",
+            "slotUsualTime",
             "spoken",
-            "takenAt",
+            "understandRule",
+            "unknownNameAfter",
+            "unknownNameBefore",
+            "unknownNameTemplate",
+            "unknownNameTerm",
+            "wishCue",
             "word",
         ],
     ),
@@ -729,8 +738,8 @@ const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
             "prefers",
         ],
     ),
-    // 1 in crates/kb
-    ("kb", &["word"]),
+    // 2 in crates/kb
+    ("kb", &["knowledgeFile", "word"]),
     // 21 in crates/prefs
     (
         "prefs",

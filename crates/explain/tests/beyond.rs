@@ -297,7 +297,9 @@ fn levodopa_on_monday_is_unreasonable_for_want_of_an_activity() {
     assert!(!verdict.reasonable);
     assert!(verdict.missing.is_some());
     assert!(
-        verdict.english.contains("is not reasonable:"),
+        verdict
+            .english
+            .contains("nothing I know says it should go there"),
         "{}",
         verdict.english
     );

@@ -355,14 +355,14 @@ pub fn compare(a: &Term, b: &Term, how: Comparison) -> Option<bool> {
 /// use candor_kb::{builtin::genls_closure, Term};
 /// let up = |c: &Term, add: &mut dyn FnMut(Term, ())| match c.to_string().as_str() {
 ///     "Levodopa" => add(Term::sym("Medication"), ()),
-///     "Medication" => add(Term::sym("Drug"), ()),
+///     "Medication" => add(Term::sym("Pill"), ()),
 ///     _ => {}
 /// };
 /// let classes: Vec<String> = genls_closure(Term::sym("Levodopa"), up)
 ///     .into_iter()
 ///     .map(|(c, _)| c.to_string())
 ///     .collect();
-/// assert_eq!(classes, ["Levodopa", "Medication", "Drug"]);
+/// assert_eq!(classes, ["Levodopa", "Medication", "Pill"]);
 /// ```
 pub fn genls_closure<E>(
     direct: Term,
