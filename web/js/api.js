@@ -56,10 +56,16 @@ export class Api {
     return this.request("GET", "/v1/whoami");
   }
 
-  /** The person's organizer in the case: vocabulary, pills, violations and the plan. */
+  /**
+   * The person's organizer in the case as the page draws it: days, times of
+   * day, spoken names, medications, compartments, broken prescriptions, the
+   * plan; for a caregiver also where each preference came from.
+   */
   organizer(person, caseName) {
-    const query = caseName ? `?case=${encodeURIComponent(caseName)}` : "";
-    return this.request("GET", `/v1/people/${encodeURIComponent(person)}/organizer${query}`);
+    return this.request(
+      "GET",
+      `/v1/people/${encodeURIComponent(person)}/page?case=${encodeURIComponent(caseName)}`,
+    );
   }
 
   /** The person's preferences with provenance, and with `history` the superseded ones. */

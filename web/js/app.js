@@ -185,26 +185,30 @@ async function refreshOrganizer() {
   page.organizer = o;
   setSpoken(o.spoken);
   organizerView.show(o);
-  if (o.plan) showPlan(o.plan);
+  $("organizer-state").textContent = o.live
+    ? "Live: as the robot sees it now."
+    : "As the week's case gives it, planned with what Candor believes now.";
+  showPlan(o.plan, o.planProblem);
 }
 
-function showPlan(plan) {
+function showPlan(plan, problem) {
   page.plan = plan;
   const o = page.organizer;
-  planView.show(plan, o ? o.days : [], o ? o.slots : []);
+  planView.show(plan, o ? o.days : [], o ? o.slots : [], problem);
 }
 
 async function refreshPreferences() {
   const all = await page.api.preferences(page.person, true);
-  const { current, old } = normalizePreferences(all);
+  const sentences = (page.organizer && page.organizer.preferenceSentences) || {};
+  const { current, old } = normalizePreferences(all, sentences);
   caregiverView.show(page.person, current, old);
 }
 
 async function forget(term) {
   try {
     await page.api.forget(page.person, term);
-    await refreshPreferences();
     await refreshOrganizer();
+    await refreshPreferences();
   } catch (e) {
     accessProblem(e);
   }
@@ -306,7 +310,7 @@ function stopIdle() {
 // --- what the service reports, in the page's terms ---------------------------
 
 function normalizeOrganizer(o) {
-  const pills = (o.pills || []).map((p) => ({
+  const pills = (o.compartments || []).map((p) => ({
     med: p.med,
     day: p.day,
     slot: p.slot,
@@ -322,13 +326,23 @@ function normalizeOrganizer(o) {
     pills,
     violations: o.violations || [],
     spoken: o.spoken || {},
-    plan: o.plan || null,
+    plan: o.plan && o.plan.plan ? o.plan : null,
+    planProblem: o.plan && o.plan.error ? o.plan.error : null,
+    live: Boolean(o.live),
+    preferenceSentences: o.preferenceSentences || {},
   };
 }
 
-function normalizePreferences(all) {
-  const list = Array.isArray(all) ? all : all.preferences || [];
-  const current = list.filter((p) => !p.superseded_at);
-  const old = list.filter((p) => p.superseded_at);
-  return { current, old };
+// The service's preference rows, each with the sentence of where it came
+// from (for those in force) and when it stopped holding (for the others).
+function normalizePreferences(all, sentences) {
+  const list = (all && all.preferences) || [];
+  const when = (seconds) => new Date(seconds * 1000).toLocaleString();
+  const shown = list.map((p) => ({
+    term: p.term,
+    sentence: sentences[p.term] || null,
+    source: [p.provenance, p.detail].filter(Boolean).join(": "),
+    until: p.superseded_at ? when(p.superseded_at) : null,
+  }));
+  return { current: shown.filter((p) => !p.until), old: shown.filter((p) => p.until) };
 }

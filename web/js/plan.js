@@ -5,6 +5,7 @@
 
 import { readPlan, actionPlace } from "./terms.js";
 import { spoken } from "./names.js";
+import { el } from "./dom.js";
 
 /** Draws the plan section. */
 export class PlanView {
@@ -18,10 +19,11 @@ export class PlanView {
    * alternative plans, and the plan's JSON with its decomposition), in the
    * organizer's vocabulary.
    */
-  show(plan, days, slots) {
+  show(plan, days, slots, problem) {
     this.body.replaceChildren();
     if (!plan || !plan.plan) {
-      this.section.hidden = true;
+      this.section.hidden = !problem;
+      if (problem) this.body.append(el("p", "plan-problem", `No plan: ${problem}`));
       return;
     }
     this.section.hidden = false;
