@@ -75,16 +75,12 @@ function start() {
   const idle = Number(query.get("idle"));
   if (Number.isFinite(idle) && idle > 0) page.idleSeconds = idle;
 
-  // The fragment's token is taken and wiped from the address bar, so it is
-  // neither bookmarked nor shown over the person's shoulder.
-  const fragment = new URLSearchParams(location.hash.slice(1));
-  let token = fragment.get("token");
-  if (token) {
-    sessionStorage.setItem(TOKEN_KEY, token);
-    history.replaceState(null, "", location.pathname + location.search);
-  } else {
-    token = sessionStorage.getItem(TOKEN_KEY);
-  }
+  const token = takeFragmentToken() || sessionStorage.getItem(TOKEN_KEY);
+  // A new #token=... on the same address does not reload the page.
+  window.addEventListener("hashchange", () => {
+    const given = takeFragmentToken();
+    if (given && page.person && page.caseName) signIn(given);
+  });
 
   $("sign-in-form").addEventListener("submit", (e) => {
     e.preventDefault();
@@ -100,9 +96,21 @@ function start() {
     signIn(given);
   });
   $("sign-out").addEventListener("click", signOut);
+  // Leaving the page leaves the session, so the robot knows no one is at it.
+  window.addEventListener("pagehide", closeSession);
 
   if (token && page.person && page.caseName) signIn(token);
   else showSignIn(null);
+}
+
+// The fragment's token is taken and wiped from the address bar, so it is
+// neither bookmarked nor shown over the person's shoulder.
+function takeFragmentToken() {
+  const token = new URLSearchParams(location.hash.slice(1)).get("token");
+  if (!token) return null;
+  sessionStorage.setItem(TOKEN_KEY, token);
+  history.replaceState(null, "", location.pathname + location.search);
+  return token;
 }
 
 function showSignIn(message) {

@@ -110,7 +110,8 @@ export class ConversationView {
     li.innerHTML = `<span class="who"></span> <span class="words"></span>`;
     li.querySelector(".who").textContent = who;
     this.list.append(li);
-    li.scrollIntoView({ block: "nearest" });
+    // The log scrolls itself; the page stays where the person left it.
+    this.list.scrollTop = this.list.scrollHeight;
     return li;
   }
 }
