@@ -66,8 +66,10 @@ fn store_path(db: Option<PathBuf>) -> Result<PathBuf, Box<dyn std::error::Error>
 /// What a subcommand's body gives: a value, or one error to print.
 type CmdOutcome<T> = Result<T, Box<dyn std::error::Error>>;
 
-/// Runs `body` on a reasoner over the store at `path`: the user database,
-/// or a candor-prefs `.krf` file store.
+/// Runs `body` on a reasoner over the store at `path`: the user database
+/// (a file or a `postgres://` URL), or a candor-prefs `.krf` file store. A
+/// user database that does not exist is an error: these commands never
+/// create one.
 fn with_store<T>(
     path: &Path,
     knowledge: PrefsKnowledge,
@@ -76,7 +78,10 @@ fn with_store<T>(
     if path.extension().is_some_and(|e| e == "krf") {
         body(&mut Reasoner::new(knowledge, FileStore::open(path)?))
     } else {
-        body(&mut Reasoner::new(knowledge, UserStore::open(path)?))
+        body(&mut Reasoner::new(
+            knowledge,
+            UserStore::open_existing(path)?,
+        ))
     }
 }
 
