@@ -1,0 +1,177 @@
+//! The worker threads that run the agent. The agent's work is CPU-bound
+//! and its sessions stay on one thread (they are not `Send`), so each
+//! session lives on the worker its id hashes to, and the async side sends
+//! it jobs and awaits the replies. One connection waits for each reply
+//! before it sends the next event, so a session's actions come back in order.
+
+use std::collections::HashMap;
+use std::hash::{DefaultHasher, Hash, Hasher};
+use std::path::PathBuf;
+use std::sync::{mpsc, Mutex, PoisonError, RwLock};
+use std::thread::JoinHandle;
+
+use candor_agent::{Action, AgentError};
+use tokio::sync::oneshot;
+
+use crate::mind::{open_session, AgentSession, Compartment, MindConfig};
+
+/// A job for the worker that holds (or will hold) a session.
+enum Job {
+    Open {
+        id: String,
+        person: String,
+        case: PathBuf,
+        reply: oneshot::Sender<Result<(), AgentError>>,
+    },
+    Line {
+        id: String,
+        text: String,
+        reply: oneshot::Sender<Option<Vec<Action>>>,
+    },
+    Organizer {
+        id: String,
+        reply: oneshot::Sender<Option<(Vec<Compartment>, String)>>,
+    },
+    Close {
+        id: String,
+    },
+}
+
+/// The pool of worker threads.
+pub struct Workers {
+    /// Each worker's queue; emptied when the pool stops.
+    senders: RwLock<Vec<mpsc::Sender<Job>>>,
+    threads: Mutex<Vec<JoinHandle<()>>>,
+}
+
+/// The worker pool has stopped (the service is shutting down).
+#[derive(Debug, thiserror::Error)]
+#[error("the service is shutting down")]
+pub struct Stopped;
+
+impl Workers {
+    /// Starts `count` workers (at least one) that open sessions with `config`.
+    pub fn start(count: usize, config: MindConfig) -> std::io::Result<Workers> {
+        let mut senders = Vec::new();
+        let mut threads = Vec::new();
+        for n in 0..count.max(1) {
+            let (tx, rx) = mpsc::channel();
+            let config = config.clone();
+            let thread = std::thread::Builder::new()
+                .name(format!("candor-worker-{n}"))
+                .spawn(move || work(&config, rx))?;
+            senders.push(tx);
+            threads.push(thread);
+        }
+        Ok(Workers {
+            senders: RwLock::new(senders),
+            threads: Mutex::new(threads),
+        })
+    }
+
+    fn send(&self, id: &str, job: Job) -> Result<(), Stopped> {
+        let senders = self.senders.read().unwrap_or_else(PoisonError::into_inner);
+        if senders.is_empty() {
+            return Err(Stopped);
+        }
+        let mut hasher = DefaultHasher::new();
+        id.hash(&mut hasher);
+        let n = (hasher.finish() % senders.len() as u64) as usize;
+        senders[n].send(job).map_err(|_| Stopped)
+    }
+
+    /// Opens session `id` for `person` on the case file `case`.
+    pub async fn open(
+        &self,
+        id: &str,
+        person: &str,
+        case: PathBuf,
+    ) -> Result<Result<(), AgentError>, Stopped> {
+        let (reply, answer) = oneshot::channel();
+        self.send(
+            id,
+            Job::Open {
+                id: id.to_owned(),
+                person: person.to_owned(),
+                case,
+                reply,
+            },
+        )?;
+        answer.await.map_err(|_| Stopped)
+    }
+
+    /// Hands session `id` one event line; `None` when there is no such session.
+    pub async fn line(&self, id: &str, text: String) -> Result<Option<Vec<Action>>, Stopped> {
+        let (reply, answer) = oneshot::channel();
+        self.send(
+            id,
+            Job::Line {
+                id: id.to_owned(),
+                text,
+                reply,
+            },
+        )?;
+        answer.await.map_err(|_| Stopped)
+    }
+
+    /// Session `id`'s organizer, as compartments and as a drawing.
+    pub async fn organizer(&self, id: &str) -> Result<Option<(Vec<Compartment>, String)>, Stopped> {
+        let (reply, answer) = oneshot::channel();
+        self.send(
+            id,
+            Job::Organizer {
+                id: id.to_owned(),
+                reply,
+            },
+        )?;
+        answer.await.map_err(|_| Stopped)
+    }
+
+    /// Ends session `id`.
+    pub fn close(&self, id: &str) {
+        let _ = self.send(id, Job::Close { id: id.to_owned() });
+    }
+
+    /// Lets every worker finish the jobs it has, then stops them.
+    pub fn stop(&self) {
+        self.senders
+            .write()
+            .unwrap_or_else(PoisonError::into_inner)
+            .clear();
+        let threads =
+            std::mem::take(&mut *self.threads.lock().unwrap_or_else(PoisonError::into_inner));
+        for thread in threads {
+            let _ = thread.join();
+        }
+    }
+}
+
+fn work(config: &MindConfig, jobs: mpsc::Receiver<Job>) {
+    let mut sessions: HashMap<String, AgentSession> = HashMap::new();
+    for job in jobs {
+        match job {
+            Job::Open {
+                id,
+                person,
+                case,
+                reply,
+            } => {
+                let opened = open_session(config, &person, &case).map(|session| {
+                    sessions.insert(id, session);
+                });
+                let _ = reply.send(opened);
+            }
+            Job::Line { id, text, reply } => {
+                let actions = sessions.get_mut(&id).map(|s| s.handle_line(&text));
+                let _ = reply.send(actions);
+            }
+            Job::Organizer { id, reply } => {
+                let state = sessions.get(&id).map(|s| (s.organizer(), s.drawing()));
+                let _ = reply.send(state);
+            }
+            Job::Close { id } => {
+                sessions.remove(&id);
+            }
+        }
+    }
+}
