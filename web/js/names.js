@@ -16,13 +16,15 @@ export function spoken(symbol) {
   return s.replace(/([a-z])([A-Z])/g, "$1 $2").replace(/^./, (c) => c.toUpperCase());
 }
 
-/** A short label for a token where room is tight: the initials ("VD"). */
-export function initials(symbol) {
-  return spoken(symbol)
-    .split(/\s+/)
-    .map((w) => w[0] || "")
-    .join("")
-    .toUpperCase();
+/**
+ * A short label for a token where room is tight: a one-word name's first
+ * four letters ("Levo"), else the first word's three and the others'
+ * initials ("Vit D").
+ */
+export function abbreviation(symbol) {
+  const [first, ...rest] = spoken(symbol).split(/\s+/);
+  if (!rest.length) return first.length > 5 ? first.slice(0, 4) : first;
+  return [first.slice(0, 3), rest.map((w) => w[0] || "").join("")].join(" ");
 }
 
 // Fills that all carry white text at a contrast of at least 4.5:1 (WCAG AA),

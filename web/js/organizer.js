@@ -5,7 +5,8 @@
 // that pill out; tapping a compartment's "+" puts the chosen medication in.
 // Arrow keys move between compartments.
 
-import { spoken, initials, pillColour } from "./names.js";
+import { spoken, abbreviation, pillColour } from "./names.js";
+import { el } from "./dom.js";
 
 /** Draws the organizer into the page and calls back on taps. */
 export class OrganizerView {
@@ -127,7 +128,8 @@ export class OrganizerView {
       token.style.setProperty("--pill", pillColour(p.med, m.medications));
       token.innerHTML = `<span class="long"></span><span class="short" aria-hidden="true"></span>`;
       token.querySelector(".long").textContent = spoken(p.med);
-      token.querySelector(".short").textContent = initials(p.med);
+      token.querySelector(".short").textContent = abbreviation(p.med);
+      token.title = spoken(p.med);
       if (p.count > 1) {
         const n = document.createElement("span");
         n.className = "count";
@@ -163,26 +165,32 @@ export class OrganizerView {
     return td;
   }
 
+  // The medications and their colours: choices to put in when taps send
+  // events, a legend otherwise.
   drawTools(m) {
-    this.tools.hidden = !this.editable || m.medications.length === 0;
+    this.tools.hidden = m.medications.length === 0;
+    this.tools.querySelector("legend").textContent = this.editable
+      ? "Tap a compartment's + to put in"
+      : "The week's pills";
+    this.tools.querySelector(".tip").hidden = !this.editable;
     this.choices.replaceChildren();
     for (const med of m.medications) {
-      const label = document.createElement("label");
-      label.className = "med-choice";
-      const radio = document.createElement("input");
-      radio.type = "radio";
-      radio.name = "medication";
-      radio.value = med;
-      radio.checked = med === this.chosen;
-      radio.addEventListener("change", () => {
-        this.chosen = med;
-        this.draw();
-      });
-      const swatch = document.createElement("span");
-      swatch.className = "pill";
+      const label = el("label", "med-choice");
+      if (this.editable) {
+        const radio = document.createElement("input");
+        radio.type = "radio";
+        radio.name = "medication";
+        radio.value = med;
+        radio.checked = med === this.chosen;
+        radio.addEventListener("change", () => {
+          this.chosen = med;
+          this.draw();
+        });
+        label.append(radio);
+      }
+      const swatch = el("span", "pill", spoken(med));
       swatch.style.setProperty("--pill", pillColour(med, m.medications));
-      swatch.textContent = spoken(med);
-      label.append(radio, swatch);
+      label.append(swatch);
       this.choices.append(label);
     }
   }

@@ -32,6 +32,7 @@ pub mod error;
 pub mod live;
 pub mod metrics;
 pub mod mind;
+pub mod page;
 pub mod rest;
 pub mod rosbridge;
 pub mod web;
@@ -87,6 +88,7 @@ pub struct Bound {
 pub fn router(app: Shared) -> Router {
     rest::routes()
         .route("/v1/sessions", axum::routing::get(ws::sessions))
+        .merge(page::routes())
         .merge(web::routes())
         .layer(axum::middleware::from_fn(log_request))
         .with_state(app)

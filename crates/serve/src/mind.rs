@@ -72,6 +72,11 @@ pub fn open_session(
 }
 
 impl AgentSession {
+    /// The agent's session itself.
+    pub fn session_mut(&mut self) -> &mut Session {
+        &mut self.session
+    }
+
     /// Handles one frame's text as an event line; the actions come back in order.
     pub fn handle_line(&mut self, text: &str) -> Vec<Action> {
         self.lines += 1;

@@ -35,7 +35,24 @@ enum Job {
     Close {
         id: String,
     },
+    /// Runs a closure on a live session (`None` when there is none), on its worker.
+    Visit {
+        id: String,
+        visit: LiveVisit,
+    },
+    /// Opens a session that is not kept, runs a closure on it, and drops it.
+    Fresh {
+        person: String,
+        case: PathBuf,
+        visit: FreshVisit,
+    },
 }
+
+/// What a `Visit` job runs on a live session.
+type LiveVisit = Box<dyn FnOnce(Option<&mut AgentSession>) + Send>;
+
+/// What a `Fresh` job runs on the session it opens.
+type FreshVisit = Box<dyn FnOnce(Result<&mut AgentSession, AgentError>) + Send>;
 
 /// The pool of worker threads.
 pub struct Workers {
@@ -127,6 +144,48 @@ impl Workers {
         answer.await.map_err(|_| Stopped)
     }
 
+    /// What `f` makes of live session `id` (of `None` when there is no
+    /// such session), run on the session's worker.
+    pub async fn visit<T: Send + 'static>(
+        &self,
+        id: &str,
+        f: impl FnOnce(Option<&mut AgentSession>) -> T + Send + 'static,
+    ) -> Result<T, Stopped> {
+        let (reply, answer) = oneshot::channel();
+        let visit = Box::new(move |session: Option<&mut AgentSession>| {
+            let _ = reply.send(f(session));
+        });
+        self.send(
+            id,
+            Job::Visit {
+                id: id.to_owned(),
+                visit,
+            },
+        )?;
+        answer.await.map_err(|_| Stopped)
+    }
+
+    /// What `f` makes of a session opened for `person` on the case file
+    /// `case` and not kept (or of why it did not open).
+    pub async fn fresh<T: Send + 'static>(
+        &self,
+        person: &str,
+        case: PathBuf,
+        f: impl FnOnce(Result<&mut AgentSession, AgentError>) -> T + Send + 'static,
+    ) -> Result<T, Stopped> {
+        let (reply, answer) = oneshot::channel();
+        let visit = Box::new(move |session: Result<&mut AgentSession, AgentError>| {
+            let _ = reply.send(f(session));
+        });
+        let job = Job::Fresh {
+            person: person.to_owned(),
+            case,
+            visit,
+        };
+        self.send(person, job)?;
+        answer.await.map_err(|_| Stopped)
+    }
+
     /// Ends session `id`.
     pub fn close(&self, id: &str) {
         let _ = self.send(id, Job::Close { id: id.to_owned() });
@@ -172,6 +231,15 @@ fn work(mind: &LoadedMind, jobs: mpsc::Receiver<Job>) {
             Job::Close { id } => {
                 sessions.remove(&id);
             }
+            Job::Visit { id, visit } => visit(sessions.get_mut(&id)),
+            Job::Fresh {
+                person,
+                case,
+                visit,
+            } => match open_session(mind, &person, &case) {
+                Ok(mut session) => visit(Ok(&mut session)),
+                Err(error) => visit(Err(error)),
+            },
         }
     }
 }

@@ -28,7 +28,8 @@ pub async fn sessions(
     headers: HeaderMap,
     upgrade: WebSocketUpgrade,
 ) -> Result<Response, ApiError> {
-    let caller = app.caller(bearer(&headers)).await?;
+    let token = bearer(&headers).or_else(|| crate::page::protocol_token(&headers));
+    let caller = app.caller(token).await?;
     let person = query
         .person
         .ok_or_else(|| ApiError::BadRequest("the query needs person=ID".into()))?;
@@ -40,6 +41,7 @@ pub async fn sessions(
     let header = HeaderValue::from_str(&id).map_err(|e| ApiError::Internal(e.to_string()))?;
     let session = id.clone();
     let mut response = upgrade
+        .protocols([crate::page::PAGE_PROTOCOL])
         .on_failed_upgrade({
             let app = app.clone();
             let id = id.clone();
