@@ -173,6 +173,7 @@ async fn the_organizer_page_works_in_chromium() {
         .expect("a phone-sized window");
     browser.visible(&format!("{morning} .add")).await;
     browser.fits_and_reads_well("390x844").await;
+    browser.scroll_into_view("#organizer").await;
     browser.save_screenshot(&shots.join("phone.png")).await;
     browser
         .client
@@ -630,7 +631,7 @@ impl Browser {
         let element = serde_json::to_value(&found).expect("an element reference");
         self.client
             .execute(
-                "arguments[0].scrollIntoView({block: 'center'});",
+                "arguments[0].scrollIntoView({block: 'start'});",
                 vec![element],
             )
             .await
@@ -646,10 +647,13 @@ impl Browser {
     /// Fails if the page is wider than the window, or if any text is below
     /// WCAG AA contrast (4.5:1) against the background it sits on.
     async fn fits_and_reads_well(&self, window: &str) {
+        // The page, and the week's grid within it, need no sideways scrolling.
         let overflow = self
             .client
             .execute(
-                "return document.documentElement.scrollWidth - window.innerWidth;",
+                "const grid = document.querySelector('.grid-scroll');
+                 return Math.max(document.documentElement.scrollWidth - window.innerWidth,
+                                 grid.scrollWidth - grid.clientWidth);",
                 vec![],
             )
             .await
