@@ -353,6 +353,38 @@ fn another_application_s_database_is_refused_untouched(db: &Db) {
     assert!(error.to_string().contains("another application"), "{error}");
 }
 
+fn preferences_cannot_be_deleted(db: &Db) {
+    let mut store = db.open();
+    let user = store.person("user").unwrap();
+    store
+        .commit_preference(
+            user,
+            &term("(prefers user (sortOrder byDay))"),
+            &Provenance::Stated,
+            true,
+        )
+        .unwrap();
+    let deleted = if db._dir.is_some() {
+        let conn = rusqlite::Connection::open(&db.location).unwrap();
+        conn.execute("DELETE FROM preferences", [])
+            .map(drop)
+            .map_err(|e| e.to_string())
+    } else {
+        let mut conn = postgres::Client::connect(&db.location, postgres::NoTls).unwrap();
+        let deleted = conn
+            .execute("DELETE FROM preferences", &[])
+            .map(drop)
+            .map_err(|e| e.to_string());
+        let truncated = conn
+            .batch_execute("TRUNCATE preferences CASCADE")
+            .map_err(|e| e.to_string());
+        assert!(truncated.is_err(), "TRUNCATE went through");
+        deleted
+    };
+    assert!(deleted.is_err(), "DELETE went through");
+    assert_eq!(db.open().preferences(user).unwrap().len(), 1);
+}
+
 macro_rules! on_both_backends {
     ($($case:ident),* $(,)?) => {
         mod on_sqlite {
@@ -379,4 +411,5 @@ on_both_backends!(
     records_keep_their_provenance_and_times,
     no_acknowledged_preference_is_lost_to_kill_9,
     another_application_s_database_is_refused_untouched,
+    preferences_cannot_be_deleted,
 );

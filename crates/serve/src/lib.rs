@@ -128,11 +128,17 @@ pub async fn serve(
         knowledge_dir: config.knowledge_dir.clone(),
         db: config.db.clone(),
     };
+    let loaded = {
+        let mind = mind.clone();
+        tokio::task::spawn_blocking(move || crate::mind::load(&mind))
+            .await
+            .map_err(|e| std::io::Error::other(e.to_string()))??
+    };
     let (stop, stopping) = watch::channel(false);
     let app: Shared = Arc::new(App {
         store: Mutex::new(store),
         tokens: Default::default(),
-        workers: Workers::start(workers, mind.clone())?,
+        workers: Workers::start(workers, &loaded)?,
         sessions: Default::default(),
         latest: Default::default(),
         cases: Cases::new(config.cases.clone(), config.upload_dir.clone())?,

@@ -5,7 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use candor_agent::{Action, AgentError, Hooks, Session, SessionConfig};
+use std::sync::Arc;
+
+use candor_agent::{Action, AgentError, Mind, Session, SessionConfig};
 use serde::Serialize;
 
 /// What every session of this service is opened with.
@@ -37,21 +39,34 @@ pub struct Compartment {
     pub count: usize,
 }
 
+/// The agent's knowledge, loaded once and shared by every session.
+#[derive(Clone)]
+pub struct LoadedMind {
+    mind: Arc<Mind>,
+    db: PathBuf,
+}
+
+/// Loads the agent's knowledge for the sessions opened with `config`.
+pub fn load(config: &MindConfig) -> Result<LoadedMind, AgentError> {
+    Ok(LoadedMind {
+        mind: Mind::load(&config.knowledge_dir)?,
+        db: config.db.clone(),
+    })
+}
+
 /// Opens the agent's session for `person` on the case file `case`.
 pub fn open_session(
-    config: &MindConfig,
+    mind: &LoadedMind,
     person: &str,
     case: &Path,
 ) -> Result<AgentSession, AgentError> {
-    let hooks = Hooks::available(&config.knowledge_dir)?;
     let session = Session::open(
+        &mind.mind,
         &SessionConfig {
-            knowledge_dir: config.knowledge_dir.clone(),
             case: case.to_path_buf(),
-            db: Some(config.db.clone()),
+            db: Some(mind.db.clone()),
             person: person.to_owned(),
         },
-        hooks,
     )?;
     Ok(AgentSession { session, lines: 0 })
 }

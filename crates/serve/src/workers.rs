@@ -13,7 +13,7 @@ use std::thread::JoinHandle;
 use candor_agent::{Action, AgentError};
 use tokio::sync::oneshot;
 
-use crate::mind::{open_session, AgentSession, Compartment, MindConfig};
+use crate::mind::{open_session, AgentSession, Compartment, LoadedMind};
 
 /// A job for the worker that holds (or will hold) a session.
 enum Job {
@@ -50,16 +50,16 @@ pub struct Workers {
 pub struct Stopped;
 
 impl Workers {
-    /// Starts `count` workers (at least one) that open sessions with `config`.
-    pub fn start(count: usize, config: MindConfig) -> std::io::Result<Workers> {
+    /// Starts `count` workers (at least one) that open sessions with `mind`.
+    pub fn start(count: usize, mind: &LoadedMind) -> std::io::Result<Workers> {
         let mut senders = Vec::new();
         let mut threads = Vec::new();
         for n in 0..count.max(1) {
             let (tx, rx) = mpsc::channel();
-            let config = config.clone();
+            let mind = mind.clone();
             let thread = std::thread::Builder::new()
                 .name(format!("candor-worker-{n}"))
-                .spawn(move || work(&config, rx))?;
+                .spawn(move || work(&mind, rx))?;
             senders.push(tx);
             threads.push(thread);
         }
@@ -146,7 +146,7 @@ impl Workers {
     }
 }
 
-fn work(config: &MindConfig, jobs: mpsc::Receiver<Job>) {
+fn work(mind: &LoadedMind, jobs: mpsc::Receiver<Job>) {
     let mut sessions: HashMap<String, AgentSession> = HashMap::new();
     for job in jobs {
         match job {
@@ -156,7 +156,7 @@ fn work(config: &MindConfig, jobs: mpsc::Receiver<Job>) {
                 case,
                 reply,
             } => {
-                let opened = open_session(config, &person, &case).map(|session| {
+                let opened = open_session(mind, &person, &case).map(|session| {
                     sessions.insert(id, session);
                 });
                 let _ = reply.send(opened);

@@ -658,26 +658,6 @@ mod tests {
     }
 
     #[test]
-    fn preferences_cannot_be_deleted() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("u.db");
-        let mut store = UserStore::open(&path).unwrap();
-        let user = store.person("user").unwrap();
-        store
-            .commit_preference(
-                user,
-                &term("(prefers user (sortOrder byDay))"),
-                &Provenance::Stated,
-                true,
-            )
-            .unwrap();
-        assert!(sqlite(&path)
-            .execute("DELETE FROM preferences", [])
-            .is_err());
-        assert_eq!(store.preferences(user).unwrap().len(), 1);
-    }
-
-    #[test]
     fn the_database_is_in_wal_mode_and_preference_commits_put_synchronous_back() {
         let dir = tempfile::tempdir().unwrap();
         let mut backend = SqliteBackend::open(&dir.path().join("u.db"), true).unwrap();
