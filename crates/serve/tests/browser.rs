@@ -8,9 +8,10 @@
 //! hold no error. Screenshots go to `target/browser/`.
 //!
 //! It needs chromium and chromedriver, so it is ignored by default; run it
-//! with `cargo test -p candor-serve --test browser -- --ignored`. It uses the
-//! WebDriver at `$CANDOR_WEBDRIVER` (as `.ci/run` starts one), or starts
-//! `chromedriver` from the PATH.
+//! with `cargo test -p candor-serve --test browser -- --ignored` (`.ci/run`
+//! does, with the other ignored tests). It starts `chromedriver` from the
+//! PATH on a free local port and stops it after, or uses the WebDriver at
+//! `$CANDOR_WEBDRIVER` if that is set.
 
 use std::net::{SocketAddr, TcpListener};
 use std::path::{Path, PathBuf};
