@@ -58,6 +58,10 @@ pub enum AgentError {
         /// The failure.
         source: std::io::Error,
     },
+    /// The case file has mistakes that would change the advice: each with
+    /// its file:line:col. No session was opened.
+    #[error("the case has errors:\n{0}")]
+    Case(crate::case_check::CaseReport),
     /// The knowledge lacks something the agent needs, such as a template.
     #[error("the knowledge has no {what}")]
     Missing {

@@ -32,6 +32,7 @@
 //! # Ok::<(), candor_agent::AgentError>(())
 //! ```
 
+pub mod case_check;
 pub mod cues;
 mod error;
 pub mod grid;
@@ -43,6 +44,7 @@ pub mod session;
 pub mod speech;
 pub mod store;
 
+pub use case_check::{check_case, check_case_in, CaseProblem, CaseReport, Severity};
 pub use error::AgentError;
 pub use mind::Mind;
 pub use protocol::{Action, Event, EventKind};

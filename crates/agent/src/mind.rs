@@ -20,9 +20,9 @@ use crate::speech::Phrases;
 /// Files of the domain folder that are not about the task itself: the words
 /// (read into the word context), and the models other components load for
 /// themselves (need, assistance, safety, explanation rules, preference
-/// reasoning). Planning and explaining over the task's facts alone keeps
+/// reasoning, the case checks). Planning and explaining over the task's facts alone keeps
 /// them fast.
-const NOT_TASK_KNOWLEDGE: [&str; 7] = [
+const NOT_TASK_KNOWLEDGE: [&str; 8] = [
     "lexicon.krf",
     "agent-speech.krf",
     "explanation-rules.krf",
@@ -30,6 +30,7 @@ const NOT_TASK_KNOWLEDGE: [&str; 7] = [
     "assistance.krf",
     "safety.krf",
     "preferences.krf",
+    "case-checks.krf",
 ];
 
 /// The words the agent speaks and reads: the lexicon, its own sentences,
@@ -59,7 +60,7 @@ impl std::fmt::Debug for Mind {
 }
 
 /// Loads the task's `.krf` files of `dir`, in name order, into one context.
-fn load_domain(dir: &Path) -> Result<Context, AgentError> {
+pub(crate) fn load_domain(dir: &Path) -> Result<Context, AgentError> {
     let io = |source| AgentError::Io {
         path: dir.display().to_string(),
         source,
