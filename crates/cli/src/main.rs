@@ -4,6 +4,7 @@
 
 mod analogy;
 mod chat;
+mod check;
 mod commonsense;
 mod demo;
 mod dialogue;
@@ -56,6 +57,8 @@ enum Command {
     Understand(dialogue::UnderstandArgs),
     /// Play a JSON-lines event script through the robot mind and print its actions.
     Run(run::RunArgs),
+    /// Check a case file against the knowledge: every mistake with its file:line:col.
+    Check(check::CheckArgs),
     /// Talk with the robot while sorting, in the terminal.
     Chat(chat::ChatArgs),
     /// Plan with the HTN planner: SHOP3 or HDDL files, or the pill-sorting knowledge folder.
@@ -84,6 +87,7 @@ fn main() -> ExitCode {
         Command::Say(args) => dialogue::run_say(args),
         Command::Understand(args) => dialogue::run_understand(args),
         Command::Run(args) => run::run(args),
+        Command::Check(args) => check::run(args),
         Command::Chat(args) => chat::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Explain(args) => explain::run(args),

@@ -134,6 +134,11 @@ fn print_plan(args: &PlanArgs, name: &str, p: &Plan) {
 }
 
 fn run_pills(args: &PlanArgs, options: &Options) -> Result<(), Box<dyn std::error::Error>> {
+    // A knowledge folder with a manifest has the case checks: a wrong case
+    // would plan a wrong week, so it stops here with every problem printed.
+    if args.domain.join(candor_kb::MANIFEST_FILE).is_file() {
+        crate::check::check_pill_case(&args.domain, &args.problem)?;
+    }
     let pill = load_pill_domain(&args.domain)?;
     let mut ctx = Context::child(&Arc::new(pill.knowledge));
     ctx.load_file(&args.problem)?;

@@ -5,9 +5,10 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use candor_agent::protocol::raw_lines;
-use candor_agent::{store, Action, Mind, Session, SessionConfig};
+use candor_agent::{check_case, store, Action, Mind, Session, SessionConfig};
 use clap::Args;
 
+use crate::check::stop_on_errors;
 use crate::knowledge::bundled_dir;
 use crate::CmdResult;
 
@@ -51,7 +52,9 @@ pub fn open_session(
         db: Some(db),
         person: person.to_owned(),
     };
-    Ok(Session::open(&Mind::load(&knowledge_dir)?, &config)?)
+    let mind = Mind::load(&knowledge_dir)?;
+    stop_on_errors(case, &check_case(&mind, case)?)?;
+    Ok(Session::open(&mind, &config)?)
 }
 
 /// An action as a line a person reads.
