@@ -84,6 +84,16 @@ impl CaseReport {
         self.errors.is_empty()
     }
 
+    /// The report, or [`AgentError::Case`] with it when it has errors: what
+    /// `Session::open` returns so that no session starts on a wrong case.
+    pub fn into_result(self) -> Result<CaseReport, AgentError> {
+        if self.is_ok() {
+            Ok(self)
+        } else {
+            Err(AgentError::Case(self))
+        }
+    }
+
     /// Each problem as a line, errors first: `FILE:LINE:COL: error: MESSAGE`.
     pub fn lines(&self) -> Vec<String> {
         let errors = self

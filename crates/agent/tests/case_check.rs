@@ -5,7 +5,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use candor_agent::{check_case, CaseProblem, CaseReport};
+use candor_agent::{check_case, AgentError, CaseProblem, CaseReport};
 
 fn mistake(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -139,4 +139,20 @@ fn every_shipped_scenario_checks_without_errors() {
     }
     assert!(failed.is_empty(), "{}", failed.join("\n"));
     assert!(checked >= 10, "only {checked} scenarios found");
+}
+
+#[test]
+fn a_report_with_errors_is_a_typed_error_naming_each_place() {
+    let error = check("short-day.krf").into_result().unwrap_err();
+    let text = error.to_string();
+    let AgentError::Case(report) = error else {
+        panic!("not a case error: {text}");
+    };
+    assert_eq!(report.errors.len(), 1);
+    assert!(
+        text.contains("short-day.krf:19:1: error: pt: Tues"),
+        "{text}"
+    );
+    let warned = check("no-time-of-day.krf").into_result().unwrap();
+    assert_eq!(warned.warnings.len(), 1);
 }
