@@ -143,6 +143,11 @@ fn print_plan(args: &PlanArgs, name: &str, p: &Plan) {
 }
 
 fn run_pills(args: &PlanArgs, options: &Options) -> Result<(), Box<dyn std::error::Error>> {
+    // A knowledge folder with a manifest has the case checks: a wrong case
+    // would plan a wrong week, so it stops here with every problem printed.
+    if args.domain.join(candor_kb::MANIFEST_FILE).is_file() {
+        crate::check::check_pill_case(&args.domain, &args.problem)?;
+    }
     // A knowledge folder plans the case and one alternative per stated
     // preference; the options that ask for other plans or for the SHOP/HDDL
     // checker do not apply, and are refused rather than ignored.
