@@ -17,6 +17,7 @@ use rustc_hash::FxHashMap;
 
 use crate::error::PrefsError;
 use crate::knowledge::PrefsKnowledge;
+use crate::record::preference_parts;
 
 /// The generic entity a case gives the episode's medication.
 pub const CASE_PILL: &str = "pill1";
@@ -252,6 +253,42 @@ impl Episode {
         }))
     }
 
+    /// The episode a stated or confirmed preference shows, such as
+    /// `(prefers user (medicationBeforeActivityBy Levodopa 0))` said in a week
+    /// with a physical therapy: the medication around the week's first
+    /// activity (the one a new week's probe is matched with), the stated
+    /// whole-number distance as its slots before. `None` when the preference
+    /// is not about a medication of the situation and a distance, or the week
+    /// has no activity: a case is a medication around an activity, so such a
+    /// preference has nothing to carry over by analogy.
+    pub fn from_statement(
+        situation: &Situation,
+        preference: &Term,
+        (name, person, at): (&str, &str, f64),
+    ) -> Result<Option<Episode>, PrefsError> {
+        let parts = preference_parts(preference)?;
+        let [medication, Term::Int(slots_before)] = parts.args else {
+            return Ok(None);
+        };
+        let Some(medication) = medication.as_sym().and_then(|m| situation.medication(m)) else {
+            return Ok(None);
+        };
+        let Some(activity) = situation.activities.first() else {
+            return Ok(None);
+        };
+        Ok(Some(Episode {
+            name: name.to_owned(),
+            person: person.to_owned(),
+            kind: EpisodeKind::Statement,
+            at,
+            medication: medication.clone(),
+            activity: activity.clone(),
+            slots_before: *slots_before,
+            refused_slots_before: None,
+            preference: preference.clone(),
+        }))
+    }
+
     /// The substitution from real names to the case's generic entities.
     fn generic(&self) -> FxHashMap<Term, Term> {
         let mut map = FxHashMap::default();
@@ -285,9 +322,13 @@ impl Episode {
                     [placed(refused), placed(self.slots_before)],
                 ));
             }
-            EpisodeKind::Statement => {
-                facts.push(Term::app("said", [Term::sym("user"), self.generic_label()]))
-            }
+            // What was said, not the label itself: a label nested in another
+            // fact is no root of the case, and SME carries only roots over
+            // as candidate inferences, so the new week would learn nothing.
+            EpisodeKind::Statement => facts.push(Term::app(
+                "said",
+                [Term::sym("user"), placed(self.slots_before)],
+            )),
         }
         facts.push(self.generic_label());
         facts

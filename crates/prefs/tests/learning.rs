@@ -46,14 +46,7 @@ fn one_correction_is_inferred_for_a_new_medication_and_activity() {
     assert_eq!(situation.medications.len(), 1, "{situation:?}");
     assert_eq!(situation.activities[0].slot.as_str(), "evening");
 
-    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
-    let wanted = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
-    let h = hypotheses
-        .iter()
-        .find(|h| h.preference == wanted)
-        .unwrap_or_else(|| panic!("not inferred: {hypotheses:?}"));
-    assert!(h.used, "{h:?}");
-    assert_eq!(h.case.as_deref(), Some("ann-week1-correction"));
+    let wanted = infers_ropinirole_right_before(&mut reasoner, &situation, "ann-week1-correction");
 
     let context = reasoner.context("ann", &week2).unwrap();
     let labels: Vec<String> = context
@@ -444,4 +437,93 @@ fn a_heard_correction_becomes_an_episode_measured_from_the_activity() {
         ("x", "ann", 0.0)
     )
     .is_err());
+}
+
+const WEEK1_NO_PREFERENCE: &str = r#"
+    (isa user Patient)
+    (isa Levodopa Medication) (takenBeforeActivity Levodopa) (maxPerDay Levodopa 3)
+    (isa VitaminD Vitamin) (takenAt VitaminD morning)
+    (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")
+    (isa class DanceClass) (onDay class Friday) (atTime class "8pm")
+"#;
+
+#[test]
+fn a_stated_preference_is_inferred_for_a_new_medication_and_activity() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    let week1 = Situation::from_context(&week(&domain, WEEK1_NO_PREFERENCE)).unwrap();
+    let stated = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
+    let episode = Episode::from_statement(&week1, &stated, ("ann-week1-statement", "ann", WEEK1))
+        .unwrap()
+        .expect("a stated distance before activity is a case");
+    assert_eq!(episode.kind, EpisodeKind::Statement);
+    assert_eq!(episode.activity.name.as_str(), "appt");
+    assert_eq!(episode.slots_before, 0);
+    assert_eq!(
+        episode.generic_label().to_string(),
+        "(prefers user (medicationBeforeActivityBy pill1 0))"
+    );
+    assert_eq!(Episode::parse_krf(&episode.to_krf(), "t").unwrap(), episode);
+    reasoner.learn(&episode).unwrap();
+    // A statement is a case, not a commitment: the session commits it as stated.
+    assert!(reasoner.preferences("ann").unwrap().is_empty());
+
+    let week2 = Situation::from_context(&week(&domain, WEEK2)).unwrap();
+    let wanted = infers_ropinirole_right_before(&mut reasoner, &week2, "ann-week1-statement");
+    let why = reasoner.explain("ann", &wanted, WEEK1 + WEEK).unwrap();
+    assert_eq!(
+        why.text,
+        "Last week you told me how you take Levodopa around your physical therapy, \
+         so I thought you prefer to take Ropinirole immediately before activity."
+    );
+}
+
+#[test]
+fn a_preference_that_is_not_a_distance_before_activity_makes_no_case() {
+    let domain = domain();
+    let week1 = Situation::from_context(&week(&domain, WEEK1_NO_PREFERENCE)).unwrap();
+    let meta = ("x", "ann", WEEK1);
+    for text in [
+        "(prefers user (sortOrder byDay))",
+        "(prefers user (takenAt VitaminD noon))",
+        // Not a medication of this week.
+        "(prefers user (medicationBeforeActivityBy Ropinirole 0))",
+    ] {
+        assert_eq!(
+            Episode::from_statement(&week1, &term(text), meta).unwrap(),
+            None,
+            "{text}"
+        );
+    }
+    // A week without an activity has nothing to measure the distance from.
+    let quiet = Situation::from_context(&week(
+        &domain,
+        "(isa Levodopa Medication) (takenBeforeActivity Levodopa)",
+    ))
+    .unwrap();
+    let stated = term("(prefers user (medicationBeforeActivityBy Levodopa 0))");
+    assert_eq!(
+        Episode::from_statement(&quiet, &stated, meta).unwrap(),
+        None
+    );
+    let err = Episode::from_statement(&week1, &term("(takenAt Levodopa noon)"), meta).unwrap_err();
+    assert!(err.to_string().contains("prefers"), "{err}");
+}
+
+/// Ropinirole right before activity, inferred for ann's week 2 from `case`
+/// confidently enough to be used.
+fn infers_ropinirole_right_before(
+    reasoner: &mut Reasoner<MemoryStore>,
+    week2: &Situation,
+    case: &str,
+) -> Term {
+    let hypotheses = reasoner.infer("ann", week2, WEEK1 + WEEK).unwrap();
+    let wanted = term("(prefers user (medicationBeforeActivityBy Ropinirole 0))");
+    let h = hypotheses
+        .iter()
+        .find(|h| h.preference == wanted)
+        .unwrap_or_else(|| panic!("not inferred: {hypotheses:?}"));
+    assert!(h.used, "{h:?}");
+    assert_eq!(h.case.as_deref(), Some(case));
+    wanted
 }
