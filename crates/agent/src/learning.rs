@@ -1,5 +1,5 @@
-//! The Preference Reasoner inside the session: a confirmed correction
-//! becomes a labelled analogy case in the person's pools, and a new week's
+//! The Preference Reasoner inside the session: a confirmed correction, and a
+//! stated or confirmed preference, becomes a labelled analogy case in the person's pools, and a new week's
 //! preferences are inferred from those cases (AToM), all kept in the user
 //! database through candor-prefs' `PreferenceStore`.
 
@@ -21,14 +21,14 @@ pub(crate) fn wall_clock() -> f64 {
 }
 
 /// One person's Preference Reasoner over the user database.
-pub(crate) struct Learning {
+pub struct Learning {
     reasoner: Reasoner<UserStore>,
     person: String,
 }
 
 impl Learning {
     /// Opens the reasoner on its own connection to the user database.
-    pub(crate) fn open(
+    pub fn open(
         knowledge: PrefsKnowledge,
         db: &Path,
         person: &str,
@@ -44,7 +44,7 @@ impl Learning {
     /// committed with the correction behind it. Returns false when the
     /// reasoner cannot place the correction (no activity after the wanted
     /// slot): it then teaches nothing and commits nothing.
-    pub(crate) fn learn_correction(
+    pub fn learn_correction(
         &mut self,
         kb: &Context,
         correction: &Term,
@@ -65,9 +65,30 @@ impl Learning {
         Ok(true)
     }
 
+    /// Learns from a stated or confirmed preference, such as
+    /// `(prefers user (medicationBeforeActivityBy Levodopa 0))`: the episode
+    /// it shows in this week's situation joins the person's and the
+    /// population's pools, so a new medication next week is placed by
+    /// analogy with it. The preference itself is not committed here: the
+    /// session commits it with its own provenance (stated or confirmed).
+    /// Returns false when the preference is not a medication's distance
+    /// before an activity of this week, which a case cannot carry over.
+    pub fn learn_statement(&mut self, kb: &Context, preference: &Term) -> Result<bool, AgentError> {
+        let situation = Situation::from_context(kb)?;
+        let at = wall_clock();
+        let name = format!("{}-statement-{}", self.person, at as u64);
+        let Some(episode) =
+            Episode::from_statement(&situation, preference, (&name, &self.person, at))?
+        else {
+            return Ok(false);
+        };
+        self.reasoner.learn(&episode)?;
+        Ok(true)
+    }
+
     /// The preferences a week's situation suggests by analogy with the
     /// person's past cases (and the population's).
-    pub(crate) fn infer(&mut self, kb: &Context) -> Result<Vec<Hypothesis>, AgentError> {
+    pub fn infer(&mut self, kb: &Context) -> Result<Vec<Hypothesis>, AgentError> {
         let situation = Situation::from_context(kb)?;
         Ok(self
             .reasoner

@@ -35,7 +35,7 @@
 pub mod cues;
 mod error;
 pub mod grid;
-mod learning;
+pub mod learning;
 mod mind;
 mod prefs_store;
 pub mod protocol;
