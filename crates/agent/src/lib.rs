@@ -36,7 +36,7 @@ pub mod case_check;
 pub mod cues;
 mod error;
 pub mod grid;
-mod learning;
+pub mod learning;
 mod mind;
 mod prefs_store;
 pub mod protocol;
