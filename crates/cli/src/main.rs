@@ -13,6 +13,7 @@ mod knowledge;
 mod plan;
 mod prefs;
 mod run;
+mod study;
 
 use std::process::ExitCode;
 
@@ -65,6 +66,8 @@ enum Command {
     /// A person's preferences: list them with their sources, forget one.
     #[command(subcommand)]
     Prefs(prefs::PrefsCommand),
+    /// Run the simulated-user study, or replay one person's week of it.
+    Study(study::StudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -88,6 +91,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => plan::run(args),
         Command::Explain(args) => explain::run(args),
         Command::Prefs(cmd) => prefs::run(cmd),
+        Command::Study(args) => study::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,83 @@
+//! The one place the study calls the agent: opening a person's week,
+//! handing it events, and reading back what the study measures (the
+//! preferences in force and whether an explanation's triples resolve).
+//! When the agent's API changes, this module is what changes.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use candor_agent::{Action, AgentError, Event, Hooks, Session, SessionConfig};
+use candor_kb::{read_term, Pred, Symbol, Term};
+
+/// The agent's knowledge, loaded for the study's sessions.
+pub struct Mind {
+    knowledge_dir: PathBuf,
+}
+
+impl Mind {
+    /// The agent's domain folder (`knowledge/pill-sorting`).
+    pub fn new(knowledge_dir: &Path) -> Result<Mind, AgentError> {
+        // Loading the hooks once proves the folder is usable before any
+        // person starts; each session loads its own (the agent's API today).
+        Hooks::available(knowledge_dir)?;
+        Ok(Mind {
+            knowledge_dir: knowledge_dir.to_path_buf(),
+        })
+    }
+
+    /// Opens a week's session on `case`, with the user model in `db`
+    /// (none: nothing is kept).
+    pub fn open(&self, case: &Path, db: Option<&Path>, person: &str) -> Result<Week, AgentError> {
+        let config = SessionConfig {
+            knowledge_dir: self.knowledge_dir.clone(),
+            case: case.to_path_buf(),
+            db: db.map(Path::to_path_buf),
+            person: person.to_owned(),
+        };
+        let session = Session::open(&config, Hooks::available(&self.knowledge_dir)?)?;
+        Ok(Week { session })
+    }
+}
+
+/// One open week of one person.
+pub struct Week {
+    session: Session,
+}
+
+impl Week {
+    /// What the robot does on `event`.
+    pub fn handle(&mut self, event: &Event) -> Vec<Action> {
+        self.session.handle(event)
+    }
+
+    /// The preferences the robot holds now, printed, with their source labels.
+    pub fn preferences(&self) -> Vec<(String, String)> {
+        let kb = self.session.kb();
+        let user = Term::sym("user");
+        let mut out = Vec::new();
+        let pred = Pred {
+            name: Symbol::new("prefers"),
+            arity: 2,
+        };
+        let _ = kb.for_each_fact(pred, &[(0, &user)], &mut |_, fact| {
+            let label = kb
+                .supports(fact)
+                .first()
+                .map(|s| s.label().as_str().to_owned())
+                .unwrap_or_default();
+            out.push((fact.to_string(), label));
+            ControlFlow::Continue(())
+        });
+        out.sort();
+        out
+    }
+
+    /// Whether a printed triple of an explanation holds in the session's
+    /// knowledge (a fact of it, or one its rules derive).
+    pub fn resolves(&self, triple: &str) -> bool {
+        match read_term(triple, "<triple>") {
+            Ok(term) => self.session.kb().holds(&term).unwrap_or(false),
+            Err(_) => false,
+        }
+    }
+}
