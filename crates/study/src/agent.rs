@@ -72,10 +72,23 @@ impl Week {
         out
     }
 
-    /// Whether a printed triple of an explanation holds in the session's
-    /// knowledge (a fact of it, or one its rules derive).
-    pub fn resolves(&self, triple: &str) -> bool {
-        match read_term(triple, "<triple>") {
+    /// Whether an explanation is faithful to the session: every triple
+    /// holds in the session's knowledge or is grounded by the explanation's
+    /// trace in a named source, and every fact the trace says came from the
+    /// calendar or from perception does hold in the session.
+    pub fn faithful(&self, triples: &[String], trace: &[(String, String)]) -> bool {
+        let grounded = |t: &String| trace.iter().any(|(f, l)| f == t && !l.is_empty());
+        triples.iter().all(|t| self.holds(t) || grounded(t))
+            && trace
+                .iter()
+                .filter(|(_, l)| l == "calendar" || l == "Observed")
+                .all(|(f, _)| self.holds(f))
+    }
+
+    /// Whether a printed fact holds in the session's knowledge (a fact of
+    /// it, or one its rules derive).
+    pub fn holds(&self, fact: &str) -> bool {
+        match read_term(fact, "<triple>") {
             Ok(term) => self.session.kb().holds(&term).unwrap_or(false),
             Err(_) => false,
         }

@@ -197,7 +197,7 @@ mod tests {
             |o: &Organizer| -> Vec<&str> { p.violations(o, true).iter().map(|v| v.kind).collect() };
         let mut extra = o.clone();
         extra.add("Metformin", 1, 0);
-        assert_eq!(kinds(&extra), ["exceedsDosesPerDay"]);
+        assert_eq!(kinds(&extra), ["exceedsDosesPerDay", "exceedsMaxPerDay"]);
         let mut wrong = o.clone();
         wrong.remove("Metformin", 1, 2);
         wrong.add("Metformin", 1, 1);

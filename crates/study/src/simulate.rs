@@ -516,16 +516,18 @@ impl Sim<'_> {
                     let actions = self.say_act(if yes { "affirm" } else { "deny" }, &[])?;
                     self.react(actions, depth + 1)?;
                 }
-                Action::Explain { triples, .. } => {
+                Action::Explain { triples, trace, .. } => {
                     self.record.explanations += 1;
-                    if triples.iter().all(|t| self.agent.resolves(t)) {
+                    if self.agent.faithful(&triples, &trace) {
                         self.record.faithful_explanations += 1;
                     } else if self.setup.keep_transcript {
-                        let bad: Vec<&String> =
-                            triples.iter().filter(|t| !self.agent.resolves(t)).collect();
-                        self.record
-                            .transcript
-                            .push(format!("!! unfaithful explanation: {bad:?} do not hold"));
+                        let bad: Vec<&String> = triples
+                            .iter()
+                            .filter(|t| !self.agent.holds(t) && !trace.iter().any(|(f, _)| f == *t))
+                            .collect();
+                        self.record.transcript.push(format!(
+                            "!! unfaithful explanation: {bad:?} neither hold nor have a source"
+                        ));
                     }
                 }
                 Action::Error { .. } => self.record.agent_errors += 1,
