@@ -4,24 +4,22 @@
 //! When the agent's API changes, this module is what changes.
 
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
+use std::path::Path;
+use std::sync::Arc;
 
-use candor_agent::{Action, AgentError, Event, Hooks, Session, SessionConfig};
+use candor_agent::{Action, AgentError, Event, Session, SessionConfig};
 use candor_kb::{read_term, Pred, Symbol, Term};
 
-/// The agent's knowledge, loaded for the study's sessions.
+/// The agent's knowledge, loaded once and shared by every session of the study.
 pub struct Mind {
-    knowledge_dir: PathBuf,
+    mind: Arc<candor_agent::Mind>,
 }
 
 impl Mind {
-    /// The agent's domain folder (`knowledge/pill-sorting`).
+    /// Loads the agent's domain folder (`knowledge/pill-sorting`).
     pub fn new(knowledge_dir: &Path) -> Result<Mind, AgentError> {
-        // Loading the hooks once proves the folder is usable before any
-        // person starts; each session loads its own (the agent's API today).
-        Hooks::available(knowledge_dir)?;
         Ok(Mind {
-            knowledge_dir: knowledge_dir.to_path_buf(),
+            mind: candor_agent::Mind::load(knowledge_dir)?,
         })
     }
 
@@ -29,13 +27,13 @@ impl Mind {
     /// (none: nothing is kept).
     pub fn open(&self, case: &Path, db: Option<&Path>, person: &str) -> Result<Week, AgentError> {
         let config = SessionConfig {
-            knowledge_dir: self.knowledge_dir.clone(),
             case: case.to_path_buf(),
             db: db.map(Path::to_path_buf),
             person: person.to_owned(),
         };
-        let session = Session::open(&config, Hooks::available(&self.knowledge_dir)?)?;
-        Ok(Week { session })
+        Ok(Week {
+            session: Session::open(&self.mind, &config)?,
+        })
     }
 }
 

@@ -548,15 +548,21 @@ impl Sim<'_> {
                     && depth == 0
                 {
                     self.record.contradicting_hints += 1;
-                    if self.person.corrects(&mut self.rng) {
-                        return self.correct(&Preference::SortOrder("byDay".into()));
+                    let order = Preference::SortOrder("byDay".into());
+                    if !self.record.corrected_terms.contains(&order.term())
+                        && self.person.corrects(&mut self.rng)
+                    {
+                        return self.correct(&order);
                     }
                 }
                 self.apply(hint)
             }
             Judgement::AgainstPreference(preference) => {
                 self.record.contradicting_hints += 1;
-                if self.person.corrects(&mut self.rng) {
+                // One correction of a preference a week: if the robot still
+                // goes against it, they give in rather than argue.
+                let said_before = self.record.corrected_terms.contains(&preference.term());
+                if !said_before && self.person.corrects(&mut self.rng) {
                     self.correct(&preference)
                 } else {
                     // They go along with the robot: that is now their plan.

@@ -96,10 +96,18 @@ fn a_small_study_keeps_its_invariants_is_deterministic_and_replays() {
     let csv = std::fs::read_to_string(one.path().join("results.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + records.len());
 
-    // The same seed on two threads gives the same rows.
+    // The same seed on two threads gives the same rows (the arm that
+    // remembers across weeks is the one where order could leak in).
     let two = tempfile::tempdir().unwrap();
-    let (_, again) = study(&config(2), two.path()).unwrap();
-    assert_eq!(comparable(&records), comparable(&again));
+    let mut on_two = config(2);
+    on_two.arms = vec!["candor".into()];
+    let (_, again) = study(&on_two, two.path()).unwrap();
+    let candor_rows: Vec<WeekRecord> = records
+        .iter()
+        .filter(|r| r.arm == "candor")
+        .cloned()
+        .collect();
+    assert_eq!(comparable(&candor_rows), comparable(&again));
 
     // A replay of a week plays it again and gives the same row, with its transcript.
     let replayed = replay(one.path(), "candor", 3, 2).unwrap();
