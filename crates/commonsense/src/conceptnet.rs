@@ -25,7 +25,7 @@ use crate::progress::{CountingReader, Progress};
 use crate::strings::{text_hash, ShardedStrings};
 
 /// The source label of ConceptNet facts.
-pub const CONCEPTNET_LABEL: &str = "ConceptNet";
+pub const CONCEPTNET_LABEL: &str = candor_kb::source::CONCEPTNET;
 
 /// The bundled subset (`knowledge/commonsense/conceptnet-core.csv`), built into the crate.
 pub const BUNDLED_CONCEPTNET: &str =
@@ -208,6 +208,15 @@ pub fn import_conceptnet(
     };
     progress.finish();
     summary
+}
+
+/// The bundled subset as an index in memory: no file is written or left
+/// behind. What a session uses when no index file is given.
+pub fn bundled_index() -> Result<crate::Index, CommonsenseError> {
+    let mut builder = IndexBuilder::new();
+    import_bundled(&mut builder)?;
+    let (bytes, _) = builder.to_bytes()?;
+    crate::Index::from_bytes(bytes)
 }
 
 /// Imports the bundled subset.
