@@ -48,6 +48,12 @@ pub fn case_text(
         for slot in med.prescribed_slots() {
             let _ = writeln!(out, "(takenAt {name} {})", SLOTS[slot]);
         }
+        // The other times the labelling allows, among which a preference may choose.
+        if med.has_time_choice() {
+            for slot in &med.allowed {
+                let _ = writeln!(out, "(mayBeTakenAt {name} {})", SLOTS[*slot]);
+            }
+        }
     }
     // The prescriber's default for a medication taken before activity,
     // unless the arm states the person's own.
