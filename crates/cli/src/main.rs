@@ -15,6 +15,7 @@ mod plan;
 mod prefs;
 mod run;
 mod serve;
+mod study;
 
 use std::process::ExitCode;
 
@@ -71,6 +72,8 @@ enum Command {
     Prefs(prefs::PrefsCommand),
     /// Run the service: sessions over WebSocket and rosbridge, the REST API; or manage its tokens.
     Serve(serve::ServeArgs),
+    /// Run the simulated-user study, or replay one person's week of it.
+    Study(study::StudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -96,6 +99,7 @@ fn main() -> ExitCode {
         Command::Explain(args) => explain::run(args),
         Command::Prefs(cmd) => prefs::run(cmd),
         Command::Serve(args) => serve::run(args),
+        Command::Study(args) => study::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
