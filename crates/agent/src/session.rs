@@ -124,6 +124,7 @@ impl Session {
     /// database (if any) and puts the person's stored preferences in place
     /// of the case's.
     pub fn open(mind: &Arc<Mind>, config: &SessionConfig) -> Result<Session, AgentError> {
+        crate::case_check::check_case(mind, &config.case)?.into_result()?;
         let mut case = Context::child(&mind.domain);
         case.load_file(&config.case)?;
         let case = Arc::new(case);
@@ -522,10 +523,11 @@ impl Session {
         self.sync_dialogue_grid();
         self.open_question = None;
         // "it" and "that pill" now mean the pill just handled.
-        self.dialogue.last_term = Some(Term::app(
-            "pillAt",
-            [Term::Sym(m), Term::Sym(d), Term::Sym(s)],
-        ));
+        self.dialogue = std::mem::take(&mut self.dialogue).after_handling(Placement {
+            med: m,
+            day: d,
+            slot: s,
+        });
         // The plan made before this step says whether the step was right: a
         // placement it does not ask for, or a removal of a pill it keeps, is
         // one it would undo.
@@ -796,6 +798,18 @@ impl Session {
                 self.consider_hint(true, out)
             }
             Act::Acknowledge | Act::Hint => Ok(()),
+            // A name the robot does not know, or words that could mean
+            // several things, are asked back; the answer completes them.
+            Act::Unknown if candor_dialogue::needs_clarifying(&self.mind.lexicon, &heard.term) => {
+                let text = candor_dialogue::clarify(&self.mind.lexicon, &heard.term)?;
+                self.dialogue =
+                    std::mem::take(&mut self.dialogue).after_saying(&text, heard.term.clone());
+                out.push(Action::Ask {
+                    t: self.now(),
+                    text,
+                });
+                Ok(())
+            }
             Act::Unknown => self.ask("notUnderstood", &[], out),
         }
     }
@@ -1089,9 +1103,15 @@ impl Session {
                 // medications taken before activity are placed by analogy. The
                 // reasoner then commits the preference with its correction;
                 // either way it is on disk before the robot says it will remember.
+                // A stated or confirmed preference is a case too; the
+                // preference itself is committed below as said.
                 let learned = match (&correction, &mut self.learning) {
                     (Some(correction), Some(learning)) => {
                         learning.learn_correction(&self.kb, correction)?
+                    }
+                    (None, Some(learning)) => {
+                        learning.learn_statement(&self.kb, &term)?;
+                        false
                     }
                     _ => false,
                 };

@@ -241,7 +241,7 @@ fn activity_slots(week: &Week, day: usize) -> Vec<usize> {
 fn violations(week: &Week, grid: &BTreeMap<Cell, u32>) -> Vec<String> {
     let mut out = Vec::new();
     for (m, p) in week.meds.iter().enumerate() {
-        for day in 0..7 {
+        for (day, day_name) in DAYS.iter().enumerate() {
             let on_day: u32 = (0..4)
                 .map(|s| grid.get(&(m, day, s)).copied().unwrap_or(0))
                 .sum();
@@ -250,9 +250,9 @@ fn violations(week: &Week, grid: &BTreeMap<Cell, u32>) -> Vec<String> {
                 other => other.doses().unwrap_or(0) as u32,
             };
             if on_day > cap {
-                out.push(format!("too many {} on {}", NAMES[m], DAYS[day]));
+                out.push(format!("too many {} on {day_name}", NAMES[m]));
             }
-            for slot in 0..4 {
+            for (slot, slot_name) in SLOTS.iter().enumerate() {
                 if grid.get(&(m, day, slot)).copied().unwrap_or(0) == 0 {
                     continue;
                 }
@@ -263,7 +263,7 @@ fn violations(week: &Week, grid: &BTreeMap<Cell, u32>) -> Vec<String> {
                     other => !other.allows(slot),
                 };
                 if wrong {
-                    out.push(format!("{} at {} {}", NAMES[m], DAYS[day], SLOTS[slot]));
+                    out.push(format!("{} at {day_name} {slot_name}", NAMES[m]));
                 }
             }
         }

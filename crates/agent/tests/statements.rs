@@ -67,11 +67,7 @@ fn a_stated_preference_carries_over_to_a_new_week_by_analogy() {
     );
     let kept = week1.handle_line(&said(13.0, "yes"), 2);
     assert!(week1.kb().contains(&stated), "{kept:?}");
-    // What the session's on_affirm calls for a preference that is not a
-    // correction: the statement becomes a case in this week's situation.
-    let mut learning = learning(&db);
-    assert!(learning.learn_statement(week1.kb(), &stated).unwrap());
-    drop((week1, learning));
+    drop(week1);
 
     // Week 2: Ropinirole before a Friday 6pm dance class, nothing stated for it.
     let mut week2 = session("analogy/new-week.krf", Some(db.clone()));

@@ -40,7 +40,7 @@ pub enum StudyError {
         /// The week, from 1.
         week: usize,
         /// The agent's error.
-        source: candor_agent::AgentError,
+        source: Box<candor_agent::AgentError>,
     },
     /// A plot could not be drawn.
     #[error("plot {name}: {message}")]

@@ -77,7 +77,7 @@ impl StudyKnowledge {
         let mind = Mind::new(&domain).map_err(|source| StudyError::Agent {
             person: 0,
             week: 0,
-            source,
+            source: Box::new(source),
         })?;
         Ok(StudyKnowledge {
             formulary,

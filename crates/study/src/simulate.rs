@@ -144,7 +144,7 @@ pub fn play_week(
         .map_err(|source| StudyError::Agent {
             person: person.index,
             week,
-            source,
+            source: Box::new(source),
         })?;
     let rng = person_rng(setup.seed, person.index, week as u64);
     let intended = person.intended(week);
