@@ -532,14 +532,12 @@ const NOT_KNOWLEDGE: &[(&str, &str)] = &[
     // candor-prefs' own record vocabulary: its file store and episodes.
     ("forgottenCase", "candor-prefs file store record"),
     ("storedPool", "candor-prefs file store record"),
-    ("said", "an episode's kind of utterance"),
     // Known debt: domain names only case files use; knowledge/ should
     // declare them (a collection and a case-naming predicate).
     (
         "Patient",
         "debt: the person's collection, only in case files",
     ),
-    ("caseName", "debt: a case's name, only in case files"),
 ];
 
 #[test]

@@ -8,7 +8,7 @@ mod common;
 
 use std::io::{BufRead, BufReader};
 use std::net::TcpStream;
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Stdio};
 
 use candor_agent::store::UserStore;
 use tungstenite::client::IntoClientRequest;
@@ -32,7 +32,7 @@ struct Server {
 }
 
 fn start(db: &str, dir: &std::path::Path) -> Server {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_candor"))
+    let mut child = common::candor_command(dir)
         .args([
             "serve",
             "--listen",

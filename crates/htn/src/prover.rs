@@ -495,7 +495,7 @@ impl<'a> Prover<'a> {
                 self.open_rules.push(pred);
                 // Rules nest up to MAX_AXIOM_DEPTH deep; each level continues
                 // on a fresh stack segment rather than overflow a small thread stack.
-                let r = stacker::maybe_grow(64 << 10, 1 << 20, || {
+                let r = stacker::maybe_grow(1 << 20, 32 << 20, || {
                     self.axiom(pred, axiom, args, base, k)
                 });
                 self.open_rules.pop();

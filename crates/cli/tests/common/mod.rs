@@ -34,13 +34,21 @@ pub fn candor_bytes(args: &[&str], stdin: &[u8]) -> (bool, String, String) {
     out
 }
 
-/// Runs candor with `home` as its `HOME` and `XDG_DATA_HOME`'s parent.
-pub fn candor_in_home(args: &[&str], stdin: &[u8], home: &Path) -> (bool, String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_candor"))
-        .args(args)
+/// The candor command, run from the repository with `home` as its `HOME`
+/// and `XDG_DATA_HOME`'s parent, for tests that keep it running.
+pub fn candor_command(home: &Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_candor"));
+    command
         .current_dir(repo())
         .env("HOME", home)
-        .env("XDG_DATA_HOME", home.join(".local/share"))
+        .env("XDG_DATA_HOME", home.join(".local/share"));
+    command
+}
+
+/// Runs candor with `home` as its `HOME` and `XDG_DATA_HOME`'s parent.
+pub fn candor_in_home(args: &[&str], stdin: &[u8], home: &Path) -> (bool, String, String) {
+    let mut child = candor_command(home)
+        .args(args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
