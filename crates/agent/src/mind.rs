@@ -11,8 +11,9 @@ use std::sync::Arc;
 use candor_assist::HintEngine;
 use candor_dialogue::Lexicon;
 use candor_explain::Explainer;
-use candor_kb::Context;
+use candor_kb::{Context, Pred, Symbol, Term};
 use candor_prefs::PrefsKnowledge;
+use rustc_hash::FxHashMap;
 
 use crate::error::AgentError;
 use crate::speech::Phrases;
@@ -49,6 +50,9 @@ pub struct Mind {
     pub(crate) engine: HintEngine,
     pub(crate) explainer: Explainer,
     pub(crate) prefs: PrefsKnowledge,
+    /// What each plan step does to the organizer: `(gridAction STEP EFFECT)`,
+    /// read once, as the session judges every placement by it.
+    pub(crate) grid_actions: FxHashMap<Symbol, Symbol>,
 }
 
 impl std::fmt::Debug for Mind {
@@ -83,25 +87,6 @@ pub(crate) fn load_domain(dir: &Path) -> Result<Context, AgentError> {
     Ok(kb)
 }
 
-/// The bundled commonsense subset as an index. The index is read through a
-/// memory map, so its file can go as soon as it is open.
-fn bundled_commonsense() -> Result<candor_commonsense::Index, AgentError> {
-    let mut builder = candor_commonsense::IndexBuilder::new();
-    candor_commonsense::import_bundled(&mut builder)?;
-    let stamp = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_nanos())
-        .unwrap_or(0);
-    let path = std::env::temp_dir().join(format!(
-        "candor-commonsense-{}-{stamp}.idx",
-        std::process::id()
-    ));
-    builder.write(&path)?;
-    let opened = candor_commonsense::Index::open(&path);
-    let _ = std::fs::remove_file(&path);
-    Ok(opened?)
-}
-
 impl Mind {
     /// Loads the mind from the domain folder `knowledge_dir`.
     pub fn load(knowledge_dir: impl AsRef<Path>) -> Result<Arc<Mind>, AgentError> {
@@ -113,8 +98,26 @@ impl Mind {
             words.load_file(dir.join(file))?;
         }
         let phrases = Phrases::from_kb(&words)?;
-        let explainer = Explainer::new(Arc::new(bundled_commonsense()?), lexicon.clone())?;
+        let explainer = Explainer::new(
+            Arc::new(candor_commonsense::bundled_index()?),
+            lexicon.clone(),
+        )?;
+        let mut grid_actions = FxHashMap::default();
+        let _ = domain.for_each_fact(
+            Pred {
+                name: Symbol::new("gridAction"),
+                arity: 2,
+            },
+            &[],
+            &mut |_, fact| {
+                if let [Term::Sym(step), Term::Sym(effect)] = fact.args() {
+                    grid_actions.insert(*step, *effect);
+                }
+                std::ops::ControlFlow::Continue(())
+            },
+        );
         Ok(Arc::new(Mind {
+            grid_actions,
             knowledge_dir: dir.to_path_buf(),
             domain,
             words: Arc::new(words),

@@ -535,9 +535,10 @@ impl Session {
             (Some(plan), Some(di), Some(si)) if !self.plan_stale => {
                 let cell = [Term::Sym(m), Term::Int(di as i64), Term::Int(si as i64)];
                 let effect = if placed { "add" } else { "remove" };
-                !plan.steps.iter().any(|step| {
-                    step.args() == cell && self.step_effect(step).as_deref() == Some(effect)
-                })
+                !plan
+                    .steps
+                    .iter()
+                    .any(|step| step.args() == cell && self.step_effect(step) == Some(effect))
             }
             _ => false,
         };
@@ -550,10 +551,11 @@ impl Session {
 
     /// What a plan step does to the organizer, `add` or `remove`, by the
     /// knowledge's `(gridAction STEP EFFECT)`.
-    fn step_effect(&self, step: &Term) -> Option<String> {
-        let goal = Term::app("gridAction", [Term::Sym(step.functor()?), Term::var("e")]);
-        let answer = self.kb.first_answer(&goal).ok().flatten()?;
-        Some(answer.binding("e")?.as_sym()?.as_str().to_owned())
+    fn step_effect(&self, step: &Term) -> Option<&str> {
+        self.mind
+            .grid_actions
+            .get(&step.functor()?)
+            .map(|e| e.as_str())
     }
 
     /// The organizer, the preferences or the calendar changed: plans made
@@ -594,7 +596,7 @@ impl Session {
         let count = |effect: &str| {
             steps
                 .iter()
-                .filter(|a| self.step_effect(a).as_deref() == Some(effect))
+                .filter(|a| self.step_effect(a) == Some(effect))
                 .count() as u32
         };
         let standing = count("remove");

@@ -28,6 +28,16 @@ fn study_writes_its_outputs_and_replay_reproduces_a_row() {
     );
     assert!(ok, "{err}");
     assert!(stdout.contains("people-weeks per second"), "{stdout}");
+    // The study names its own user databases, one per person, under --out;
+    // `common::candor` runs it with an empty HOME and fails if it writes there.
+    let databases = common::files_under(&out.join("users"));
+    assert!(
+        databases
+            .iter()
+            .any(|p| p.extension().is_some_and(|e| e == "sqlite")),
+        "no user database under {}: {databases:?}",
+        out.display()
+    );
     for name in [
         "results.csv",
         "summary.json",
