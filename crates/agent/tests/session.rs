@@ -360,3 +360,32 @@ fn help_that_keeps_failing_ends_in_a_demonstration_that_points_at_the_step() {
         ("Wednesday", "noon")
     );
 }
+
+#[test]
+fn a_medication_the_robot_does_not_know_is_named_back_not_replaced_by_the_focus() {
+    let mut session = common::session("paper/state8.krf", None);
+    let heard = said(&mut session, 1.0, "I prefer to take aspirin at bedtime");
+    let heard = texts(&heard);
+    assert!(
+        heard.iter().any(|t| t.contains("aspirin"))
+            && !heard.iter().any(|t| t.contains("Levodopa")),
+        "{heard:?}"
+    );
+    // Nothing was put to the person to confirm, so "yes" changes nothing.
+    assert!(texts(&said(&mut session, 2.0, "yes")).is_empty());
+}
+
+#[test]
+fn a_preferred_time_the_prescription_does_not_allow_is_refused_with_its_reason() {
+    let mut session = common::session("food/metformin-with-meals.krf", None);
+    let heard = texts(&said(
+        &mut session,
+        1.0,
+        "I prefer to take Metformin at bedtime",
+    ));
+    assert_eq!(
+        heard,
+        ["Metformin is prescribed in the evening, so I'll keep it there rather than at bedtime."]
+    );
+    assert!(texts(&said(&mut session, 2.0, "yes")).is_empty());
+}
