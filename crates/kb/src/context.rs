@@ -465,16 +465,23 @@ impl Context {
         visit: &mut dyn FnMut(FactRef, &Term) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
         if let Some(parent) = &self.parent {
-            let mut here = |term: &Term| {
-                !self.hidden.contains(term)
-                    && self
-                        .store
-                        .find(term)
-                        .and_then(|i| self.store.entry(i))
-                        .is_none_or(|e| !e.alive())
-                    && shown(term)
-            };
-            parent.for_each_fact_below(pred, bound, &mut here, visit)?;
+            // A layer with no fact of `pred` and none of its facts hidden
+            // lets every parent fact through: skip hashing each one here.
+            let hides = self.hidden.iter().any(|t| Pred::of(t) == Some(pred));
+            if !hides && !self.store.has_pred(pred) {
+                parent.for_each_fact_below(pred, bound, shown, visit)?;
+            } else {
+                let mut here = |term: &Term| {
+                    !self.hidden.contains(term)
+                        && self
+                            .store
+                            .find(term)
+                            .and_then(|i| self.store.entry(i))
+                            .is_none_or(|e| !e.alive())
+                        && shown(term)
+                };
+                parent.for_each_fact_below(pred, bound, &mut here, visit)?;
+            }
         }
         let depth = self.depth;
         self.store.for_each(pred, bound, &mut |index, term| {

@@ -99,8 +99,10 @@ pub(crate) struct Budget {
     pub(crate) next_check: u64,
     /// Facts derived or answers tabled so far.
     pub(crate) facts: usize,
-    /// When memory was last read; `None` before the first check.
-    memory_read: Option<Instant>,
+    /// When memory was last read, or the start: a query shorter than
+    /// [`MEMORY_EVERY`] never reads it (reading /proc costs more than most
+    /// queries).
+    memory_read: Instant,
 }
 
 impl Budget {
@@ -112,7 +114,7 @@ impl Budget {
             steps: 0,
             next_check: CHECK_EVERY.min(limits.steps.saturating_add(1)),
             facts: 0,
-            memory_read: None,
+            memory_read: now,
         }
     }
 
@@ -150,11 +152,8 @@ impl Budget {
         if now.duration_since(self.started) > self.limits.time {
             return Err(Limit::Time(self.limits.time));
         }
-        if self
-            .memory_read
-            .is_none_or(|read| now.duration_since(read) >= MEMORY_EVERY)
-        {
-            self.memory_read = Some(now);
+        if now.duration_since(self.memory_read) >= MEMORY_EVERY {
+            self.memory_read = now;
             if resident_memory().is_some_and(|bytes| bytes > self.limits.memory) {
                 return Err(Limit::Memory(self.limits.memory));
             }

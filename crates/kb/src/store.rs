@@ -168,6 +168,11 @@ impl FactStore {
         self.for_each_in(pred, bound, 0..FactIndex::MAX, visit)
     }
 
+    /// True when any entry, live or retracted, is of `pred`.
+    pub fn has_pred(&self, pred: Pred) -> bool {
+        self.by_pred.get(&pred).is_some_and(|list| !list.is_empty())
+    }
+
     /// As `for_each`, for entries whose index lies in `range`. Index lists
     /// are in insertion order, so the range is found by binary search.
     pub fn for_each_in(
