@@ -48,4 +48,4 @@ pub use case_check::{check_case, check_case_in, CaseProblem, CaseReport, Severit
 pub use error::AgentError;
 pub use mind::Mind;
 pub use protocol::{Action, Event, EventKind};
-pub use session::{CurrentPlan, Session, SessionConfig, Speaker};
+pub use session::{CurrentPlan, Remembered, Session, SessionConfig, Speaker};

@@ -110,6 +110,21 @@ pub struct Session {
     at_open: Vec<Action>,
     /// The event lines read so far, for checking each line's time.
     lines: EventLines,
+    /// The person's stored preferences put in force at open.
+    remembered: Vec<Remembered>,
+}
+
+/// A stored preference the session put in force when it opened, and the
+/// case file's preferences it replaced: stored preferences win over the
+/// case file's, so a caller can say which are in force.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Remembered {
+    /// The preference, `(prefers user …)`.
+    pub preference: Term,
+    /// Its source label in the session: given by the person or inferred.
+    pub label: &'static str,
+    /// The case file's preferences with the same key it replaced.
+    pub replaces: Vec<Term>,
 }
 
 fn pred(name: &str, arity: usize) -> Pred {
@@ -169,6 +184,7 @@ impl Session {
             open_question: None,
             at_open: Vec::new(),
             lines: EventLines::new(),
+            remembered: Vec::new(),
         };
         session.load_stored_preferences()?;
         let mut at_open = Vec::new();
@@ -241,9 +257,21 @@ impl Session {
                 (Provenance::Analogy { .. }, None) => INFERRED_BY_ANALOGY,
                 _ => GIVEN_PREFERENCE,
             };
-            self.replace_preference(&preference.term, label)?;
+            let mut replaces = self.replace_preference(&preference.term, label)?;
+            replaces.retain(|old| *old != preference.term);
+            self.remembered.push(Remembered {
+                preference: preference.term,
+                label,
+                replaces,
+            });
         }
         Ok(())
+    }
+
+    /// The person's stored preferences this session put in force when it
+    /// opened, each with the case file's preferences it replaced.
+    pub fn remembered(&self) -> &[Remembered] {
+        &self.remembered
     }
 
     /// The knowledge the session reasons over now.
@@ -1095,12 +1123,29 @@ impl Session {
     }
 
     fn on_affirm(&mut self, out: &mut Vec<Action>) -> Result<(), AgentError> {
-        match self.pending.take() {
-            Some(Pending::Preference {
+        let Some(pending) = self.pending.take() else {
+            return Ok(());
+        };
+        if let Err(error) = self.settle(&pending, out) {
+            // Nothing was acknowledged: the question stands, so the person's
+            // "yes" once the database is free again still counts.
+            self.pending = Some(pending);
+            return Err(error);
+        }
+        self.state_changed();
+        self.last_hint = None;
+        self.consider_hint(false, out)
+    }
+
+    /// Does what the person said yes to, and acknowledges it once it is
+    /// stored.
+    fn settle(&mut self, pending: &Pending, out: &mut Vec<Action>) -> Result<(), AgentError> {
+        match pending {
+            Pending::Preference {
                 term,
                 provenance,
                 correction,
-            }) => {
+            } => {
                 // One correction is a case to learn from: the next week's
                 // medications taken before activity are placed by analogy. The
                 // reasoner then commits the preference with its correction;
@@ -1112,35 +1157,36 @@ impl Session {
                         learning.learn_correction(&self.kb, correction)?
                     }
                     (None, Some(learning)) => {
-                        learning.learn_statement(&self.kb, &term)?;
+                        learning.learn_statement(&self.kb, term)?;
                         false
                     }
                     _ => false,
                 };
                 if let (false, Some((store, person))) = (learned, &mut self.user) {
-                    store.commit_preference(*person, &term, &provenance, true)?;
+                    store.commit_preference(*person, term, provenance, true)?;
                 }
-                self.replace_preference(&term, GIVEN_PREFERENCE)?;
-                self.reply("acknowledgePreference", out)?;
+                self.replace_preference(term, GIVEN_PREFERENCE)?;
+                self.reply("acknowledgePreference", out)
             }
-            Some(Pending::Calendar { retract, assert }) => {
-                for fact in &retract {
+            Pending::Calendar { retract, assert } => {
+                for fact in retract {
                     self.kb.retract(fact);
                 }
                 for fact in assert {
-                    self.kb.assert(fact, Source::labelled(CALENDAR))?;
+                    self.kb.assert(fact.clone(), Source::labelled(CALENDAR))?;
                 }
-                self.reply("acknowledgeCalendar", out)?;
+                self.reply("acknowledgeCalendar", out)
             }
-            None => return Ok(()),
         }
-        self.state_changed();
-        self.last_hint = None;
-        self.consider_hint(false, out)
     }
 
-    /// Puts `preference` in place of every preference with the same key.
-    fn replace_preference(&mut self, preference: &Term, label: &str) -> Result<(), AgentError> {
+    /// Puts `preference` in place of every preference with the same key,
+    /// and gives back those it replaced.
+    fn replace_preference(
+        &mut self,
+        preference: &Term,
+        label: &str,
+    ) -> Result<Vec<Term>, AgentError> {
         let key = preference_key(preference);
         let mut old = Vec::new();
         let user = Term::sym("user");
@@ -1158,7 +1204,7 @@ impl Session {
         self.kb
             .assert(preference.clone(), Source::labelled(label))?;
         self.state_changed();
-        Ok(())
+        Ok(old)
     }
 }
 

@@ -90,16 +90,7 @@ fn a_confirmed_correction_is_stored_first_then_used_for_the_next_hint() {
         .collect();
     assert_eq!(labels, ["Given preference"]);
 
-    let mut store = UserStore::open(&db).unwrap();
-    let user = store.person("user").unwrap();
-    let stored: Vec<String> = store
-        .preferences(user)
-        .unwrap()
-        .iter()
-        .map(|p| p.term.to_string())
-        .collect();
-    assert_eq!(stored, [new.to_string()]);
-    drop(store);
+    assert_eq!(common::stored_preferences(&db), [new.to_string()]);
 
     // With Levodopa right before the activity the Wednesday noon pill stays,
     // and the next step is Friday at bedtime.
@@ -388,4 +379,51 @@ fn a_preferred_time_the_prescription_does_not_allow_is_refused_with_its_reason()
         ["Metformin is prescribed in the evening, so I'll keep it there rather than at bedtime."]
     );
     assert!(texts(&said(&mut session, 2.0, "yes")).is_empty());
+}
+
+#[test]
+fn a_yes_the_database_cannot_store_yet_keeps_the_question_and_counts_once_it_can() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    let mut session = common::session("paper/state8.krf", Some(db.clone()));
+    let confirm = said(
+        &mut session,
+        10.0,
+        "I like to take my Levodopa right before exercise.",
+    );
+    assert!(
+        matches!(confirm.as_slice(), [Action::Confirm { .. }]),
+        "{confirm:?}"
+    );
+    let preference = read_term(
+        "(prefers user (medicationBeforeActivityBy Levodopa 0))",
+        "<t>",
+    )
+    .unwrap();
+
+    // Another program holds the database for longer than the store waits.
+    let other = rusqlite::Connection::open(&db).unwrap();
+    other.execute_batch("BEGIN EXCLUSIVE").unwrap();
+    let locked = said(&mut session, 12.0, "yes");
+    let message = locked
+        .iter()
+        .find_map(|a| match a {
+            Action::Error { message, .. } => Some(message.clone()),
+            _ => None,
+        })
+        .unwrap_or_else(|| panic!("expected an error, got {locked:?}"));
+    assert!(message.contains("locked"), "{message}");
+    assert!(
+        !texts(&locked).iter().any(|t| t.contains("remember")),
+        "nothing stored, so nothing promised: {locked:?}"
+    );
+    assert!(!session.kb().contains(&preference));
+    other.execute_batch("ROLLBACK").unwrap();
+    drop(other);
+
+    // The question still stands: the next "yes" stores it.
+    let yes = said(&mut session, 14.0, "yes");
+    assert_eq!(texts(&yes)[0], "Okay, I'll remember that.");
+    assert!(session.kb().contains(&preference));
+    assert_eq!(common::stored_preferences(&db), [preference.to_string()]);
 }

@@ -49,12 +49,39 @@ pub fn open_session(
     };
     let config = SessionConfig {
         case: case.to_path_buf(),
-        db: Some(db),
+        db: Some(db.clone()),
         person: person.to_owned(),
     };
     let mind = Mind::load(&knowledge_dir)?;
     stop_on_errors(case, &check_case(&mind, case)?)?;
-    Ok(Session::open(&mind, &config)?)
+    let session = Session::open(&mind, &config)?;
+    eprint!("{}", remembered_note(&session, person, &db));
+    Ok(session)
+}
+
+/// What the user database put in force over the case file, said on stderr
+/// so that a run's hints never depend on an earlier run unseen.
+fn remembered_note(session: &Session, person: &str, db: &Path) -> String {
+    let remembered = session.remembered();
+    if remembered.is_empty() {
+        return String::new();
+    }
+    let mut note = format!(
+        "candor: {} stored preference{} of {person} in {} {} in force (stored preferences override the case file's):\n",
+        remembered.len(),
+        if remembered.len() == 1 { "" } else { "s" },
+        db.display(),
+        if remembered.len() == 1 { "is" } else { "are" },
+    );
+    for r in remembered {
+        note.push_str(&format!("  {} [{}]", r.preference, r.label));
+        if !r.replaces.is_empty() {
+            let replaced: Vec<String> = r.replaces.iter().map(ToString::to_string).collect();
+            note.push_str(&format!(", instead of the case's {}", replaced.join(", ")));
+        }
+        note.push('\n');
+    }
+    note
 }
 
 /// An action as a line a person reads.

@@ -101,3 +101,41 @@ fn chat_redraws_the_organizer_and_replies() {
         "{out}"
     );
 }
+
+#[test]
+fn run_says_which_stored_preferences_override_the_case_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    let run = |events: &str| {
+        candor(
+            &[
+                "run",
+                "scenarios/paper/state8.krf",
+                "--db",
+                db.to_str().unwrap(),
+            ],
+            events,
+        )
+    };
+    // A fresh database puts nothing in force, and says nothing about it.
+    let (ok, _, err) = run(concat!(
+        r#"{"t": 10, "event": "said", "text": "I like to take my Levodopa right before exercise."}"#,
+        "\n",
+        r#"{"t": 12, "event": "said", "text": "yes"}"#,
+        "\n"
+    ));
+    assert!(ok, "{err}");
+    assert!(!err.contains("stored preference"), "{err}");
+
+    let (ok, _, err) = run("");
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("1 stored preference of user in")
+            && err.contains("override the case file's")
+            && err.contains(
+                "(prefers user (medicationBeforeActivityBy Levodopa 0)) [Given preference], \
+                 instead of the case's (prefers user (medicationBeforeActivityBy Levodopa 1))"
+            ),
+        "{err}"
+    );
+}

@@ -37,3 +37,15 @@ pub fn session(case: &str, db: Option<PathBuf>) -> Session {
     };
     Session::open(&mind(), &config).unwrap()
 }
+
+/// The preferences in force for `user` in the user database at `db`, as text.
+pub fn stored_preferences(db: &std::path::Path) -> Vec<String> {
+    let mut store = candor_agent::store::UserStore::open(db).unwrap();
+    let user = store.person("user").unwrap();
+    store
+        .preferences(user)
+        .unwrap()
+        .iter()
+        .map(|p| p.term.to_string())
+        .collect()
+}
