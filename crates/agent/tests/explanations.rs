@@ -80,8 +80,12 @@ const KINDS: [(&str, &str, &str); 6] = [
     ("preferred-time.krf", "Metformin", "Metformin is taken"),
     ("with-food.krf", "Metformin", "taken with food"),
     ("doses-per-day.krf", "Metformin", "Metformin is taken"),
-    ("extra-pill.krf", "Lisinopril", "taken in the morning"),
-    ("misplaced-pill.krf", "Lisinopril", "taken in the morning"),
+    ("extra-pill.krf", "Lisinopril", "is extra"),
+    (
+        "misplaced-pill.krf",
+        "Lisinopril",
+        "Sunday already has its doses",
+    ),
 ];
 
 #[test]

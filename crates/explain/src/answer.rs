@@ -7,7 +7,7 @@ use std::sync::Arc;
 use candor_kb::{Context, Term};
 
 use crate::error::ExplainError;
-use crate::explainer::{Explainer, Outcome};
+use crate::explainer::{Explainer, Explanation, Outcome};
 use crate::plan::PlanContext;
 
 /// How many ranked explanations are asked for; the best fitting one is spoken.
@@ -61,6 +61,18 @@ impl Explainer {
                 trace,
             });
         }
+        // After a hint to take a pill out, "Why?" asks why that pill comes
+        // out, when the knowledge can say (crate::removal).
+        if let Some(question) = self.step_question(view, query, plan)? {
+            let answers = self.explain(view, &question, plan, EXPLANATIONS)?;
+            let best = answers.first().and_then(|a| match &a.outcome {
+                Outcome::Justified(explanations) => explanations.first(),
+                _ => None,
+            });
+            if let Some(best) = best {
+                return Ok(spoken(best));
+            }
+        }
         let placement = match (query.functor().map(|f| f.as_str()), query.args()) {
             (Some("inSlot"), [med, day, _]) => {
                 Some(Term::app("onDate", [med.clone(), day.clone()]))
@@ -81,16 +93,7 @@ impl Explainer {
             _ => None,
         };
         if let Some(best) = best {
-            return Ok(SpokenAnswer {
-                text: best.english.clone(),
-                triples: best.triples.clone(),
-                trace: best
-                    .trace
-                    .lines
-                    .iter()
-                    .map(|(fact, label)| (fact.clone(), label.as_str().to_owned()))
-                    .collect(),
-            });
+            return Ok(spoken(best));
         }
         if placement.is_some() {
             let verdict = self.judge_placement(view, query, plan)?;
@@ -105,5 +108,19 @@ impl Explainer {
             triples: Vec::new(),
             trace: Vec::new(),
         })
+    }
+}
+
+/// An explanation as spoken: its English, its facts and their sources.
+fn spoken(best: &Explanation) -> SpokenAnswer {
+    SpokenAnswer {
+        text: best.english.clone(),
+        triples: best.triples.clone(),
+        trace: best
+            .trace
+            .lines
+            .iter()
+            .map(|(fact, label)| (fact.clone(), label.as_str().to_owned()))
+            .collect(),
     }
 }

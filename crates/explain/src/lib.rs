@@ -66,6 +66,7 @@ mod help;
 mod json;
 mod judge;
 mod plan;
+mod removal;
 mod rules;
 mod session;
 
