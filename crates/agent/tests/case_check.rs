@@ -126,9 +126,16 @@ fn every_shipped_scenario_checks_without_errors() {
     let mut checked = 0;
     let mut failed = Vec::new();
     for folder in std::fs::read_dir(&root).unwrap() {
-        for file in std::fs::read_dir(folder.unwrap().path()).unwrap() {
+        let folder = folder.unwrap().path();
+        if !folder.is_dir() {
+            continue;
+        }
+        for file in std::fs::read_dir(folder).unwrap() {
             let path = file.unwrap().path();
-            if path.extension().is_some_and(|e| e == "krf") {
+            // A case with expected problems (scenarios/case-mistakes) is
+            // wrong on purpose; the scenario test checks its report.
+            let expects_problems = path.with_extension("expected-problems.txt").exists();
+            if path.extension().is_some_and(|e| e == "krf") && !expects_problems {
                 let report = check_case(&common::mind(), &path).unwrap();
                 if !report.errors.is_empty() {
                     failed.push(report.to_string());
