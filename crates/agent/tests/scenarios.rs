@@ -19,6 +19,10 @@
 //!   of the same person. That scenario (and what it follows) is played
 //!   first, as the same person in the same user database.
 //!
+//! - `NAME.after` listing other scenarios, one a line from `scenarios/`:
+//!   other people's weeks, played first (each as its own person) into the
+//!   same user database, so the population's analogy cases are theirs.
+//!
 //! `scenarios/KNOWN-FAILING` lists scenarios whose expected actions say what
 //! the robot SHOULD do but does not yet, one name a line (`why/extra-pill`).
 //! The test fails when a listed scenario passes (take it off the list) or an
@@ -186,12 +190,16 @@ fn play(name: &str) -> Result<(), String> {
     }
     let weeks = weeks_of(name)?;
     let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("users.db");
+    for other in others_before(name)? {
+        play_unchecked(&other, &db)?;
+    }
     let person = person_of(&weeks[0]);
     for week in &weeks {
         let expected = read_expected(week)?;
         let config = SessionConfig {
             case: PathBuf::from(format!("{week}.krf")),
-            db: Some(dir.path().join("users.db")),
+            db: Some(db.clone()),
             person: person.clone(),
         };
         let mut session =
@@ -221,6 +229,46 @@ fn play(name: &str) -> Result<(), String> {
                 format!("{label}: action {} should have {why}; got\n{shown}", i + 1)
             })?;
         }
+    }
+    Ok(())
+}
+
+/// The scenarios `NAME.after` lists, one a line from `scenarios/`: other
+/// people's weeks played first into the same user database.
+fn others_before(name: &str) -> Result<Vec<String>, String> {
+    let Ok(text) = std::fs::read_to_string(format!("{name}.after")) else {
+        return Ok(Vec::new());
+    };
+    text.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .map(|l| {
+            let other = common::scenario(l).to_string_lossy().into_owned();
+            if Path::new(&format!("{other}{EVENTS}")).exists() {
+                Ok(other)
+            } else {
+                Err(format!(
+                    "{}: after {l:?}, which is no scenario",
+                    short(name)
+                ))
+            }
+        })
+        .collect()
+}
+
+/// Plays another person's scenario into `db`, as that person, without
+/// checking its actions (its own run checks them).
+fn play_unchecked(name: &str, db: &Path) -> Result<(), String> {
+    let config = SessionConfig {
+        case: PathBuf::from(format!("{name}.krf")),
+        db: Some(db.to_path_buf()),
+        person: person_of(name),
+    };
+    let mut session =
+        Session::open(&common::mind(), &config).map_err(|e| format!("{}: {e}", short(name)))?;
+    let events = std::fs::read_to_string(format!("{name}{EVENTS}")).unwrap();
+    for (i, line) in events.lines().enumerate() {
+        session.handle_line(line, i + 1);
     }
     Ok(())
 }
