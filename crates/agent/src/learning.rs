@@ -87,11 +87,20 @@ impl Learning {
     }
 
     /// The preferences a week's situation suggests by analogy with the
-    /// person's past cases (and the population's).
+    /// person's past cases (and the population's), but none the week's
+    /// knowledge refuses (`preferenceRefused`): another person's Levodopa
+    /// statement never becomes a distance before activity for Metformin.
     pub fn infer(&mut self, kb: &Context) -> Result<Vec<Hypothesis>, AgentError> {
         let situation = Situation::from_context(kb)?;
+        let admissible = |preference: &Term| {
+            let Some(inner) = preference.args().get(1) else {
+                return false;
+            };
+            let refused = Term::app("preferenceRefused", [inner.clone(), Term::var("reason")]);
+            matches!(kb.first_answer(&refused), Ok(None))
+        };
         Ok(self
             .reasoner
-            .infer(&self.person, &situation, wall_clock())?)
+            .infer_admissible(&self.person, &situation, wall_clock(), &admissible)?)
     }
 }

@@ -717,8 +717,10 @@ impl Session {
         let mut values = vec![("med", self.mind.lexicon.spoken(med))];
         values.extend(self.activity_words(&about));
         self.ask(reason.as_str(), &values, out)?;
-        // The answer is about this medication: "right before" binds to it.
+        // The answer is about this medication, not the pill handled before
+        // the question: "right before" binds to it.
         self.dialogue.last_term = Some(Term::app("takenBeforeActivity", [Term::Sym(med)]));
+        self.dialogue.last_handled = None;
         self.open_question = Some(med);
         Ok(true)
     }

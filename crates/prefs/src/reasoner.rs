@@ -369,6 +369,21 @@ impl<S: PreferenceStore> Reasoner<S> {
         situation: &Situation,
         at: f64,
     ) -> Result<Vec<Hypothesis>, PrefsError> {
+        self.infer_admissible(person, situation, at, &|_| true)
+    }
+
+    /// As [`Reasoner::infer`], keeping only the inferences `admissible`
+    /// accepts, before any is used, asked about or stored: an analogy may
+    /// carry a preference onto a medication it cannot apply to (a distance
+    /// before activity for one not taken before activity), and what may
+    /// bind what is the caller's knowledge, not the reasoner's.
+    pub fn infer_admissible(
+        &mut self,
+        person: &str,
+        situation: &Situation,
+        at: f64,
+        admissible: &dyn Fn(&Term) -> bool,
+    ) -> Result<Vec<Hypothesis>, PrefsError> {
         let Some(activity) = situation.activities.first() else {
             return Ok(vec![]);
         };
@@ -389,7 +404,7 @@ impl<S: PreferenceStore> Reasoner<S> {
                     continue;
                 };
                 for reminder in pools.retrieve(&probe, &self.macfac) {
-                    for inference in &reminder.inferences {
+                    for inference in reminder.inferences.iter().filter(|i| admissible(i)) {
                         let confidence = reminder.score * weight;
                         match best.iter_mut().find(|b| &b.0 == inference) {
                             Some(b) if b.1 >= confidence => {}
