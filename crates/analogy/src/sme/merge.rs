@@ -11,10 +11,12 @@
 //! hypotheses' global scores; the greedy cutoff applies to those, and only
 //! the mappings kept are rescored, each counting its own trickle-down.
 
+use std::cell::OnceCell;
+
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::case::{Case, ItemId};
-use crate::sme::hypotheses::{Hypotheses, MhId, MhKind};
+use crate::sme::hypotheses::{Hypotheses, MhId, MhKind, NONE};
 use crate::sme::params::SmeParams;
 
 /// A mapping under construction: SME v4's `mapping` object.
@@ -24,19 +26,40 @@ pub(crate) struct Gmap {
     pub(crate) kernels: Vec<u32>,
     /// Its hypotheses, sorted.
     pub(crate) members: Vec<MhId>,
-    /// The root hypotheses of its kernels.
-    pub(crate) roots: Vec<MhId>,
+    /// The root hypothesis of the kernel it started as.
+    pub(crate) root: MhId,
     /// The sum of its hypotheses' global scores.
     pub(crate) score: f64,
-    /// How many members hold each base key, sorted by key.
-    base_count: Vec<(u32, u32)>,
-    /// How many members hold each target key, sorted by key.
-    target_count: Vec<(u32, u32)>,
+    /// How many members hold each key, made when first asked for: most
+    /// mappings are only ever checked against the dense mirror of a solution.
+    counts: OnceCell<KeyCounts>,
     /// The members' extra nogoods, sorted.
     extra: Vec<MhId>,
     commutatives: Vec<CtEntry>,
     /// Members were appended by [`Gmap::grow`]: unsorted, the counts stale.
     dirty: bool,
+}
+
+/// How many members of a mapping hold each base and target key, sorted by key.
+#[derive(Clone, Debug)]
+struct KeyCounts {
+    base: Vec<(u32, u32)>,
+    target: Vec<(u32, u32)>,
+}
+
+impl KeyCounts {
+    fn of(hyps: &Hypotheses, members: &[MhId]) -> KeyCounts {
+        let mut base: Vec<u32> = Vec::with_capacity(members.len());
+        let mut target: Vec<u32> = Vec::with_capacity(members.len());
+        for &m in members {
+            base.push(hyps.mhs[m as usize].base_key);
+            target.push(hyps.mhs[m as usize].target_key);
+        }
+        KeyCounts {
+            base: counted(base),
+            target: counted(target),
+        }
+    }
 }
 
 /// Counts one more holder of `key`.
@@ -161,10 +184,9 @@ impl Gmap {
         Gmap {
             kernels: Vec::new(),
             members: Vec::new(),
-            roots: Vec::new(),
+            root: NONE,
             score: 0.0,
-            base_count: Vec::new(),
-            target_count: Vec::new(),
+            counts: OnceCell::new(),
             extra: Vec::new(),
             commutatives: Vec::new(),
             dirty: false,
@@ -175,10 +197,16 @@ impl Gmap {
     fn kernel(hyps: &Hypotheses, root: MhId, index: u32) -> Gmap {
         let mut g = Gmap::empty();
         g.kernels.push(index);
-        g.roots.push(root);
-        for &m in &hyps.descendants[root as usize] {
-            g.add(hyps, m);
+        g.root = root;
+        // The descendants are sorted and distinct: they are the members as they are.
+        let members = &hyps.descendants[root as usize];
+        g.members = members.clone();
+        for &m in members {
+            g.score += hyps.score[m as usize];
+            g.extra.extend_from_slice(&hyps.extra[m as usize]);
         }
+        g.extra.sort_unstable();
+        g.extra.dedup();
         let cmhs: Vec<MhId> = g
             .members
             .iter()
@@ -224,9 +252,11 @@ impl Gmap {
         if !insert_sorted(&mut self.members, m) {
             return;
         }
-        let mh = &hyps.mhs[m as usize];
-        bump(&mut self.base_count, mh.base_key);
-        bump(&mut self.target_count, mh.target_key);
+        if let Some(counts) = self.counts.get_mut() {
+            let mh = &hyps.mhs[m as usize];
+            bump(&mut counts.base, mh.base_key);
+            bump(&mut counts.target, mh.target_key);
+        }
         self.score += hyps.score[m as usize];
         for &e in &hyps.extra[m as usize] {
             insert_sorted(&mut self.extra, e);
@@ -237,7 +267,10 @@ impl Gmap {
     fn clashes(&self, hyps: &Hypotheses, y: MhId) -> bool {
         let mh = &hyps.mhs[y as usize];
         let own = u32::from(self.contains(y));
-        count(&self.base_count, mh.base_key) > own || count(&self.target_count, mh.target_key) > own
+        let counts = self
+            .counts
+            .get_or_init(|| KeyCounts::of(hyps, &self.members));
+        count(&counts.base, mh.base_key) > own || count(&counts.target, mh.target_key) > own
     }
 
     /// True when `y` is one of the mapping's nogoods.
@@ -358,11 +391,13 @@ impl Gmap {
             || !other.commutatives.is_empty()
             || is_subset(&self.kernels, &other.kernels)
         {
-            self.normalize(hyps);
+            self.normalize();
             self.absorb(hyps, other);
             dense.sync(hyps, self);
             return;
         }
+        // The key counts are made again when next asked for.
+        self.counts = OnceCell::new();
         for &m in &other.members {
             if !dense.member[m as usize] {
                 dense.add(hyps, m);
@@ -377,33 +412,38 @@ impl Gmap {
         self.take_kernels_of(other);
     }
 
-    /// Sorts the members appended by [`Gmap::grow`] and recounts the keys.
-    fn normalize(&mut self, hyps: &Hypotheses) {
+    /// Sorts the members appended by [`Gmap::grow`].
+    fn normalize(&mut self) {
         if !self.dirty {
             return;
         }
         self.members.sort_unstable();
-        let mut base: Vec<u32> = Vec::with_capacity(self.members.len());
-        let mut target: Vec<u32> = Vec::with_capacity(self.members.len());
-        for &m in &self.members {
-            base.push(hyps.mhs[m as usize].base_key);
-            target.push(hyps.mhs[m as usize].target_key);
-        }
-        self.base_count = counted(base);
-        self.target_count = counted(target);
         self.dirty = false;
     }
 
-    /// Adds `other`'s kernels and roots to this mapping's.
+    /// Adds `other`'s kernels to this mapping's.
     fn take_kernels_of(&mut self, other: &Gmap) {
-        self.kernels.extend_from_slice(&other.kernels);
-        self.kernels.sort_unstable();
-        self.kernels.dedup();
-        for &r in &other.roots {
-            if !self.roots.contains(&r) {
-                self.roots.push(r);
+        if let [k] = other.kernels[..] {
+            insert_sorted(&mut self.kernels, k);
+            return;
+        }
+        let mut merged = Vec::with_capacity(self.kernels.len() + other.kernels.len());
+        let (mut a, mut b) = (
+            self.kernels.iter().peekable(),
+            other.kernels.iter().peekable(),
+        );
+        while let (Some(&&x), Some(&&y)) = (a.peek(), b.peek()) {
+            merged.push(x.min(y));
+            if x <= y {
+                a.next();
+            }
+            if y <= x {
+                b.next();
             }
         }
+        merged.extend(a);
+        merged.extend(b);
+        self.kernels = merged;
     }
 
     fn has_kernel(&self, k: u32) -> bool {
@@ -544,7 +584,7 @@ pub(crate) fn kernels(hyps: &Hypotheses, trace: &mut Trace, namer: &Namer) -> Ve
         trace.note(|| {
             format!(
                 "kernel {i}: {} (score {:.6}, {} hypotheses{})",
-                namer.mh(k.roots[0]),
+                namer.mh(k.root),
                 k.score,
                 k.members.len(),
                 if k.commutatives
@@ -637,7 +677,7 @@ fn groups_by_base_root(
     let mut table_at: FxHashMap<ItemId, usize> = FxHashMap::default();
     // SME v4 pushes kernels as it makes them, so it walks them newest first.
     for (k, kernel) in kernels.iter().enumerate().rev() {
-        let item = hyps.mhs[kernel.roots[0] as usize].base;
+        let item = hyps.mhs[kernel.root as usize].base;
         for root_expr in base_roots(base, item, &mut roots_memo) {
             let at = *table_at.entry(root_expr).or_insert_with(|| {
                 table.push((root_expr, Vec::new()));
@@ -713,14 +753,14 @@ fn greedy_cream(
                 continue;
             }
             if !kernel.commutatives.is_empty() {
-                solution.normalize(hyps);
+                solution.normalize();
             }
             if kernel.consistent_with_solution(hyps, &solution, dense) {
                 solution.grow(hyps, kernel, dense);
             }
         }
         dense.clear(hyps);
-        solution.normalize(hyps);
+        solution.normalize();
         if solution.score >= cutoff * best {
             best = best.max(solution.score);
             trace.note(|| format!("  solution: {}", namer.gmap(&solution)));
@@ -771,7 +811,7 @@ fn gather(
     let had_more = rest.len() > 0;
     for candidate in rest {
         if !candidate.commutatives.is_empty() {
-            solution.normalize(hyps);
+            solution.normalize();
         }
         if candidate.consistent_with_solution(hyps, &solution, dense) {
             solution.grow(hyps, candidate, dense);
