@@ -11,6 +11,7 @@
 //! hypotheses' global scores; the greedy cutoff applies to those, and only
 //! the mappings kept are rescored, each counting its own trickle-down.
 
+use std::borrow::Cow;
 use std::cell::OnceCell;
 
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -613,29 +614,37 @@ pub(crate) fn greedy_merge(
     let mut dense = Dense::new(hyps);
     let candidates = group_candidates(hyps, kernels, base, &mut dense, trace, namer);
     trace.note(|| format!("final merge over {} candidate(s)", candidates.len()));
+    // SME v4 merges each new candidate in before those scoring no more than
+    // it: best first, ties newest first.
+    let mut ordered: Vec<&Gmap> = candidates.iter().rev().map(|c| &**c).collect();
+    ordered.sort_by(|a, b| b.score.total_cmp(&a.score));
     greedy_cream(
         hyps,
         kernels,
-        candidates.iter().collect(),
+        ordered,
         (params.greedy_cutoff, params.max_mappings),
         &mut dense,
         trace,
         namer,
     )
+    .into_iter()
+    .map(Cow::into_owned)
+    .collect()
 }
 
-/// The first stage: each group's greedy merge, best first.
-fn group_candidates(
+/// The first stage: each group's greedy merge, in the order found (a
+/// group of one gives its kernel as it is).
+fn group_candidates<'k>(
     hyps: &Hypotheses,
-    kernels: &[Gmap],
+    kernels: &'k [Gmap],
     base: &Case,
     dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
-) -> Vec<Gmap> {
+) -> Vec<Cow<'k, Gmap>> {
     let groups = groups_by_base_root(kernels, hyps, base);
     trace.note(|| format!("{} group(s) by base root", groups.len()));
-    let mut candidates: Vec<Gmap> = Vec::new();
+    let mut candidates: Vec<Cow<'k, Gmap>> = Vec::new();
     let mut seen: FxHashSet<Vec<u32>> = FxHashSet::default();
     for (root_expr, list) in groups {
         let size = list.len();
@@ -647,10 +656,6 @@ fn group_candidates(
             }
         }
     }
-    // SME v4 merges each new candidate in before those scoring no more than
-    // it: best first, ties newest first.
-    candidates.reverse();
-    candidates.sort_by(|a, b| b.score.total_cmp(&a.score));
     candidates
 }
 
@@ -723,17 +728,17 @@ fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId
 /// SME v4's `greedy-cream`: repeatedly gather the best remaining candidate
 /// with every consistent one, give it the kernels earlier solutions used,
 /// and keep it while it scores at least `cutoff` of the best.
-fn greedy_cream(
+fn greedy_cream<'k>(
     hyps: &Hypotheses,
     kernels: &[Gmap],
-    candidates: Vec<&Gmap>,
+    candidates: Vec<&'k Gmap>,
     (cutoff, mut max): (f64, usize),
     dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
-) -> Vec<Gmap> {
+) -> Vec<Cow<'k, Gmap>> {
     if candidates.len() <= 1 {
-        return candidates.into_iter().cloned().collect();
+        return candidates.into_iter().map(Cow::Borrowed).collect();
     }
     let mut remaining = careful_sort(candidates);
     let mut solutions: Vec<Gmap> = Vec::new();
@@ -782,7 +787,7 @@ fn greedy_cream(
     // Best first, ties in the order they were found.
     solutions.sort_by(|a, b| b.score.total_cmp(&a.score));
     solutions.retain(|s| s.score >= cutoff * best);
-    solutions
+    solutions.into_iter().map(Cow::Owned).collect()
 }
 
 /// SME v4's `basic-greedy-gatherer`: the first candidate merged with every
