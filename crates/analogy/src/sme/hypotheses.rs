@@ -23,6 +23,7 @@ use candor_kb::{Symbol, Term};
 use rustc_hash::FxHashMap;
 
 use crate::case::{Case, ItemId, ItemKind};
+use crate::sme::lists::Lists;
 use crate::sme::params::SmeParams;
 
 /// The index of a match hypothesis.
@@ -87,9 +88,9 @@ pub(crate) struct Hypotheses {
     /// Its score with trickle-down from every parent (SME v4's global evaluation).
     pub(crate) score: Vec<f64>,
     /// The hypotheses of each base key.
-    pub(crate) by_base: Vec<Vec<MhId>>,
+    pub(crate) by_base: Lists,
     /// The hypotheses of each target key.
-    pub(crate) by_target: Vec<Vec<MhId>>,
+    pub(crate) by_target: Lists,
     /// A commutative hypothesis's base argument items (empty for others).
     pub(crate) base_args: Vec<Box<[ItemId]>>,
     /// A commutative hypothesis's target argument items (empty for others).
@@ -144,13 +145,10 @@ impl Hypotheses {
     /// Every hypothesis sharing a key with `m` (its local nogoods).
     fn local_nogoods(&self, m: MhId, out: &mut Vec<MhId>) {
         let mh = &self.mhs[m as usize];
+        out.extend(self.by_base.get(mh.base_key).iter().filter(|&&x| x != m));
         out.extend(
-            self.by_base[mh.base_key as usize]
-                .iter()
-                .filter(|&&x| x != m),
-        );
-        out.extend(
-            self.by_target[mh.target_key as usize]
+            self.by_target
+                .get(mh.target_key)
                 .iter()
                 .filter(|&&x| x != m),
         );
@@ -626,8 +624,9 @@ impl<'a> Builder<'a> {
     /// The hypotheses of each argument pair of `b` and `t`, made as needed;
     /// `None` when some pair cannot align (SME v4's `create-argument-expansion`).
     fn align_positional(&mut self, b: ItemId, t: ItemId) -> Option<Vec<MhId>> {
-        let b_args: Box<[ItemId]> = self.base.items[b as usize].args().into();
-        let t_args: Box<[ItemId]> = self.target.items[t as usize].args().into();
+        let (base, target) = (self.base, self.target);
+        let b_args = base.items[b as usize].args();
+        let t_args = target.items[t as usize].args();
         if b_args.len() != t_args.len() {
             return None;
         }
@@ -674,8 +673,9 @@ impl<'a> Builder<'a> {
     /// `create-commutative-argument-expansion` and its reality check).
     fn expand_commutative(&mut self, m: MhId) {
         let Mh { base, target, .. } = self.mhs[m as usize];
-        let b_args: Box<[ItemId]> = self.base.items[base as usize].args().into();
-        let t_args: Box<[ItemId]> = self.target.items[target as usize].args().into();
+        let (base_case, target_case) = (self.base, self.target);
+        let b_args = base_case.items[base as usize].args();
+        let t_args = target_case.items[target as usize].args();
         let mut aligned_b = vec![false; b_args.len()];
         let mut aligned_t = vec![false; t_args.len()];
         for (i, &x) in b_args.iter().enumerate() {
@@ -701,20 +701,17 @@ impl<'a> Builder<'a> {
             (false, true) => missing_b,
             (false, false) => missing_b && missing_t,
         };
-        self.base_args[m as usize] = b_args;
-        self.target_args[m as usize] = t_args;
+        self.base_args[m as usize] = b_args.into();
+        self.target_args[m as usize] = t_args.into();
     }
 
     fn finish(self) -> Hypotheses {
         let n = self.mhs.len();
         let base_keys = self.base.items.len() + self.base_functors.len();
         let target_keys = self.target.items.len() + self.target_functors.len();
-        let mut by_base = vec![Vec::new(); base_keys];
-        let mut by_target = vec![Vec::new(); target_keys];
-        for (m, mh) in self.mhs.iter().enumerate() {
-            by_base[mh.base_key as usize].push(m as MhId);
-            by_target[mh.target_key as usize].push(m as MhId);
-        }
+        let numbered = || self.mhs.iter().zip(0..);
+        let by_base = Lists::build(base_keys, numbered().map(|(mh, m)| (mh.base_key, m)));
+        let by_target = Lists::build(target_keys, numbered().map(|(mh, m)| (mh.target_key, m)));
         Hypotheses {
             mhs: self.mhs,
             args: self.args,

@@ -29,6 +29,7 @@
 
 mod hypotheses;
 mod inference;
+mod lists;
 mod merge;
 mod params;
 
