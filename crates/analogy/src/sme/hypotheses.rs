@@ -76,7 +76,7 @@ pub(crate) struct Hypotheses {
     /// Each expression hypothesis's functor hypothesis, or `NONE`.
     pub(crate) functor: Vec<MhId>,
     /// Every hypothesis having this one as an argument or possible child.
-    pub(crate) parents: Vec<Vec<MhId>>,
+    pub(crate) parents: Lists,
     /// Some argument pair cannot align.
     pub(crate) incomplete: Vec<bool>,
     /// Its descendants are not one-to-one.
@@ -127,7 +127,7 @@ impl Hypotheses {
             .filter(|&m| {
                 !self.losing(m)
                     && self.mhs[m as usize].kind != MhKind::Functor
-                    && self.parents[m as usize].iter().all(|&p| self.losing(p))
+                    && self.parents.get(m).iter().all(|&p| self.losing(p))
             })
             .collect()
     }
@@ -165,8 +165,8 @@ impl Hypotheses {
             .filter(|&m| self.incomplete[m as usize])
             .collect();
         while let Some(m) = stack.pop() {
-            for i in 0..self.parents[m as usize].len() {
-                let p = self.parents[m as usize][i];
+            for i in 0..self.parents.get(m).len() {
+                let p = self.parents.get(m)[i];
                 // SME v4 leaves a commutative parent to drop the losing child instead.
                 if !self.incomplete[p as usize] && !self.mhs[p as usize].commutative {
                     self.incomplete[p as usize] = true;
@@ -183,7 +183,8 @@ impl Hypotheses {
         let mut keys = KeyTable::default();
         for &m in &order {
             let mu = m as usize;
-            let mut desc = vec![m];
+            let mut desc = Vec::with_capacity(2);
+            desc.push(m);
             let mut extra = Vec::new();
             if self.functor[mu] != NONE {
                 desc.push(self.functor[mu]);
@@ -312,6 +313,11 @@ impl Hypotheses {
     fn absorb(&mut self, m: MhId, from: &[MhId]) {
         let mut desc = std::mem::take(&mut self.descendants[m as usize]);
         let mut extra = std::mem::take(&mut self.extra[m as usize]);
+        desc.reserve(
+            from.iter()
+                .map(|&a| self.descendants[a as usize].len())
+                .sum(),
+        );
         for &a in from {
             desc.extend_from_slice(&self.descendants[a as usize]);
             extra.extend_from_slice(&self.extra[a as usize]);
@@ -331,7 +337,7 @@ impl Hypotheses {
     /// Adds a settled commutative hypothesis's descendants and nogoods to every ancestor.
     fn propagate_upward(&mut self, m: MhId, keys: &mut KeyTable) {
         let mut seen = rustc_hash::FxHashSet::default();
-        let mut queue: Vec<MhId> = self.parents[m as usize].clone();
+        let mut queue: Vec<MhId> = self.parents.get(m).to_vec();
         while let Some(p) = queue.pop() {
             if !seen.insert(p) {
                 continue;
@@ -341,7 +347,7 @@ impl Hypotheses {
             if !self.self_consistent(p, keys) {
                 self.inconsistent[pu] = true;
             }
-            queue.extend_from_slice(&self.parents[pu]);
+            queue.extend_from_slice(self.parents.get(p));
         }
     }
 
@@ -356,15 +362,19 @@ impl Hypotheses {
         order.sort_by_key(|&m| std::cmp::Reverse(self.mhs[m as usize].order));
         let mut used_base = Vec::new();
         let mut used_target = Vec::new();
+        let mut parents = Vec::new();
         for m in order {
             let mu = m as usize;
             let mut s = self.mhs[mu].local;
             if self.mhs[mu].kind != MhKind::Functor {
-                let mut parents = self.parents[mu].clone();
-                parents.sort_by(|a, b| self.score[*b as usize].total_cmp(&self.score[*a as usize]));
+                parents.clear();
+                parents.extend_from_slice(self.parents.get(m));
+                parents.sort_by(|a: &MhId, b: &MhId| {
+                    self.score[*b as usize].total_cmp(&self.score[*a as usize])
+                });
                 used_base.clear();
                 used_target.clear();
-                for p in parents {
+                for &p in &parents {
                     let (pb, pt) = (self.mhs[p as usize].base, self.mhs[p as usize].target);
                     if used_base.contains(&pb) || used_target.contains(&pt) {
                         continue;
@@ -456,7 +466,8 @@ struct Builder<'a> {
     args: Vec<Vec<MhId>>,
     possible: Vec<Vec<MhId>>,
     functor: Vec<MhId>,
-    parents: Vec<Vec<MhId>>,
+    /// (child, parent) pairs, in the order they were found.
+    parent_pairs: Vec<(MhId, MhId)>,
     incomplete: Vec<bool>,
     base_args: Vec<Box<[ItemId]>>,
     target_args: Vec<Box<[ItemId]>>,
@@ -476,7 +487,7 @@ impl<'a> Builder<'a> {
             args: Vec::new(),
             possible: Vec::new(),
             functor: Vec::new(),
-            parents: Vec::new(),
+            parent_pairs: Vec::new(),
             incomplete: Vec::new(),
             base_args: Vec::new(),
             target_args: Vec::new(),
@@ -493,7 +504,6 @@ impl<'a> Builder<'a> {
         self.args.push(Vec::new());
         self.possible.push(Vec::new());
         self.functor.push(NONE);
-        self.parents.push(Vec::new());
         self.incomplete.push(false);
         self.base_args.push(Box::default());
         self.target_args.push(Box::default());
@@ -610,7 +620,7 @@ impl<'a> Builder<'a> {
         match positional {
             Some(Some(args)) => {
                 for &a in &args {
-                    self.parents[a as usize].push(m);
+                    self.parent_pairs.push((a, m));
                 }
                 self.args[m as usize] = args;
             }
@@ -684,7 +694,7 @@ impl<'a> Builder<'a> {
                     let c = self.find_or_make(x, y, kind);
                     if !self.possible[m as usize].contains(&c) {
                         self.possible[m as usize].push(c);
-                        self.parents[c as usize].push(m);
+                        self.parent_pairs.push((c, m));
                     }
                     aligned_b[i] = true;
                     aligned_t[j] = true;
@@ -717,7 +727,7 @@ impl<'a> Builder<'a> {
             args: self.args,
             possible: self.possible,
             functor: self.functor,
-            parents: self.parents,
+            parents: Lists::build(n, self.parent_pairs.iter().copied()),
             incomplete: self.incomplete,
             inconsistent: vec![false; n],
             descendants: vec![Vec::new(); n],

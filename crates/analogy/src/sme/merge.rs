@@ -399,6 +399,7 @@ impl Gmap {
         }
         // The key counts are made again when next asked for.
         self.counts = OnceCell::new();
+        self.members.reserve(other.members.len());
         for &m in &other.members {
             if !dense.member[m as usize] {
                 dense.add(hyps, m);
@@ -743,12 +744,12 @@ fn greedy_cream<'k>(
     let mut remaining = careful_sort(candidates);
     let mut solutions: Vec<Gmap> = Vec::new();
     let mut used: Vec<u32> = Vec::new();
-    let mut in_used: FxHashSet<u32> = FxHashSet::default();
+    let mut in_used = vec![false; kernels.len()];
     let mut best = -1.0f64;
     while let Some(mut solution) = gather(hyps, &mut remaining, dense, trace, namer) {
         let earlier = used.len();
         for &k in &solution.kernels {
-            if in_used.insert(k) {
+            if !std::mem::replace(&mut in_used[k as usize], true) {
                 used.push(k);
             }
         }
@@ -812,7 +813,7 @@ fn gather(
             namer.entities(&solution)
         )
     });
-    let mut left = Vec::new();
+    let mut left = Vec::with_capacity(rest.len());
     let had_more = rest.len() > 0;
     for candidate in rest {
         if !candidate.commutatives.is_empty() {

@@ -261,10 +261,7 @@ fn describe(
         match mh.kind {
             MhKind::Entity => entity_pairs.push((mh.base, mh.target)),
             _ => {
-                if !hyps.parents[m as usize]
-                    .iter()
-                    .any(|&p| in_mapping[p as usize])
-                {
+                if !hyps.parents.get(m).iter().any(|&p| in_mapping[p as usize]) {
                     roots.push((mh.base, mh.target));
                 }
             }
