@@ -327,12 +327,8 @@ impl Case {
             }
         };
         if !info.accepts(args.len()) {
-            let expression = Term::List(
-                std::iter::once(Term::Sym(functor))
-                    .chain(args.iter().map(|&a| self.term(a)))
-                    .collect(),
-            )
-            .to_string();
+            let expression =
+                expression_term(functor, args.iter().map(|&a| self.term(a))).to_string();
             return Err(AnalogyError::Arity {
                 location: location.clone(),
                 predicate: functor.to_string(),
@@ -406,17 +402,52 @@ impl Case {
     pub(crate) fn term(&self, id: ItemId) -> Term {
         match &self.items[id as usize].kind {
             ItemKind::Entity(t) => t.clone(),
-            ItemKind::Expr { functor, args } => Term::List(
-                std::iter::once(Term::Sym(*functor))
-                    .chain(args.iter().map(|&a| self.term(a)))
-                    .collect(),
-            ),
+            ItemKind::Expr { functor, args } => {
+                expression_term(*functor, args.iter().map(|&a| self.term(a)))
+            }
         }
     }
 
     /// True when the item is an argument of no other expression.
     pub(crate) fn is_root(&self, id: ItemId) -> bool {
         self.parents[id as usize].is_empty()
+    }
+}
+
+/// The term `(functor args…)`.
+fn expression_term(functor: Symbol, args: impl Iterator<Item = Term>) -> Term {
+    Term::List(std::iter::once(Term::Sym(functor)).chain(args).collect())
+}
+
+/// A case's item terms, each made once and then shared: describing the
+/// mappings of one match names the same items over and over.
+pub(crate) struct Terms<'a> {
+    pub(crate) case: &'a Case,
+    made: Vec<Option<Term>>,
+}
+
+impl<'a> Terms<'a> {
+    pub(crate) fn new(case: &'a Case) -> Terms<'a> {
+        Terms {
+            case,
+            made: vec![None; case.items.len()],
+        }
+    }
+
+    /// The term of an item, as [`Case::term`] makes it.
+    pub(crate) fn term(&mut self, id: ItemId) -> Term {
+        if let Some(t) = &self.made[id as usize] {
+            return t.clone();
+        }
+        let case = self.case;
+        let t = match &case.items[id as usize].kind {
+            ItemKind::Entity(t) => t.clone(),
+            ItemKind::Expr { functor, args } => {
+                expression_term(*functor, args.iter().map(|&a| self.term(a)))
+            }
+        };
+        self.made[id as usize] = Some(t.clone());
+        t
     }
 }
 

@@ -3,7 +3,7 @@
 
 use candor_kb::Term;
 
-use crate::case::{Case, ItemId, ItemKind};
+use crate::case::{Case, ItemId, ItemKind, Terms};
 
 /// The symbol heading a skolem term: `(:skolem deer)` stands for "the counterpart of deer".
 pub const SKOLEM: &str = ":skolem";
@@ -16,7 +16,7 @@ const NONE: u32 = u32::MAX;
 /// skolems, except numbers and strings, which stand for themselves.
 pub(crate) fn candidate_inferences(
     from: &Case,
-    to: &Case,
+    to: &mut Terms,
     mapping: &[u32],
     entity_supported: bool,
 ) -> Vec<Term> {
@@ -31,7 +31,7 @@ pub(crate) fn candidate_inferences(
 /// Like [`candidate_inferences`], but from every stated fact of `from`, nested ones included.
 pub(crate) fn fact_inferences(
     from: &Case,
-    to: &Case,
+    to: &mut Terms,
     mapping: &[u32],
     entity_supported: bool,
 ) -> Vec<Term> {
@@ -40,13 +40,14 @@ pub(crate) fn fact_inferences(
 
 fn inferences_from(
     from: &Case,
-    to: &Case,
+    to: &mut Terms,
     mapping: &[u32],
     entity_supported: bool,
     starts: &[ItemId],
 ) -> Vec<Term> {
     let mut supported: Vec<Option<bool>> = vec![None; from.items.len()];
     let mut out = Vec::new();
+    let skolem = Term::sym(SKOLEM);
     for &id in starts {
         if mapping[id as usize] != NONE {
             continue;
@@ -56,7 +57,7 @@ fn inferences_from(
             .iter()
             .any(|&a| is_supported(from, mapping, a, entity_supported, &mut supported));
         if has_support {
-            out.push(translate(from, to, mapping, id));
+            out.push(translate(from, to, mapping, id, &skolem));
         }
     }
     out
@@ -87,17 +88,20 @@ fn is_supported(
     answer
 }
 
-fn translate(from: &Case, to: &Case, mapping: &[u32], id: ItemId) -> Term {
+fn translate(from: &Case, to: &mut Terms, mapping: &[u32], id: ItemId, skolem: &Term) -> Term {
     if mapping[id as usize] != NONE {
         return to.term(mapping[id as usize]);
     }
     match &from.items[id as usize].kind {
         // Numbers and strings denote themselves, so they carry over unchanged.
         ItemKind::Entity(literal @ (Term::Int(_) | Term::Dec(_) | Term::Str(_))) => literal.clone(),
-        ItemKind::Entity(name) => Term::List(vec![Term::sym(SKOLEM), name.clone()].into()),
+        ItemKind::Entity(name) => Term::List(vec![skolem.clone(), name.clone()].into()),
         ItemKind::Expr { functor, args } => Term::List(
             std::iter::once(Term::Sym(*functor))
-                .chain(args.iter().map(|&a| translate(from, to, mapping, a)))
+                .chain(
+                    args.iter()
+                        .map(|&a| translate(from, to, mapping, a, skolem)),
+                )
                 .collect(),
         ),
     }

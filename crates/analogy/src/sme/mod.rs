@@ -35,7 +35,7 @@ mod params;
 
 use candor_kb::Term;
 
-use crate::case::{Case, ItemId, ItemKind};
+use crate::case::{Case, ItemId, ItemKind, Terms};
 use hypotheses::{Hypotheses, MhKind};
 use merge::{Namer, Trace};
 
@@ -192,10 +192,17 @@ fn run(base: &Case, target: &Case, params: &SmeParams, trace: &mut Trace) -> Mat
     let base_self_score = self_score(base, params);
     let target_self_score = self_score(target, params);
     let denominator = base_self_score + target_self_score;
+    let (mut base_terms, mut target_terms) = (Terms::new(base), Terms::new(target));
     let mappings = rescored
         .into_iter()
         .map(|(g, score)| {
-            let mut mapping = describe(base, target, &hyps, &g.members, score, params);
+            let mut mapping = describe(
+                (&mut base_terms, &mut target_terms),
+                &hyps,
+                &g.members,
+                score,
+                params,
+            );
             mapping.normalized = if denominator > 0.0 {
                 (2.0 * score / denominator).min(1.0)
             } else {
@@ -234,13 +241,13 @@ pub fn self_score(case: &Case, params: &SmeParams) -> f64 {
 }
 
 fn describe(
-    base: &Case,
-    target: &Case,
+    (base_terms, target_terms): (&mut Terms, &mut Terms),
     hyps: &Hypotheses,
     members: &[u32],
     score: f64,
     params: &SmeParams,
 ) -> Mapping {
+    let (base, target) = (base_terms.case, target_terms.case);
     let mut forward = vec![NONE; base.items.len()];
     let mut backward = vec![NONE; target.items.len()];
     let mut in_mapping = vec![false; hyps.mhs.len()];
@@ -269,36 +276,31 @@ fn describe(
     }
     entity_pairs.sort_unstable();
     roots.sort_unstable();
-    let terms = |pairs: &[(ItemId, ItemId)]| -> Vec<(Term, Term)> {
+    let mut terms = |pairs: &[(ItemId, ItemId)]| -> Vec<(Term, Term)> {
         pairs
             .iter()
-            .map(|&(b, t)| (base.term(b), target.term(t)))
+            .map(|&(b, t)| (base_terms.term(b), target_terms.term(t)))
             .collect()
     };
+    let entity_pairs = terms(&entity_pairs);
+    let root_pairs = terms(&roots);
+    let supported = params.entity_supported_inferences;
     Mapping {
         score,
         normalized: 0.0,
         hypothesis_count: members.len(),
         root_count: roots.len(),
-        entity_pairs: terms(&entity_pairs),
-        root_pairs: terms(&roots),
+        entity_pairs,
+        root_pairs,
         candidate_inferences: inference::candidate_inferences(
             base,
-            target,
+            target_terms,
             &forward,
-            params.entity_supported_inferences,
+            supported,
         ),
-        fact_inferences: inference::fact_inferences(
-            base,
-            target,
-            &forward,
-            params.entity_supported_inferences,
-        ),
+        fact_inferences: inference::fact_inferences(base, target_terms, &forward, supported),
         reverse_inferences: inference::candidate_inferences(
-            target,
-            base,
-            &backward,
-            params.entity_supported_inferences,
+            target, base_terms, &backward, supported,
         ),
         correspondences,
     }
