@@ -678,18 +678,20 @@ fn groups_by_base_root(
     hyps: &Hypotheses,
     base: &Case,
 ) -> Vec<(ItemId, Vec<u32>)> {
-    let mut roots_memo: FxHashMap<ItemId, Vec<ItemId>> = FxHashMap::default();
+    let mut roots_memo: Vec<Option<Vec<ItemId>>> = vec![None; base.items.len()];
     let mut table: Vec<(ItemId, Vec<u32>)> = Vec::new();
-    let mut table_at: FxHashMap<ItemId, usize> = FxHashMap::default();
+    let mut table_at: Vec<u32> = vec![NONE; base.items.len()];
     // SME v4 pushes kernels as it makes them, so it walks them newest first.
     for (k, kernel) in kernels.iter().enumerate().rev() {
         let item = hyps.mhs[kernel.root as usize].base;
-        for root_expr in base_roots(base, item, &mut roots_memo) {
-            let at = *table_at.entry(root_expr).or_insert_with(|| {
+        find_base_roots(base, item, &mut roots_memo);
+        for &root_expr in roots_memo[item as usize].iter().flatten() {
+            let at = &mut table_at[root_expr as usize];
+            if *at == NONE {
+                *at = table.len() as u32;
                 table.push((root_expr, Vec::new()));
-                table.len() - 1
-            });
-            let list = &mut table[at].1;
+            }
+            let list = &mut table[*at as usize].1;
             let score = kernel.score;
             let pos = list
                 .iter()
@@ -703,10 +705,11 @@ fn groups_by_base_root(
     table
 }
 
-/// The top-level expressions of the base containing `item` (itself if it is one).
-fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId>>) -> Vec<ItemId> {
-    if let Some(found) = memo.get(&item) {
-        return found.clone();
+/// Records in `memo` the top-level expressions of the base containing
+/// `item` (itself if it is one), in the order SME v4 finds them.
+fn find_base_roots(base: &Case, item: ItemId, memo: &mut [Option<Vec<ItemId>>]) {
+    if memo[item as usize].is_some() {
+        return;
     }
     let parents = &base.parents[item as usize];
     let roots = if parents.is_empty() {
@@ -714,7 +717,8 @@ fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId
     } else {
         let mut roots = Vec::new();
         for &p in parents {
-            for r in base_roots(base, p, memo) {
+            find_base_roots(base, p, memo);
+            for &r in memo[p as usize].iter().flatten() {
                 if !roots.contains(&r) {
                     roots.push(r);
                 }
@@ -722,8 +726,7 @@ fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId
         }
         roots
     };
-    memo.insert(item, roots.clone());
-    roots
+    memo[item as usize] = Some(roots);
 }
 
 /// SME v4's `greedy-cream`: repeatedly gather the best remaining candidate
