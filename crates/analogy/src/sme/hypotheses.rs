@@ -23,7 +23,7 @@ use candor_kb::{Symbol, Term};
 use rustc_hash::FxHashMap;
 
 use crate::case::{Case, ItemId, ItemKind};
-use crate::sme::lists::Lists;
+use crate::sme::lists::{Arena, Lists};
 use crate::sme::params::SmeParams;
 
 /// The index of a match hypothesis.
@@ -82,7 +82,7 @@ pub(crate) struct Hypotheses {
     /// Its descendants are not one-to-one.
     pub(crate) inconsistent: Vec<bool>,
     /// The hypothesis with its descendants, sorted.
-    pub(crate) descendants: Vec<Vec<MhId>>,
+    pub(crate) descendants: Arena,
     /// Nogoods beyond sharing a key with a descendant, sorted.
     pub(crate) extra: Vec<Vec<MhId>>,
     /// Its score with trickle-down from every parent (SME v4's global evaluation).
@@ -181,9 +181,10 @@ impl Hypotheses {
         let mut order: Vec<MhId> = (0..self.mhs.len() as MhId).collect();
         order.sort_by_key(|&m| self.mhs[m as usize].order);
         let mut keys = KeyTable::default();
+        let mut desc = Vec::new();
         for &m in &order {
             let mu = m as usize;
-            let mut desc = Vec::with_capacity(2);
+            desc.clear();
             desc.push(m);
             let mut extra = Vec::new();
             if self.functor[mu] != NONE {
@@ -192,11 +193,16 @@ impl Hypotheses {
             if self.mhs[mu].commutative {
                 self.commutative_relations(m, &mut desc, &mut extra, &mut keys);
             }
-            self.descendants[mu] = desc;
+            for &a in &self.args[mu] {
+                desc.extend_from_slice(self.descendants.get(a));
+                extra.extend_from_slice(&self.extra[a as usize]);
+            }
+            desc.sort_unstable();
+            desc.dedup();
+            extra.sort_unstable();
+            extra.dedup();
+            self.descendants.set(m, &desc);
             self.extra[mu] = extra;
-            let args = std::mem::take(&mut self.args[mu]);
-            self.absorb(m, &args);
-            self.args[mu] = args;
             self.inconsistent[mu] = !self.self_consistent(m, &mut keys);
         }
     }
@@ -214,9 +220,9 @@ impl Hypotheses {
             let Some((&first, rest)) = choices.split_first() else {
                 continue;
             };
-            let mut common = self.descendants[first as usize].clone();
+            let mut common = self.descendants.get(first).to_vec();
             for &c in rest {
-                let other = &self.descendants[c as usize];
+                let other = self.descendants.get(c);
                 common.retain(|x| other.binary_search(x).is_ok());
             }
             desc.extend_from_slice(&common);
@@ -225,14 +231,14 @@ impl Hypotheses {
                 continue;
             }
             let mut nogoods = Vec::new();
-            for &d in &self.descendants[first as usize] {
+            for &d in self.descendants.get(first) {
                 self.local_nogoods(d, &mut nogoods);
             }
             nogoods.extend_from_slice(&self.extra[first as usize]);
             nogoods.sort_unstable();
             nogoods.dedup();
             for &c in rest {
-                keys.fill(self, &self.descendants[c as usize]);
+                keys.fill(self, self.descendants.get(c));
                 nogoods.retain(|&y| self.is_nogood_of(y, c, keys));
                 keys.clear(self);
             }
@@ -266,10 +272,10 @@ impl Hypotheses {
 
     /// Whether `m`'s descendants are one-to-one and none is one of its nogoods.
     fn self_consistent(&self, m: MhId, keys: &mut KeyTable) -> bool {
-        let ok = keys.fill(self, &self.descendants[m as usize])
+        let ok = keys.fill(self, self.descendants.get(m))
             && !self.extra[m as usize]
                 .iter()
-                .any(|y| self.descendants[m as usize].binary_search(y).is_ok());
+                .any(|y| self.descendants.get(m).binary_search(y).is_ok());
         keys.clear(self);
         ok
     }
@@ -311,22 +317,17 @@ impl Hypotheses {
 
     /// Adds the descendants and extra nogoods of `from` to those of `m`.
     fn absorb(&mut self, m: MhId, from: &[MhId]) {
-        let mut desc = std::mem::take(&mut self.descendants[m as usize]);
+        let mut desc = self.descendants.get(m).to_vec();
         let mut extra = std::mem::take(&mut self.extra[m as usize]);
-        desc.reserve(
-            from.iter()
-                .map(|&a| self.descendants[a as usize].len())
-                .sum(),
-        );
         for &a in from {
-            desc.extend_from_slice(&self.descendants[a as usize]);
+            desc.extend_from_slice(self.descendants.get(a));
             extra.extend_from_slice(&self.extra[a as usize]);
         }
         desc.sort_unstable();
         desc.dedup();
         extra.sort_unstable();
         extra.dedup();
-        self.descendants[m as usize] = desc;
+        self.descendants.set(m, &desc);
         self.extra[m as usize] = extra;
     }
 
@@ -730,7 +731,7 @@ impl<'a> Builder<'a> {
             parents: Lists::build(n, self.parent_pairs.iter().copied()),
             incomplete: self.incomplete,
             inconsistent: vec![false; n],
-            descendants: vec![Vec::new(); n],
+            descendants: Arena::new(n),
             extra: vec![Vec::new(); n],
             score: vec![0.0; n],
             by_base,

@@ -40,9 +40,41 @@ impl Lists {
     }
 }
 
+/// Lists of ids in one buffer, one per key, each of which can be replaced:
+/// the new list goes at the end and the old one is left unused.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Arena {
+    /// Each key's list as (start, end) in `ids`.
+    range: Vec<(u32, u32)>,
+    ids: Vec<u32>,
+}
+
+impl Arena {
+    /// `keys` empty lists.
+    pub(crate) fn new(keys: usize) -> Arena {
+        Arena {
+            range: vec![(0, 0); keys],
+            ids: Vec::new(),
+        }
+    }
+
+    /// The list of `key`.
+    pub(crate) fn get(&self, key: u32) -> &[u32] {
+        let (start, end) = self.range[key as usize];
+        &self.ids[start as usize..end as usize]
+    }
+
+    /// Makes `list` the list of `key`.
+    pub(crate) fn set(&mut self, key: u32, list: &[u32]) {
+        let start = self.ids.len() as u32;
+        self.ids.extend_from_slice(list);
+        self.range[key as usize] = (start, self.ids.len() as u32);
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Lists;
+    use super::{Arena, Lists};
 
     #[test]
     fn each_key_lists_its_ids_in_the_order_given() {
@@ -52,5 +84,16 @@ mod tests {
         assert!(lists.get(1).is_empty());
         assert_eq!(lists.get(2), &[7, 3]);
         assert!(lists.get(3).is_empty());
+    }
+
+    #[test]
+    fn a_replaced_list_is_the_new_one() {
+        let mut arena = Arena::new(3);
+        arena.set(1, &[4, 5]);
+        arena.set(0, &[6]);
+        arena.set(1, &[7]);
+        assert_eq!(arena.get(0), &[6]);
+        assert_eq!(arena.get(1), &[7]);
+        assert!(arena.get(2).is_empty());
     }
 }

@@ -200,8 +200,8 @@ impl Gmap {
         g.kernels.push(index);
         g.root = root;
         // The descendants are sorted and distinct: they are the members as they are.
-        let members = &hyps.descendants[root as usize];
-        g.members = members.clone();
+        let members = hyps.descendants.get(root);
+        g.members = members.to_vec();
         for &m in members {
             g.score += hyps.score[m as usize];
             g.extra.extend_from_slice(&hyps.extra[m as usize]);
@@ -281,7 +281,8 @@ impl Gmap {
 
     /// SME v4's `mutually-consistent?` of a hypothesis and a mapping.
     fn consistent_with_mh(&self, hyps: &Hypotheses, y: MhId) -> bool {
-        hyps.descendants[y as usize]
+        hyps.descendants
+            .get(y)
             .iter()
             .all(|&z| !self.nogood(hyps, z))
             && !hyps.extra[y as usize].iter().any(|&z| self.contains(z))
@@ -465,7 +466,7 @@ impl Gmap {
                 _ => continue,
             };
             for &sub in &subs {
-                for &d in &hyps.descendants[sub as usize] {
+                for &d in hyps.descendants.get(sub) {
                     self.add(hyps, d);
                 }
             }
@@ -855,12 +856,12 @@ pub(crate) fn rescore(hyps: &Hypotheses, g: &Gmap, params: &SmeParams) -> f64 {
             continue;
         }
         for &child in &hyps.possible[m as usize] {
-            for &pd in &hyps.descendants[child as usize] {
+            for &pd in hyps.descendants.get(child) {
                 if g.contains(pd) || queued.contains(&pd) {
                     continue;
                 }
                 if g.consistent_with_mh(hyps, pd) && added.consistent_with_mh(hyps, pd) {
-                    for &d in &hyps.descendants[pd as usize] {
+                    for &d in hyps.descendants.get(pd) {
                         added.add(hyps, d);
                     }
                     queued.insert(pd);
