@@ -193,14 +193,7 @@ impl Hypotheses {
             if self.mhs[mu].commutative {
                 self.commutative_relations(m, &mut desc, &mut extra, &mut keys);
             }
-            for &a in &self.args[mu] {
-                desc.extend_from_slice(self.descendants.get(a));
-                extra.extend_from_slice(&self.extra[a as usize]);
-            }
-            desc.sort_unstable();
-            desc.dedup();
-            extra.sort_unstable();
-            extra.dedup();
+            self.add_relations_of(&self.args[mu], &mut desc, &mut extra);
             self.descendants.set(m, &desc);
             self.extra[mu] = extra;
             self.inconsistent[mu] = !self.self_consistent(m, &mut keys);
@@ -319,6 +312,14 @@ impl Hypotheses {
     fn absorb(&mut self, m: MhId, from: &[MhId]) {
         let mut desc = self.descendants.get(m).to_vec();
         let mut extra = std::mem::take(&mut self.extra[m as usize]);
+        self.add_relations_of(from, &mut desc, &mut extra);
+        self.descendants.set(m, &desc);
+        self.extra[m as usize] = extra;
+    }
+
+    /// Adds the descendants and extra nogoods of `from` to `desc` and
+    /// `extra`, leaving both sorted and without repeats.
+    fn add_relations_of(&self, from: &[MhId], desc: &mut Vec<MhId>, extra: &mut Vec<MhId>) {
         for &a in from {
             desc.extend_from_slice(self.descendants.get(a));
             extra.extend_from_slice(&self.extra[a as usize]);
@@ -327,8 +328,6 @@ impl Hypotheses {
         desc.dedup();
         extra.sort_unstable();
         extra.dedup();
-        self.descendants.set(m, &desc);
-        self.extra[m as usize] = extra;
     }
 
     fn base_arg_count(&self, m: MhId) -> usize {
