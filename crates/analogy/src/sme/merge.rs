@@ -647,13 +647,20 @@ fn group_candidates<'k>(
     let groups = groups_by_base_root(kernels, hyps, base);
     trace.note(|| format!("{} group(s) by base root", groups.len()));
     let mut candidates: Vec<Cow<'k, Gmap>> = Vec::new();
+    // Kernel sets already among the candidates: single kernels by index,
+    // larger sets by value.
+    let mut seen_single = vec![false; kernels.len()];
     let mut seen: FxHashSet<Vec<u32>> = FxHashSet::default();
     for (root_expr, list) in groups {
         let size = list.len();
         trace.note(|| format!("group {}: {size} kernel(s)", base.term(root_expr)));
         let group = careful_sort(list.iter().map(|&k| &kernels[k as usize]).collect());
         for solution in greedy_cream(hyps, kernels, group, (0.0, size), dense, trace, namer) {
-            if seen.insert(solution.kernels.clone()) {
+            let new = match solution.kernels[..] {
+                [k] => !std::mem::replace(&mut seen_single[k as usize], true),
+                _ => seen.insert(solution.kernels.clone()),
+            };
+            if new {
                 candidates.push(solution);
             }
         }
@@ -746,7 +753,7 @@ fn greedy_cream<'k>(
         return candidates.into_iter().map(Cow::Borrowed).collect();
     }
     let mut remaining = careful_sort(candidates);
-    let mut solutions: Vec<Gmap> = Vec::new();
+    let mut solutions: Vec<Cow<'k, Gmap>> = Vec::new();
     let mut used: Vec<u32> = Vec::new();
     let mut in_used = vec![false; kernels.len()];
     let mut best = -1.0f64;
@@ -763,14 +770,14 @@ fn greedy_cream<'k>(
                 continue;
             }
             if !kernel.commutatives.is_empty() {
-                solution.normalize();
+                normalize(&mut solution);
             }
             if kernel.consistent_with_solution(hyps, &solution, dense) {
-                solution.grow(hyps, kernel, dense);
+                grow(&mut solution, hyps, kernel, dense);
             }
         }
         dense.clear(hyps);
-        solution.normalize();
+        normalize(&mut solution);
         if solution.score >= cutoff * best {
             best = best.max(solution.score);
             trace.note(|| format!("  solution: {}", namer.gmap(&solution)));
@@ -792,23 +799,39 @@ fn greedy_cream<'k>(
     // Best first, ties in the order they were found.
     solutions.sort_by(|a, b| b.score.total_cmp(&a.score));
     solutions.retain(|s| s.score >= cutoff * best);
-    solutions.into_iter().map(Cow::Owned).collect()
+    solutions
+}
+
+/// [`Gmap::grow`], copying a borrowed solution only when it changes.
+fn grow(solution: &mut Cow<Gmap>, hyps: &Hypotheses, other: &Gmap, dense: &mut Dense) {
+    if !is_subset(&other.kernels, &solution.kernels) {
+        solution.to_mut().grow(hyps, other, dense);
+    }
+}
+
+/// [`Gmap::normalize`], which a borrowed solution never needs: it is a
+/// kernel or a finished solution, both sorted.
+fn normalize(solution: &mut Cow<Gmap>) {
+    if solution.dirty {
+        solution.to_mut().normalize();
+    }
 }
 
 /// SME v4's `basic-greedy-gatherer`: the first candidate merged with every
 /// later one consistent with it; the rest stay for the next round.
-fn gather(
+fn gather<'k>(
     hyps: &Hypotheses,
-    remaining: &mut Vec<&Gmap>,
+    remaining: &mut Vec<&'k Gmap>,
     dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
-) -> Option<Gmap> {
+) -> Option<Cow<'k, Gmap>> {
     if remaining.is_empty() {
         return None;
     }
     let mut rest = std::mem::take(remaining).into_iter();
-    let mut solution = rest.next()?.clone();
+    // The seed is copied only if something joins it.
+    let mut solution = Cow::Borrowed(rest.next()?);
     dense.sync(hyps, &solution);
     trace.note(|| {
         format!(
@@ -821,10 +844,10 @@ fn gather(
     let had_more = rest.len() > 0;
     for candidate in rest {
         if !candidate.commutatives.is_empty() {
-            solution.normalize();
+            normalize(&mut solution);
         }
         if candidate.consistent_with_solution(hyps, &solution, dense) {
-            solution.grow(hyps, candidate, dense);
+            grow(&mut solution, hyps, candidate, dense);
             trace.note(|| format!("    + {}", namer.gmap(candidate)));
         } else {
             trace.note(|| {
