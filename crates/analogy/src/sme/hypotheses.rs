@@ -79,7 +79,7 @@ pub(crate) struct Hypotheses {
     pub(crate) parents: Lists,
     /// Some argument pair cannot align.
     pub(crate) incomplete: Vec<bool>,
-    /// Its descendants are not one-to-one.
+    /// Its descendants are not one-to-one (found only for complete hypotheses).
     pub(crate) inconsistent: Vec<bool>,
     /// The hypothesis with its descendants, sorted.
     pub(crate) descendants: Arena,
@@ -196,7 +196,9 @@ impl Hypotheses {
             self.add_relations_of(&self.args[mu], &mut desc, &mut extra);
             self.descendants.set(m, &desc);
             self.extra[mu] = extra;
-            self.inconsistent[mu] = !self.self_consistent(m, &mut keys);
+            // An incomplete hypothesis loses anyway: whether it is also
+            // inconsistent is never asked.
+            self.inconsistent[mu] = !self.incomplete[mu] && !self.self_consistent(m, &mut keys);
         }
     }
 
