@@ -500,6 +500,18 @@ impl<'a> Builder<'a> {
         }
     }
 
+    fn reserve(&mut self, n: usize) {
+        self.mhs.reserve(n);
+        self.args.reserve(n);
+        self.possible.reserve(n);
+        self.functor.reserve(n);
+        self.incomplete.reserve(n);
+        self.base_args.reserve(n);
+        self.target_args.reserve(n);
+        self.parent_pairs.reserve(n);
+        self.index.reserve(n);
+    }
+
     fn push(&mut self, mh: Mh) -> MhId {
         let id = self.mhs.len() as MhId;
         self.mhs.push(mh);
@@ -536,7 +548,15 @@ impl<'a> Builder<'a> {
             bins
         };
         let target_bins: FxHashMap<Symbol, Vec<ItemId>> = bins(self.target).into_iter().collect();
-        for (f, base_items) in bins(self.base) {
+        let base_bins = bins(self.base);
+        // Room for every expression pair and as many argument pairs again
+        // as a first guess, so that the tables seldom move while they grow.
+        let pairs: usize = base_bins
+            .iter()
+            .filter_map(|(f, items)| Some(items.len() * target_bins.get(f)?.len()))
+            .sum();
+        self.reserve(pairs + pairs / 2);
+        for (f, base_items) in base_bins {
             let Some(targets) = target_bins.get(&f) else {
                 continue;
             };
