@@ -70,7 +70,7 @@ pub(crate) struct Hypotheses {
     /// The hypotheses, in the order they were made.
     pub(crate) mhs: Vec<Mh>,
     /// Positional argument hypotheses (settled ones, for a commutative hypothesis).
-    pub(crate) args: Vec<Vec<MhId>>,
+    pub(crate) args: Arena,
     /// A commutative hypothesis's possible children (losing ones removed).
     pub(crate) possible: Vec<Vec<MhId>>,
     /// Each expression hypothesis's functor hypothesis, or `NONE`.
@@ -135,10 +135,10 @@ impl Hypotheses {
     /// The argument hypotheses a parent passes its score to within a mapping.
     pub(crate) fn score_children(&self, m: MhId) -> &[MhId] {
         let m = m as usize;
-        if self.mhs[m].commutative && self.args[m].is_empty() {
+        if self.mhs[m].commutative && self.args.get(m as MhId).is_empty() {
             &self.possible[m]
         } else {
-            &self.args[m]
+            self.args.get(m as MhId)
         }
     }
 
@@ -193,7 +193,7 @@ impl Hypotheses {
             if self.mhs[mu].commutative {
                 self.commutative_relations(m, &mut desc, &mut extra, &mut keys);
             }
-            self.add_relations_of(&self.args[mu], &mut desc, &mut extra);
+            self.add_relations_of(self.args.get(m), &mut desc, &mut extra);
             self.descendants.set(m, &desc);
             self.extra[mu] = extra;
             // An incomplete hypothesis loses anyway: whether it is also
@@ -301,7 +301,7 @@ impl Hypotheses {
                 let n_base = self.base_arg_count(m);
                 let settled: Vec<MhId> = sets[..n_base].iter().map(|s| s[0]).collect();
                 self.absorb(m, &settled);
-                self.args[mu] = settled;
+                self.args.set(m, &settled);
                 if !self.self_consistent(m, &mut keys) {
                     self.inconsistent[mu] = true;
                 }
@@ -465,7 +465,9 @@ struct Builder<'a> {
     target: &'a Case,
     params: &'a SmeParams,
     mhs: Vec<Mh>,
-    args: Vec<Vec<MhId>>,
+    args: Arena,
+    /// Argument hypotheses of the expressions being aligned, innermost last.
+    arg_stack: Vec<MhId>,
     possible: Vec<Vec<MhId>>,
     functor: Vec<MhId>,
     /// (child, parent) pairs, in the order they were found.
@@ -486,7 +488,8 @@ impl<'a> Builder<'a> {
             target,
             params,
             mhs: Vec::new(),
-            args: Vec::new(),
+            args: Arena::default(),
+            arg_stack: Vec::new(),
             possible: Vec::new(),
             functor: Vec::new(),
             parent_pairs: Vec::new(),
@@ -502,7 +505,6 @@ impl<'a> Builder<'a> {
 
     fn reserve(&mut self, n: usize) {
         self.mhs.reserve(n);
-        self.args.reserve(n);
         self.possible.reserve(n);
         self.functor.reserve(n);
         self.incomplete.reserve(n);
@@ -515,7 +517,6 @@ impl<'a> Builder<'a> {
     fn push(&mut self, mh: Mh) -> MhId {
         let id = self.mhs.len() as MhId;
         self.mhs.push(mh);
-        self.args.push(Vec::new());
         self.possible.push(Vec::new());
         self.functor.push(NONE);
         self.incomplete.push(false);
@@ -640,11 +641,11 @@ impl<'a> Builder<'a> {
             self.functor[m as usize] = self.functor_mh(f, g);
         }
         match positional {
-            Some(Some(args)) => {
-                for &a in &args {
-                    self.parent_pairs.push((a, m));
-                }
-                self.args[m as usize] = args;
+            Some(Some(start)) => {
+                let args = &self.arg_stack[start..];
+                self.parent_pairs.extend(args.iter().map(|&a| (a, m)));
+                self.args.set(m, args);
+                self.arg_stack.truncate(start);
             }
             Some(None) => self.incomplete[m as usize] = true,
             None if commutative => self.expand_commutative(m),
@@ -653,29 +654,34 @@ impl<'a> Builder<'a> {
         m
     }
 
-    /// The hypotheses of each argument pair of `b` and `t`, made as needed;
-    /// `None` when some pair cannot align (SME v4's `create-argument-expansion`).
-    fn align_positional(&mut self, b: ItemId, t: ItemId) -> Option<Vec<MhId>> {
+    /// The hypotheses of each argument pair of `b` and `t`, made as needed,
+    /// left on the argument stack from the returned position on; `None` when
+    /// some pair cannot align (SME v4's `create-argument-expansion`).
+    fn align_positional(&mut self, b: ItemId, t: ItemId) -> Option<usize> {
         let (base, target) = (self.base, self.target);
         let b_args = base.items[b as usize].args();
         let t_args = target.items[t as usize].args();
         if b_args.len() != t_args.len() {
             return None;
         }
-        let mut args = Vec::with_capacity(b_args.len());
+        // Arguments made on the way use the stack above `start` and leave it as they found it.
+        let start = self.arg_stack.len();
         let mut complete = true;
         for (&x, &y) in b_args.iter().zip(t_args.iter()) {
             match self.alignable(x, y) {
                 Some(kind) => {
                     let a = self.find_or_make(x, y, kind);
-                    if !args.contains(&a) {
-                        args.push(a);
+                    if !self.arg_stack[start..].contains(&a) {
+                        self.arg_stack.push(a);
                     }
                 }
                 None => complete = false,
             }
         }
-        complete.then_some(args)
+        if !complete {
+            self.arg_stack.truncate(start);
+        }
+        complete.then_some(start)
     }
 
     fn functor_mh(&mut self, f: Symbol, g: Symbol) -> MhId {

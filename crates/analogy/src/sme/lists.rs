@@ -41,7 +41,8 @@ impl Lists {
 }
 
 /// Lists of ids in one buffer, one per key, each of which can be replaced:
-/// the new list goes at the end and the old one is left unused.
+/// the new list goes at the end and the old one is left unused. A key never
+/// given a list has an empty one.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Arena {
     /// Each key's list as (start, end) in `ids`.
@@ -60,12 +61,15 @@ impl Arena {
 
     /// The list of `key`.
     pub(crate) fn get(&self, key: u32) -> &[u32] {
-        let (start, end) = self.range[key as usize];
+        let (start, end) = self.range.get(key as usize).copied().unwrap_or_default();
         &self.ids[start as usize..end as usize]
     }
 
     /// Makes `list` the list of `key`.
     pub(crate) fn set(&mut self, key: u32, list: &[u32]) {
+        if self.range.len() <= key as usize {
+            self.range.resize(key as usize + 1, (0, 0));
+        }
         let start = self.ids.len() as u32;
         self.ids.extend_from_slice(list);
         self.range[key as usize] = (start, self.ids.len() as u32);
@@ -95,5 +99,8 @@ mod tests {
         assert_eq!(arena.get(0), &[6]);
         assert_eq!(arena.get(1), &[7]);
         assert!(arena.get(2).is_empty());
+        arena.set(5, &[8]);
+        assert_eq!(arena.get(5), &[8]);
+        assert!(arena.get(4).is_empty() && arena.get(9).is_empty());
     }
 }
