@@ -5,6 +5,11 @@
 //! the match times SME v4 recorded in `tests/data/sme/oracle/` (the fastest
 //! of its recorded runs, CPU seconds under SBCL); for the generated pairs
 //! they are the published figures (Forbus et al. 2017).
+//!
+//! Candor's time is measured in several rounds, each the mean CPU time of a
+//! match over enough matches to last about half a second; the fastest and
+//! the median round are printed, because on a shared machine other
+//! processes slow some rounds down.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -39,22 +44,59 @@ fn cpu_seconds() -> Option<f64> {
     Some(ticks / 100.0)
 }
 
-/// The mean wall and CPU seconds of one match, over enough runs to last about a second.
-fn time(base: &Case, target: &Case, params: &SmeParams) -> (f64, Option<f64>, Match) {
+/// How many timed rounds each pair gets.
+const ROUNDS: usize = 7;
+
+/// The seconds of one match, fastest and median round.
+struct Timing {
+    wall_median: f64,
+    /// CPU seconds (wall seconds where the CPU clock cannot be read).
+    fastest: f64,
+    median: f64,
+    cpu: bool,
+}
+
+/// Times matching `base` with `target` over [`ROUNDS`] rounds.
+fn time(base: &Case, target: &Case, params: &SmeParams) -> (Timing, Match) {
     let start = Instant::now();
     let first = match_cases(base, target, params);
     let once = start.elapsed().as_secs_f64();
-    let runs = ((1.0 / once.max(1e-6)) as usize).clamp(1, 400);
-    let cpu_start = cpu_seconds();
-    let start = Instant::now();
-    for _ in 0..runs {
-        std::hint::black_box(match_cases(base, target, params));
+    let runs = ((0.5 / once.max(1e-6)) as usize).clamp(1, 400);
+    let mut walls = Vec::with_capacity(ROUNDS);
+    let mut cpus = Vec::with_capacity(ROUNDS);
+    for _ in 0..ROUNDS {
+        let cpu_start = cpu_seconds();
+        let start = Instant::now();
+        for _ in 0..runs {
+            std::hint::black_box(match_cases(base, target, params));
+        }
+        walls.push(start.elapsed().as_secs_f64() / runs as f64);
+        if let Some(cpu) = cpu_start
+            .zip(cpu_seconds())
+            .map(|(a, b)| (b - a) / runs as f64)
+        {
+            cpus.push(cpu);
+        }
     }
-    let wall = start.elapsed().as_secs_f64() / runs as f64;
-    let cpu = cpu_start
-        .zip(cpu_seconds())
-        .map(|(a, b)| (b - a) / runs as f64);
-    (wall, cpu, first)
+    let sorted = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let walls = sorted(walls);
+    let cpu = cpus.len() == ROUNDS;
+    let times = if cpu { sorted(cpus) } else { walls.clone() };
+    let timing = Timing {
+        wall_median: walls[ROUNDS / 2],
+        fastest: times[0],
+        median: times[ROUNDS / 2],
+        cpu,
+    };
+    (timing, first)
+}
+
+/// "fastest / median" of `seconds` divided by Candor's times.
+fn speed_up(seconds: f64, t: &Timing) -> String {
+    format!("{:.0}x / {:.0}x", seconds / t.fastest, seconds / t.median)
 }
 
 /// The fastest match time SME v4 recorded for this run of the oracle.
@@ -74,32 +116,40 @@ fn recorded_seconds(
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let vocabulary = Vocabulary::read_vcb(&data("random/vocab/randvocab.vcb"))?;
+    println!(
+        "Candor: seconds per match over {ROUNDS} rounds, fastest and median round \
+         (CPU time; wall time is the median round's)"
+    );
+    println!();
     println!("SME v4's random oracle pairs (speed-up: SME v4's recorded CPU time over Candor's)");
     println!(
-        "{:<22} {:<7} {:<6} {:<6} {:<11} {:<11} {:<34} {:<8}",
+        "{:<22} {:<7} {:<6} {:<6} {:<11} {:<11} {:<11} {:<38} speed-up fastest / median",
         "pair",
         "params",
         "facts",
         "mhs",
-        "Candor wall",
-        "Candor CPU",
+        "wall",
+        "fastest",
+        "median",
         "SME v4 CPU s, recorded (not measured)",
-        "speed-up"
     );
+    let mut wall_only = false;
     for (base, target, facts) in ORACLE_PAIRS {
         let b = read_dgr(&data(&format!("random/dgroup/{base}.dgr")), &vocabulary)?;
         let t = read_dgr(&data(&format!("random/dgroup/{target}.dgr")), &vocabulary)?;
         for name in ["default", "sme3b"] {
             let params = SmeParams::named(name)?;
-            let (wall, cpu, m) = time(&b, &t, &params);
+            let (timing, m) = time(&b, &t, &params);
+            wall_only |= !timing.cpu;
             let recorded = recorded_seconds(base, target, name)?;
-            let candor = cpu.unwrap_or(wall);
             println!(
-                "{:<22} {name:<7} {facts:<6} {:<6} {wall:<11.6} {:<11} {recorded:<38.6} {:.0}x",
+                "{:<22} {name:<7} {facts:<6} {:<6} {:<11.6} {:<11.6} {:<11.6} {recorded:<38.6} {}",
                 format!("{base}/{target}"),
                 m.hypothesis_count,
-                cpu.map_or("n/a".to_owned(), |c| format!("{c:.6}")),
-                recorded / candor
+                timing.wall_median,
+                timing.fastest,
+                timing.median,
+                speed_up(recorded, &timing)
             );
         }
     }
@@ -108,29 +158,37 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "Generated pairs (12 relations, target a renamed copy with 10 % noise), default parameters"
     );
     println!(
-        "{:<6} {:<8} {:<9} {:<11} {:<11} {:<35} {:<9} all entity pairs",
+        "{:<6} {:<8} {:<9} {:<11} {:<11} {:<11} {:<35} {:<27} all entity pairs",
         "facts",
         "mhs",
         "mappings",
-        "Candor wall",
-        "Candor CPU",
+        "wall",
+        "fastest",
+        "median",
         "SME v4 s, published (not measured)",
-        "speed-up"
+        "speed-up fastest / median"
     );
     let params = SmeParams::default();
     for (facts, published) in PUBLISHED_SECONDS {
         let pair = synthetic_pair(facts, 0.1, 2017 + facts as u64)?;
-        let (wall, cpu, m) = time(&pair.base, &pair.target, &params);
+        let (timing, m) = time(&pair.base, &pair.target, &params);
+        wall_only |= !timing.cpu;
         let best = m.best().ok_or("no mapping")?;
         let recovered = pair.renaming.iter().all(|p| best.entity_pairs.contains(p));
         println!(
-            "{facts:<6} {:<8} {:<9} {wall:<11.6} {:<11} {published:<35} {:<9.0} {}",
+            "{facts:<6} {:<8} {:<9} {:<11.6} {:<11.6} {:<11.6} {published:<35} {:<27} {}",
             m.hypothesis_count,
             m.mappings.len(),
-            cpu.map_or("n/a".to_owned(), |c| format!("{c:.6}")),
-            published / cpu.unwrap_or(wall),
+            timing.wall_median,
+            timing.fastest,
+            timing.median,
+            speed_up(published, &timing),
             if recovered { "yes" } else { "NO" }
         );
+    }
+    if wall_only {
+        println!();
+        println!("The CPU clock could not be read here: Candor's times are wall times.");
     }
     Ok(())
 }
