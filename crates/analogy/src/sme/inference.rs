@@ -10,99 +10,113 @@ pub const SKOLEM: &str = ":skolem";
 
 const NONE: u32 = u32::MAX;
 
-/// The inferences `mapping` (each `from` item's counterpart in `to`, or `u32::MAX`)
-/// suggests: every top-level `from` expression outside the mapping that shares
-/// some part with it, translated into `to`'s terms. Unmapped entities become
-/// skolems, except numbers and strings, which stand for themselves.
-pub(crate) fn candidate_inferences(
-    from: &Case,
-    to: &mut Terms,
-    mapping: &[u32],
+/// Carries `from` items into `to`'s terms under one mapping, remembering
+/// what it has worked out: the candidate and the fact inferences of a mapping
+/// ask about the same items.
+pub(crate) struct Carrier<'m, 't, 'c, 'f> {
+    from: &'f Case,
+    to: &'t mut Terms<'c>,
+    /// Each `from` item's counterpart in `to`, or `u32::MAX`.
+    mapping: &'m [u32],
     entity_supported: bool,
-) -> Vec<Term> {
-    let roots: Vec<ItemId> = (0..from.items.len() as ItemId)
-        .filter(|&id| {
-            matches!(from.items[id as usize].kind, ItemKind::Expr { .. }) && from.is_root(id)
-        })
-        .collect();
-    inferences_from(from, to, mapping, entity_supported, &roots)
+    supported: Vec<Option<bool>>,
+    carried: Vec<Option<Term>>,
+    skolem: Term,
 }
 
-/// Like [`candidate_inferences`], but from every stated fact of `from`, nested ones included.
-pub(crate) fn fact_inferences(
-    from: &Case,
-    to: &mut Terms,
-    mapping: &[u32],
-    entity_supported: bool,
-) -> Vec<Term> {
-    inferences_from(from, to, mapping, entity_supported, &from.facts)
-}
-
-fn inferences_from(
-    from: &Case,
-    to: &mut Terms,
-    mapping: &[u32],
-    entity_supported: bool,
-    starts: &[ItemId],
-) -> Vec<Term> {
-    let mut supported: Vec<Option<bool>> = vec![None; from.items.len()];
-    let mut out = Vec::new();
-    let skolem = Term::sym(SKOLEM);
-    for &id in starts {
-        if mapping[id as usize] != NONE {
-            continue;
-        }
-        let has_support = from.items[id as usize]
-            .args()
-            .iter()
-            .any(|&a| is_supported(from, mapping, a, entity_supported, &mut supported));
-        if has_support {
-            out.push(translate(from, to, mapping, id, &skolem));
+impl<'m, 't, 'c, 'f> Carrier<'m, 't, 'c, 'f> {
+    pub(crate) fn new(
+        from: &'f Case,
+        to: &'t mut Terms<'c>,
+        mapping: &'m [u32],
+        entity_supported: bool,
+    ) -> Carrier<'m, 't, 'c, 'f> {
+        Carrier {
+            from,
+            to,
+            mapping,
+            entity_supported,
+            supported: vec![None; from.items.len()],
+            carried: vec![None; from.items.len()],
+            skolem: Term::sym(SKOLEM),
         }
     }
-    out
-}
 
-fn is_supported(
-    case: &Case,
-    mapping: &[u32],
-    id: ItemId,
-    entity_supported: bool,
-    memo: &mut [Option<bool>],
-) -> bool {
-    if let Some(known) = memo[id as usize] {
-        return known;
+    /// The inferences the mapping suggests: every top-level `from`
+    /// expression outside the mapping that shares some part with it,
+    /// translated into `to`'s terms. Unmapped entities become skolems, except
+    /// numbers and strings, which stand for themselves.
+    pub(crate) fn candidate_inferences(&mut self) -> Vec<Term> {
+        let from = self.from;
+        let roots: Vec<ItemId> = (0..from.items.len() as ItemId)
+            .filter(|&id| {
+                matches!(from.items[id as usize].kind, ItemKind::Expr { .. }) && from.is_root(id)
+            })
+            .collect();
+        self.inferences_from(&roots)
     }
-    let item = &case.items[id as usize];
-    let answer = match item.kind {
-        ItemKind::Entity(_) => entity_supported && mapping[id as usize] != NONE,
-        ItemKind::Expr { .. } => {
-            mapping[id as usize] != NONE
-                || item
-                    .args()
-                    .iter()
-                    .any(|&a| is_supported(case, mapping, a, entity_supported, memo))
+
+    /// Like [`Carrier::candidate_inferences`], but from every stated fact of
+    /// `from`, nested ones included.
+    pub(crate) fn fact_inferences(&mut self) -> Vec<Term> {
+        let from = self.from;
+        self.inferences_from(&from.facts)
+    }
+
+    fn inferences_from(&mut self, starts: &[ItemId]) -> Vec<Term> {
+        let from = self.from;
+        let mut out = Vec::new();
+        for &id in starts {
+            if self.mapping[id as usize] != NONE {
+                continue;
+            }
+            let has_support = from.items[id as usize]
+                .args()
+                .iter()
+                .any(|&a| self.is_supported(a));
+            if has_support {
+                out.push(self.carry(id));
+            }
         }
-    };
-    memo[id as usize] = Some(answer);
-    answer
-}
-
-fn translate(from: &Case, to: &mut Terms, mapping: &[u32], id: ItemId, skolem: &Term) -> Term {
-    if mapping[id as usize] != NONE {
-        return to.term(mapping[id as usize]);
+        out
     }
-    match &from.items[id as usize].kind {
-        // Numbers and strings denote themselves, so they carry over unchanged.
-        ItemKind::Entity(literal @ (Term::Int(_) | Term::Dec(_) | Term::Str(_))) => literal.clone(),
-        ItemKind::Entity(name) => Term::List(vec![skolem.clone(), name.clone()].into()),
-        ItemKind::Expr { functor, args } => Term::List(
-            std::iter::once(Term::Sym(*functor))
-                .chain(
-                    args.iter()
-                        .map(|&a| translate(from, to, mapping, a, skolem)),
-                )
-                .collect(),
-        ),
+
+    fn is_supported(&mut self, id: ItemId) -> bool {
+        if let Some(known) = self.supported[id as usize] {
+            return known;
+        }
+        let item = &self.from.items[id as usize];
+        let answer = match item.kind {
+            ItemKind::Entity(_) => self.entity_supported && self.mapping[id as usize] != NONE,
+            ItemKind::Expr { .. } => {
+                self.mapping[id as usize] != NONE
+                    || item.args().iter().any(|&a| self.is_supported(a))
+            }
+        };
+        self.supported[id as usize] = Some(answer);
+        answer
+    }
+
+    fn carry(&mut self, id: ItemId) -> Term {
+        if self.mapping[id as usize] != NONE {
+            return self.to.term(self.mapping[id as usize]);
+        }
+        if let Some(t) = &self.carried[id as usize] {
+            return t.clone();
+        }
+        let t = match &self.from.items[id as usize].kind {
+            // Numbers and strings denote themselves, so they carry over unchanged.
+            ItemKind::Entity(literal @ (Term::Int(_) | Term::Dec(_) | Term::Str(_))) => {
+                literal.clone()
+            }
+            ItemKind::Entity(name) => Term::List(vec![self.skolem.clone(), name.clone()].into()),
+            ItemKind::Expr { functor, args } => Term::List(
+                std::iter::once(Term::Sym(*functor))
+                    .chain(args.iter().map(|&a| self.carry(a)))
+                    .collect(),
+            ),
+        };
+        self.carried[id as usize] = Some(t.clone());
+        t
     }
 }

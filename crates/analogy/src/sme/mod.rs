@@ -37,6 +37,7 @@ use candor_kb::Term;
 
 use crate::case::{Case, ItemId, ItemKind, Terms};
 use hypotheses::{Hypotheses, MhKind};
+use inference::Carrier;
 use merge::{Namer, Trace};
 
 pub use inference::SKOLEM;
@@ -285,6 +286,11 @@ fn describe(
     let entity_pairs = terms(&entity_pairs);
     let root_pairs = terms(&roots);
     let supported = params.entity_supported_inferences;
+    let mut forward_carrier = Carrier::new(base, target_terms, &forward, supported);
+    let candidate_inferences = forward_carrier.candidate_inferences();
+    let fact_inferences = forward_carrier.fact_inferences();
+    let reverse_inferences =
+        Carrier::new(target, base_terms, &backward, supported).candidate_inferences();
     Mapping {
         score,
         normalized: 0.0,
@@ -292,16 +298,9 @@ fn describe(
         root_count: roots.len(),
         entity_pairs,
         root_pairs,
-        candidate_inferences: inference::candidate_inferences(
-            base,
-            target_terms,
-            &forward,
-            supported,
-        ),
-        fact_inferences: inference::fact_inferences(base, target_terms, &forward, supported),
-        reverse_inferences: inference::candidate_inferences(
-            target, base_terms, &backward, supported,
-        ),
+        candidate_inferences,
+        fact_inferences,
+        reverse_inferences,
         correspondences,
     }
 }
