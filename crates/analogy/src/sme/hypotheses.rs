@@ -235,7 +235,7 @@ impl Hypotheses {
             for &c in rest {
                 keys.fill(self, self.descendants.get(c));
                 nogoods.retain(|&y| self.is_nogood_of(y, c, keys));
-                keys.clear(self);
+                keys.clear();
             }
             extra.extend_from_slice(&nogoods);
         }
@@ -271,7 +271,7 @@ impl Hypotheses {
             && !self.extra[m as usize]
                 .iter()
                 .any(|y| self.descendants.get(m).binary_search(y).is_ok());
-        keys.clear(self);
+        keys.clear();
         ok
     }
 
@@ -396,43 +396,64 @@ impl Hypotheses {
 
 /// Which hypotheses of a set hold each base and target key, to answer
 /// "does this hypothesis share a key with a different member?" in constant time.
+/// A key's entries count only when stamped with the current generation, so
+/// forgetting the set is one increment.
 #[derive(Default)]
 pub(crate) struct KeyTable {
-    base_first: Vec<MhId>,
-    base_count: Vec<u32>,
-    target_first: Vec<MhId>,
-    target_count: Vec<u32>,
-    touched: Vec<MhId>,
+    base: Vec<KeyEntry>,
+    target: Vec<KeyEntry>,
+    generation: u32,
+}
+
+/// The first holder of a key and how many hold it, valid in one generation.
+#[derive(Clone, Copy, Default)]
+struct KeyEntry {
+    generation: u32,
+    first: MhId,
+    count: u32,
+}
+
+impl KeyEntry {
+    /// Counts `m` as a holder; false when a different hypothesis held it already.
+    fn hold(&mut self, m: MhId, generation: u32) -> bool {
+        if self.generation != generation {
+            *self = KeyEntry {
+                generation,
+                first: m,
+                count: 1,
+            };
+            return true;
+        }
+        self.count += 1;
+        self.first == m
+    }
+
+    /// True when a hypothesis other than `y` holds the key.
+    fn held_by_other(&self, y: MhId, generation: u32) -> bool {
+        self.generation == generation && (self.count > 1 || self.first != y)
+    }
 }
 
 impl KeyTable {
     /// Records `set`; true when no two of its members share a key.
     pub(crate) fn fill(&mut self, hyps: &Hypotheses, set: &[MhId]) -> bool {
-        if self.base_first.len() < hyps.by_base.len() {
-            self.base_first.resize(hyps.by_base.len(), NONE);
-            self.base_count.resize(hyps.by_base.len(), 0);
+        if self.generation == 0 {
+            // Generation 0 is what fresh entries carry: never current.
+            self.generation = 1;
         }
-        if self.target_first.len() < hyps.by_target.len() {
-            self.target_first.resize(hyps.by_target.len(), NONE);
-            self.target_count.resize(hyps.by_target.len(), 0);
+        if self.base.len() < hyps.by_base.len() {
+            self.base.resize(hyps.by_base.len(), KeyEntry::default());
         }
+        if self.target.len() < hyps.by_target.len() {
+            self.target
+                .resize(hyps.by_target.len(), KeyEntry::default());
+        }
+        let generation = self.generation;
         let mut one_to_one = true;
         for &m in set {
             let mh = &hyps.mhs[m as usize];
-            let (b, t) = (mh.base_key as usize, mh.target_key as usize);
-            if self.base_count[b] == 0 {
-                self.base_first[b] = m;
-            } else if self.base_first[b] != m {
-                one_to_one = false;
-            }
-            if self.target_count[t] == 0 {
-                self.target_first[t] = m;
-            } else if self.target_first[t] != m {
-                one_to_one = false;
-            }
-            self.base_count[b] += 1;
-            self.target_count[t] += 1;
-            self.touched.push(m);
+            one_to_one &= self.base[mh.base_key as usize].hold(m, generation);
+            one_to_one &= self.target[mh.target_key as usize].hold(m, generation);
         }
         one_to_one
     }
@@ -440,23 +461,17 @@ impl KeyTable {
     /// True when `y` shares a base or target key with a recorded hypothesis other than itself.
     pub(crate) fn conflicts(&self, hyps: &Hypotheses, y: MhId) -> bool {
         let mh = &hyps.mhs[y as usize];
-        let (b, t) = (mh.base_key as usize, mh.target_key as usize);
-        let clash = |first: &[MhId], count: &[u32], k: usize| {
-            count
-                .get(k)
-                .is_some_and(|&c| c > 1 || (c == 1 && first[k] != y))
+        let held = |entries: &[KeyEntry], k: u32| {
+            entries
+                .get(k as usize)
+                .is_some_and(|e| e.held_by_other(y, self.generation))
         };
-        clash(&self.base_first, &self.base_count, b)
-            || clash(&self.target_first, &self.target_count, t)
+        held(&self.base, mh.base_key) || held(&self.target, mh.target_key)
     }
 
     /// Forgets every recorded hypothesis.
-    pub(crate) fn clear(&mut self, hyps: &Hypotheses) {
-        for m in self.touched.drain(..) {
-            let mh = &hyps.mhs[m as usize];
-            self.base_count[mh.base_key as usize] = 0;
-            self.target_count[mh.target_key as usize] = 0;
-        }
+    pub(crate) fn clear(&mut self) {
+        self.generation += 1;
     }
 }
 
