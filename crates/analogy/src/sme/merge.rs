@@ -197,6 +197,8 @@ impl Gmap {
     /// The kernel of `root` (SME v4's `make-kernel-mapping`).
     fn kernel(hyps: &Hypotheses, root: MhId, index: u32) -> Gmap {
         let mut g = Gmap::empty();
+        // Room for the few kernels most merges add.
+        g.kernels = Vec::with_capacity(4);
         g.kernels.push(index);
         g.root = root;
         // The descendants are sorted and distinct: they are the members as they are.
@@ -754,7 +756,7 @@ fn greedy_cream<'k>(
     }
     let mut remaining = careful_sort(candidates);
     let mut solutions: Vec<Cow<'k, Gmap>> = Vec::new();
-    let mut used: Vec<u32> = Vec::new();
+    let mut used: Vec<u32> = Vec::with_capacity(remaining.len());
     let mut in_used = vec![false; kernels.len()];
     let mut best = -1.0f64;
     while let Some(mut solution) = gather(hyps, &mut remaining, dense, trace, namer) {
