@@ -109,6 +109,8 @@ struct Dense {
     base: Vec<u32>,
     target: Vec<u32>,
     loaded: Vec<MhId>,
+    /// The kernels one greedy merge has used so far (unset again when it ends).
+    kernel_used: Vec<bool>,
 }
 
 impl Dense {
@@ -118,6 +120,7 @@ impl Dense {
             base: vec![0; hyps.by_base.len()],
             target: vec![0; hyps.by_target.len()],
             loaded: Vec::new(),
+            kernel_used: Vec::new(),
         }
     }
 
@@ -757,7 +760,8 @@ fn greedy_cream<'k>(
     let mut remaining = careful_sort(candidates);
     let mut solutions: Vec<Cow<'k, Gmap>> = Vec::new();
     let mut used: Vec<u32> = Vec::with_capacity(remaining.len());
-    let mut in_used = vec![false; kernels.len()];
+    let mut in_used = std::mem::take(&mut dense.kernel_used);
+    in_used.resize(kernels.len(), false);
     let mut best = -1.0f64;
     while let Some(mut solution) = gather(hyps, &mut remaining, dense, trace, namer) {
         let earlier = used.len();
@@ -798,6 +802,10 @@ fn greedy_cream<'k>(
             break;
         }
     }
+    for &k in &used {
+        in_used[k as usize] = false;
+    }
+    dense.kernel_used = in_used;
     // Best first, ties in the order they were found.
     solutions.sort_by(|a, b| b.score.total_cmp(&a.score));
     solutions.retain(|s| s.score >= cutoff * best);
