@@ -23,6 +23,7 @@ use candor_kb::{Symbol, Term};
 use rustc_hash::FxHashMap;
 
 use crate::case::{Case, ItemId, ItemKind};
+use crate::sme::lists::{Arena, Lists};
 use crate::sme::params::SmeParams;
 
 /// The index of a match hypothesis.
@@ -69,27 +70,27 @@ pub(crate) struct Hypotheses {
     /// The hypotheses, in the order they were made.
     pub(crate) mhs: Vec<Mh>,
     /// Positional argument hypotheses (settled ones, for a commutative hypothesis).
-    pub(crate) args: Vec<Vec<MhId>>,
+    pub(crate) args: Arena,
     /// A commutative hypothesis's possible children (losing ones removed).
     pub(crate) possible: Vec<Vec<MhId>>,
     /// Each expression hypothesis's functor hypothesis, or `NONE`.
     pub(crate) functor: Vec<MhId>,
     /// Every hypothesis having this one as an argument or possible child.
-    pub(crate) parents: Vec<Vec<MhId>>,
+    pub(crate) parents: Lists,
     /// Some argument pair cannot align.
     pub(crate) incomplete: Vec<bool>,
-    /// Its descendants are not one-to-one.
+    /// Its descendants are not one-to-one (found only for complete hypotheses).
     pub(crate) inconsistent: Vec<bool>,
     /// The hypothesis with its descendants, sorted.
-    pub(crate) descendants: Vec<Vec<MhId>>,
+    pub(crate) descendants: Arena,
     /// Nogoods beyond sharing a key with a descendant, sorted.
     pub(crate) extra: Vec<Vec<MhId>>,
     /// Its score with trickle-down from every parent (SME v4's global evaluation).
     pub(crate) score: Vec<f64>,
     /// The hypotheses of each base key.
-    pub(crate) by_base: Vec<Vec<MhId>>,
+    pub(crate) by_base: Lists,
     /// The hypotheses of each target key.
-    pub(crate) by_target: Vec<Vec<MhId>>,
+    pub(crate) by_target: Lists,
     /// A commutative hypothesis's base argument items (empty for others).
     pub(crate) base_args: Vec<Box<[ItemId]>>,
     /// A commutative hypothesis's target argument items (empty for others).
@@ -126,7 +127,7 @@ impl Hypotheses {
             .filter(|&m| {
                 !self.losing(m)
                     && self.mhs[m as usize].kind != MhKind::Functor
-                    && self.parents[m as usize].iter().all(|&p| self.losing(p))
+                    && self.parents.get(m).iter().all(|&p| self.losing(p))
             })
             .collect()
     }
@@ -134,23 +135,20 @@ impl Hypotheses {
     /// The argument hypotheses a parent passes its score to within a mapping.
     pub(crate) fn score_children(&self, m: MhId) -> &[MhId] {
         let m = m as usize;
-        if self.mhs[m].commutative && self.args[m].is_empty() {
+        if self.mhs[m].commutative && self.args.get(m as MhId).is_empty() {
             &self.possible[m]
         } else {
-            &self.args[m]
+            self.args.get(m as MhId)
         }
     }
 
     /// Every hypothesis sharing a key with `m` (its local nogoods).
     fn local_nogoods(&self, m: MhId, out: &mut Vec<MhId>) {
         let mh = &self.mhs[m as usize];
+        out.extend(self.by_base.get(mh.base_key).iter().filter(|&&x| x != m));
         out.extend(
-            self.by_base[mh.base_key as usize]
-                .iter()
-                .filter(|&&x| x != m),
-        );
-        out.extend(
-            self.by_target[mh.target_key as usize]
+            self.by_target
+                .get(mh.target_key)
                 .iter()
                 .filter(|&&x| x != m),
         );
@@ -167,8 +165,8 @@ impl Hypotheses {
             .filter(|&m| self.incomplete[m as usize])
             .collect();
         while let Some(m) = stack.pop() {
-            for i in 0..self.parents[m as usize].len() {
-                let p = self.parents[m as usize][i];
+            for i in 0..self.parents.get(m).len() {
+                let p = self.parents.get(m)[i];
                 // SME v4 leaves a commutative parent to drop the losing child instead.
                 if !self.incomplete[p as usize] && !self.mhs[p as usize].commutative {
                     self.incomplete[p as usize] = true;
@@ -183,9 +181,11 @@ impl Hypotheses {
         let mut order: Vec<MhId> = (0..self.mhs.len() as MhId).collect();
         order.sort_by_key(|&m| self.mhs[m as usize].order);
         let mut keys = KeyTable::default();
+        let mut desc = Vec::new();
         for &m in &order {
             let mu = m as usize;
-            let mut desc = vec![m];
+            desc.clear();
+            desc.push(m);
             let mut extra = Vec::new();
             if self.functor[mu] != NONE {
                 desc.push(self.functor[mu]);
@@ -193,12 +193,12 @@ impl Hypotheses {
             if self.mhs[mu].commutative {
                 self.commutative_relations(m, &mut desc, &mut extra, &mut keys);
             }
-            self.descendants[mu] = desc;
+            self.add_relations_of(self.args.get(m), &mut desc, &mut extra);
+            self.descendants.set(m, &desc);
             self.extra[mu] = extra;
-            let args = std::mem::take(&mut self.args[mu]);
-            self.absorb(m, &args);
-            self.args[mu] = args;
-            self.inconsistent[mu] = !self.self_consistent(m, &mut keys);
+            // An incomplete hypothesis loses anyway: whether it is also
+            // inconsistent is never asked.
+            self.inconsistent[mu] = !self.incomplete[mu] && !self.self_consistent(m, &mut keys);
         }
     }
 
@@ -215,9 +215,9 @@ impl Hypotheses {
             let Some((&first, rest)) = choices.split_first() else {
                 continue;
             };
-            let mut common = self.descendants[first as usize].clone();
+            let mut common = self.descendants.get(first).to_vec();
             for &c in rest {
-                let other = &self.descendants[c as usize];
+                let other = self.descendants.get(c);
                 common.retain(|x| other.binary_search(x).is_ok());
             }
             desc.extend_from_slice(&common);
@@ -226,16 +226,16 @@ impl Hypotheses {
                 continue;
             }
             let mut nogoods = Vec::new();
-            for &d in &self.descendants[first as usize] {
+            for &d in self.descendants.get(first) {
                 self.local_nogoods(d, &mut nogoods);
             }
             nogoods.extend_from_slice(&self.extra[first as usize]);
             nogoods.sort_unstable();
             nogoods.dedup();
             for &c in rest {
-                keys.fill(self, &self.descendants[c as usize]);
+                keys.fill(self, self.descendants.get(c));
                 nogoods.retain(|&y| self.is_nogood_of(y, c, keys));
-                keys.clear(self);
+                keys.clear();
             }
             extra.extend_from_slice(&nogoods);
         }
@@ -267,11 +267,11 @@ impl Hypotheses {
 
     /// Whether `m`'s descendants are one-to-one and none is one of its nogoods.
     fn self_consistent(&self, m: MhId, keys: &mut KeyTable) -> bool {
-        let ok = keys.fill(self, &self.descendants[m as usize])
+        let ok = keys.fill(self, self.descendants.get(m))
             && !self.extra[m as usize]
                 .iter()
-                .any(|y| self.descendants[m as usize].binary_search(y).is_ok());
-        keys.clear(self);
+                .any(|y| self.descendants.get(m).binary_search(y).is_ok());
+        keys.clear();
         ok
     }
 
@@ -301,7 +301,7 @@ impl Hypotheses {
                 let n_base = self.base_arg_count(m);
                 let settled: Vec<MhId> = sets[..n_base].iter().map(|s| s[0]).collect();
                 self.absorb(m, &settled);
-                self.args[mu] = settled;
+                self.args.set(m, &settled);
                 if !self.self_consistent(m, &mut keys) {
                     self.inconsistent[mu] = true;
                 }
@@ -312,18 +312,24 @@ impl Hypotheses {
 
     /// Adds the descendants and extra nogoods of `from` to those of `m`.
     fn absorb(&mut self, m: MhId, from: &[MhId]) {
-        let mut desc = std::mem::take(&mut self.descendants[m as usize]);
+        let mut desc = self.descendants.get(m).to_vec();
         let mut extra = std::mem::take(&mut self.extra[m as usize]);
+        self.add_relations_of(from, &mut desc, &mut extra);
+        self.descendants.set(m, &desc);
+        self.extra[m as usize] = extra;
+    }
+
+    /// Adds the descendants and extra nogoods of `from` to `desc` and
+    /// `extra`, leaving both sorted and without repeats.
+    fn add_relations_of(&self, from: &[MhId], desc: &mut Vec<MhId>, extra: &mut Vec<MhId>) {
         for &a in from {
-            desc.extend_from_slice(&self.descendants[a as usize]);
+            desc.extend_from_slice(self.descendants.get(a));
             extra.extend_from_slice(&self.extra[a as usize]);
         }
         desc.sort_unstable();
         desc.dedup();
         extra.sort_unstable();
         extra.dedup();
-        self.descendants[m as usize] = desc;
-        self.extra[m as usize] = extra;
     }
 
     fn base_arg_count(&self, m: MhId) -> usize {
@@ -333,7 +339,7 @@ impl Hypotheses {
     /// Adds a settled commutative hypothesis's descendants and nogoods to every ancestor.
     fn propagate_upward(&mut self, m: MhId, keys: &mut KeyTable) {
         let mut seen = rustc_hash::FxHashSet::default();
-        let mut queue: Vec<MhId> = self.parents[m as usize].clone();
+        let mut queue: Vec<MhId> = self.parents.get(m).to_vec();
         while let Some(p) = queue.pop() {
             if !seen.insert(p) {
                 continue;
@@ -343,7 +349,7 @@ impl Hypotheses {
             if !self.self_consistent(p, keys) {
                 self.inconsistent[pu] = true;
             }
-            queue.extend_from_slice(&self.parents[pu]);
+            queue.extend_from_slice(self.parents.get(p));
         }
     }
 
@@ -358,15 +364,19 @@ impl Hypotheses {
         order.sort_by_key(|&m| std::cmp::Reverse(self.mhs[m as usize].order));
         let mut used_base = Vec::new();
         let mut used_target = Vec::new();
+        let mut parents = Vec::new();
         for m in order {
             let mu = m as usize;
             let mut s = self.mhs[mu].local;
             if self.mhs[mu].kind != MhKind::Functor {
-                let mut parents = self.parents[mu].clone();
-                parents.sort_by(|a, b| self.score[*b as usize].total_cmp(&self.score[*a as usize]));
+                parents.clear();
+                parents.extend_from_slice(self.parents.get(m));
+                parents.sort_by(|a: &MhId, b: &MhId| {
+                    self.score[*b as usize].total_cmp(&self.score[*a as usize])
+                });
                 used_base.clear();
                 used_target.clear();
-                for p in parents {
+                for &p in &parents {
                     let (pb, pt) = (self.mhs[p as usize].base, self.mhs[p as usize].target);
                     if used_base.contains(&pb) || used_target.contains(&pt) {
                         continue;
@@ -386,43 +396,64 @@ impl Hypotheses {
 
 /// Which hypotheses of a set hold each base and target key, to answer
 /// "does this hypothesis share a key with a different member?" in constant time.
+/// A key's entries count only when stamped with the current generation, so
+/// forgetting the set is one increment.
 #[derive(Default)]
 pub(crate) struct KeyTable {
-    base_first: Vec<MhId>,
-    base_count: Vec<u32>,
-    target_first: Vec<MhId>,
-    target_count: Vec<u32>,
-    touched: Vec<MhId>,
+    base: Vec<KeyEntry>,
+    target: Vec<KeyEntry>,
+    generation: u32,
+}
+
+/// The first holder of a key and how many hold it, valid in one generation.
+#[derive(Clone, Copy, Default)]
+struct KeyEntry {
+    generation: u32,
+    first: MhId,
+    count: u32,
+}
+
+impl KeyEntry {
+    /// Counts `m` as a holder; false when a different hypothesis held it already.
+    fn hold(&mut self, m: MhId, generation: u32) -> bool {
+        if self.generation != generation {
+            *self = KeyEntry {
+                generation,
+                first: m,
+                count: 1,
+            };
+            return true;
+        }
+        self.count += 1;
+        self.first == m
+    }
+
+    /// True when a hypothesis other than `y` holds the key.
+    fn held_by_other(&self, y: MhId, generation: u32) -> bool {
+        self.generation == generation && (self.count > 1 || self.first != y)
+    }
 }
 
 impl KeyTable {
     /// Records `set`; true when no two of its members share a key.
     pub(crate) fn fill(&mut self, hyps: &Hypotheses, set: &[MhId]) -> bool {
-        if self.base_first.len() < hyps.by_base.len() {
-            self.base_first.resize(hyps.by_base.len(), NONE);
-            self.base_count.resize(hyps.by_base.len(), 0);
+        if self.generation == 0 {
+            // Generation 0 is what fresh entries carry: never current.
+            self.generation = 1;
         }
-        if self.target_first.len() < hyps.by_target.len() {
-            self.target_first.resize(hyps.by_target.len(), NONE);
-            self.target_count.resize(hyps.by_target.len(), 0);
+        if self.base.len() < hyps.by_base.len() {
+            self.base.resize(hyps.by_base.len(), KeyEntry::default());
         }
+        if self.target.len() < hyps.by_target.len() {
+            self.target
+                .resize(hyps.by_target.len(), KeyEntry::default());
+        }
+        let generation = self.generation;
         let mut one_to_one = true;
         for &m in set {
             let mh = &hyps.mhs[m as usize];
-            let (b, t) = (mh.base_key as usize, mh.target_key as usize);
-            if self.base_count[b] == 0 {
-                self.base_first[b] = m;
-            } else if self.base_first[b] != m {
-                one_to_one = false;
-            }
-            if self.target_count[t] == 0 {
-                self.target_first[t] = m;
-            } else if self.target_first[t] != m {
-                one_to_one = false;
-            }
-            self.base_count[b] += 1;
-            self.target_count[t] += 1;
-            self.touched.push(m);
+            one_to_one &= self.base[mh.base_key as usize].hold(m, generation);
+            one_to_one &= self.target[mh.target_key as usize].hold(m, generation);
         }
         one_to_one
     }
@@ -430,23 +461,17 @@ impl KeyTable {
     /// True when `y` shares a base or target key with a recorded hypothesis other than itself.
     pub(crate) fn conflicts(&self, hyps: &Hypotheses, y: MhId) -> bool {
         let mh = &hyps.mhs[y as usize];
-        let (b, t) = (mh.base_key as usize, mh.target_key as usize);
-        let clash = |first: &[MhId], count: &[u32], k: usize| {
-            count
-                .get(k)
-                .is_some_and(|&c| c > 1 || (c == 1 && first[k] != y))
+        let held = |entries: &[KeyEntry], k: u32| {
+            entries
+                .get(k as usize)
+                .is_some_and(|e| e.held_by_other(y, self.generation))
         };
-        clash(&self.base_first, &self.base_count, b)
-            || clash(&self.target_first, &self.target_count, t)
+        held(&self.base, mh.base_key) || held(&self.target, mh.target_key)
     }
 
     /// Forgets every recorded hypothesis.
-    pub(crate) fn clear(&mut self, hyps: &Hypotheses) {
-        for m in self.touched.drain(..) {
-            let mh = &hyps.mhs[m as usize];
-            self.base_count[mh.base_key as usize] = 0;
-            self.target_count[mh.target_key as usize] = 0;
-        }
+    pub(crate) fn clear(&mut self) {
+        self.generation += 1;
     }
 }
 
@@ -455,10 +480,13 @@ struct Builder<'a> {
     target: &'a Case,
     params: &'a SmeParams,
     mhs: Vec<Mh>,
-    args: Vec<Vec<MhId>>,
+    args: Arena,
+    /// Argument hypotheses of the expressions being aligned, innermost last.
+    arg_stack: Vec<MhId>,
     possible: Vec<Vec<MhId>>,
     functor: Vec<MhId>,
-    parents: Vec<Vec<MhId>>,
+    /// (child, parent) pairs, in the order they were found.
+    parent_pairs: Vec<(MhId, MhId)>,
     incomplete: Vec<bool>,
     base_args: Vec<Box<[ItemId]>>,
     target_args: Vec<Box<[ItemId]>>,
@@ -475,10 +503,11 @@ impl<'a> Builder<'a> {
             target,
             params,
             mhs: Vec::new(),
-            args: Vec::new(),
+            args: Arena::default(),
+            arg_stack: Vec::new(),
             possible: Vec::new(),
             functor: Vec::new(),
-            parents: Vec::new(),
+            parent_pairs: Vec::new(),
             incomplete: Vec::new(),
             base_args: Vec::new(),
             target_args: Vec::new(),
@@ -489,13 +518,22 @@ impl<'a> Builder<'a> {
         }
     }
 
+    fn reserve(&mut self, n: usize) {
+        self.mhs.reserve(n);
+        self.possible.reserve(n);
+        self.functor.reserve(n);
+        self.incomplete.reserve(n);
+        self.base_args.reserve(n);
+        self.target_args.reserve(n);
+        self.parent_pairs.reserve(n);
+        self.index.reserve(n);
+    }
+
     fn push(&mut self, mh: Mh) -> MhId {
         let id = self.mhs.len() as MhId;
         self.mhs.push(mh);
-        self.args.push(Vec::new());
         self.possible.push(Vec::new());
         self.functor.push(NONE);
-        self.parents.push(Vec::new());
         self.incomplete.push(false);
         self.base_args.push(Box::default());
         self.target_args.push(Box::default());
@@ -526,7 +564,15 @@ impl<'a> Builder<'a> {
             bins
         };
         let target_bins: FxHashMap<Symbol, Vec<ItemId>> = bins(self.target).into_iter().collect();
-        for (f, base_items) in bins(self.base) {
+        let base_bins = bins(self.base);
+        // Room for every expression pair and as many argument pairs again
+        // as a first guess, so that the tables seldom move while they grow.
+        let pairs: usize = base_bins
+            .iter()
+            .filter_map(|(f, items)| Some(items.len() * target_bins.get(f)?.len()))
+            .sum();
+        self.reserve(pairs + pairs / 2);
+        for (f, base_items) in base_bins {
             let Some(targets) = target_bins.get(&f) else {
                 continue;
             };
@@ -610,11 +656,11 @@ impl<'a> Builder<'a> {
             self.functor[m as usize] = self.functor_mh(f, g);
         }
         match positional {
-            Some(Some(args)) => {
-                for &a in &args {
-                    self.parents[a as usize].push(m);
-                }
-                self.args[m as usize] = args;
+            Some(Some(start)) => {
+                let args = &self.arg_stack[start..];
+                self.parent_pairs.extend(args.iter().map(|&a| (a, m)));
+                self.args.set(m, args);
+                self.arg_stack.truncate(start);
             }
             Some(None) => self.incomplete[m as usize] = true,
             None if commutative => self.expand_commutative(m),
@@ -623,28 +669,34 @@ impl<'a> Builder<'a> {
         m
     }
 
-    /// The hypotheses of each argument pair of `b` and `t`, made as needed;
-    /// `None` when some pair cannot align (SME v4's `create-argument-expansion`).
-    fn align_positional(&mut self, b: ItemId, t: ItemId) -> Option<Vec<MhId>> {
-        let b_args: Box<[ItemId]> = self.base.items[b as usize].args().into();
-        let t_args: Box<[ItemId]> = self.target.items[t as usize].args().into();
+    /// The hypotheses of each argument pair of `b` and `t`, made as needed,
+    /// left on the argument stack from the returned position on; `None` when
+    /// some pair cannot align (SME v4's `create-argument-expansion`).
+    fn align_positional(&mut self, b: ItemId, t: ItemId) -> Option<usize> {
+        let (base, target) = (self.base, self.target);
+        let b_args = base.items[b as usize].args();
+        let t_args = target.items[t as usize].args();
         if b_args.len() != t_args.len() {
             return None;
         }
-        let mut args = Vec::with_capacity(b_args.len());
+        // Arguments made on the way use the stack above `start` and leave it as they found it.
+        let start = self.arg_stack.len();
         let mut complete = true;
         for (&x, &y) in b_args.iter().zip(t_args.iter()) {
             match self.alignable(x, y) {
                 Some(kind) => {
                     let a = self.find_or_make(x, y, kind);
-                    if !args.contains(&a) {
-                        args.push(a);
+                    if !self.arg_stack[start..].contains(&a) {
+                        self.arg_stack.push(a);
                     }
                 }
                 None => complete = false,
             }
         }
-        complete.then_some(args)
+        if !complete {
+            self.arg_stack.truncate(start);
+        }
+        complete.then_some(start)
     }
 
     fn functor_mh(&mut self, f: Symbol, g: Symbol) -> MhId {
@@ -674,8 +726,9 @@ impl<'a> Builder<'a> {
     /// `create-commutative-argument-expansion` and its reality check).
     fn expand_commutative(&mut self, m: MhId) {
         let Mh { base, target, .. } = self.mhs[m as usize];
-        let b_args: Box<[ItemId]> = self.base.items[base as usize].args().into();
-        let t_args: Box<[ItemId]> = self.target.items[target as usize].args().into();
+        let (base_case, target_case) = (self.base, self.target);
+        let b_args = base_case.items[base as usize].args();
+        let t_args = target_case.items[target as usize].args();
         let mut aligned_b = vec![false; b_args.len()];
         let mut aligned_t = vec![false; t_args.len()];
         for (i, &x) in b_args.iter().enumerate() {
@@ -684,7 +737,7 @@ impl<'a> Builder<'a> {
                     let c = self.find_or_make(x, y, kind);
                     if !self.possible[m as usize].contains(&c) {
                         self.possible[m as usize].push(c);
-                        self.parents[c as usize].push(m);
+                        self.parent_pairs.push((c, m));
                     }
                     aligned_b[i] = true;
                     aligned_t[j] = true;
@@ -701,29 +754,26 @@ impl<'a> Builder<'a> {
             (false, true) => missing_b,
             (false, false) => missing_b && missing_t,
         };
-        self.base_args[m as usize] = b_args;
-        self.target_args[m as usize] = t_args;
+        self.base_args[m as usize] = b_args.into();
+        self.target_args[m as usize] = t_args.into();
     }
 
     fn finish(self) -> Hypotheses {
         let n = self.mhs.len();
         let base_keys = self.base.items.len() + self.base_functors.len();
         let target_keys = self.target.items.len() + self.target_functors.len();
-        let mut by_base = vec![Vec::new(); base_keys];
-        let mut by_target = vec![Vec::new(); target_keys];
-        for (m, mh) in self.mhs.iter().enumerate() {
-            by_base[mh.base_key as usize].push(m as MhId);
-            by_target[mh.target_key as usize].push(m as MhId);
-        }
+        let numbered = || self.mhs.iter().zip(0..);
+        let by_base = Lists::build(base_keys, numbered().map(|(mh, m)| (mh.base_key, m)));
+        let by_target = Lists::build(target_keys, numbered().map(|(mh, m)| (mh.target_key, m)));
         Hypotheses {
             mhs: self.mhs,
             args: self.args,
             possible: self.possible,
             functor: self.functor,
-            parents: self.parents,
+            parents: Lists::build(n, self.parent_pairs.iter().copied()),
             incomplete: self.incomplete,
             inconsistent: vec![false; n],
-            descendants: vec![Vec::new(); n],
+            descendants: Arena::new(n),
             extra: vec![Vec::new(); n],
             score: vec![0.0; n],
             by_base,

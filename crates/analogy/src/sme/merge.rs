@@ -11,10 +11,13 @@
 //! hypotheses' global scores; the greedy cutoff applies to those, and only
 //! the mappings kept are rescored, each counting its own trickle-down.
 
+use std::borrow::Cow;
+use std::cell::OnceCell;
+
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::case::{Case, ItemId};
-use crate::sme::hypotheses::{Hypotheses, MhId, MhKind};
+use crate::sme::hypotheses::{Hypotheses, MhId, MhKind, NONE};
 use crate::sme::params::SmeParams;
 
 /// A mapping under construction: SME v4's `mapping` object.
@@ -24,19 +27,40 @@ pub(crate) struct Gmap {
     pub(crate) kernels: Vec<u32>,
     /// Its hypotheses, sorted.
     pub(crate) members: Vec<MhId>,
-    /// The root hypotheses of its kernels.
-    pub(crate) roots: Vec<MhId>,
+    /// The root hypothesis of the kernel it started as.
+    pub(crate) root: MhId,
     /// The sum of its hypotheses' global scores.
     pub(crate) score: f64,
-    /// How many members hold each base key, sorted by key.
-    base_count: Vec<(u32, u32)>,
-    /// How many members hold each target key, sorted by key.
-    target_count: Vec<(u32, u32)>,
+    /// How many members hold each key, made when first asked for: most
+    /// mappings are only ever checked against the dense mirror of a solution.
+    counts: OnceCell<KeyCounts>,
     /// The members' extra nogoods, sorted.
     extra: Vec<MhId>,
     commutatives: Vec<CtEntry>,
     /// Members were appended by [`Gmap::grow`]: unsorted, the counts stale.
     dirty: bool,
+}
+
+/// How many members of a mapping hold each base and target key, sorted by key.
+#[derive(Clone, Debug)]
+struct KeyCounts {
+    base: Vec<(u32, u32)>,
+    target: Vec<(u32, u32)>,
+}
+
+impl KeyCounts {
+    fn of(hyps: &Hypotheses, members: &[MhId]) -> KeyCounts {
+        let mut base: Vec<u32> = Vec::with_capacity(members.len());
+        let mut target: Vec<u32> = Vec::with_capacity(members.len());
+        for &m in members {
+            base.push(hyps.mhs[m as usize].base_key);
+            target.push(hyps.mhs[m as usize].target_key);
+        }
+        KeyCounts {
+            base: counted(base),
+            target: counted(target),
+        }
+    }
 }
 
 /// Counts one more holder of `key`.
@@ -85,6 +109,8 @@ struct Dense {
     base: Vec<u32>,
     target: Vec<u32>,
     loaded: Vec<MhId>,
+    /// The kernels one greedy merge has used so far (unset again when it ends).
+    kernel_used: Vec<bool>,
 }
 
 impl Dense {
@@ -94,6 +120,7 @@ impl Dense {
             base: vec![0; hyps.by_base.len()],
             target: vec![0; hyps.by_target.len()],
             loaded: Vec::new(),
+            kernel_used: Vec::new(),
         }
     }
 
@@ -161,10 +188,9 @@ impl Gmap {
         Gmap {
             kernels: Vec::new(),
             members: Vec::new(),
-            roots: Vec::new(),
+            root: NONE,
             score: 0.0,
-            base_count: Vec::new(),
-            target_count: Vec::new(),
+            counts: OnceCell::new(),
             extra: Vec::new(),
             commutatives: Vec::new(),
             dirty: false,
@@ -174,11 +200,19 @@ impl Gmap {
     /// The kernel of `root` (SME v4's `make-kernel-mapping`).
     fn kernel(hyps: &Hypotheses, root: MhId, index: u32) -> Gmap {
         let mut g = Gmap::empty();
+        // Room for the few kernels most merges add.
+        g.kernels = Vec::with_capacity(4);
         g.kernels.push(index);
-        g.roots.push(root);
-        for &m in &hyps.descendants[root as usize] {
-            g.add(hyps, m);
+        g.root = root;
+        // The descendants are sorted and distinct: they are the members as they are.
+        let members = hyps.descendants.get(root);
+        g.members = members.to_vec();
+        for &m in members {
+            g.score += hyps.score[m as usize];
+            g.extra.extend_from_slice(&hyps.extra[m as usize]);
         }
+        g.extra.sort_unstable();
+        g.extra.dedup();
         let cmhs: Vec<MhId> = g
             .members
             .iter()
@@ -224,9 +258,11 @@ impl Gmap {
         if !insert_sorted(&mut self.members, m) {
             return;
         }
-        let mh = &hyps.mhs[m as usize];
-        bump(&mut self.base_count, mh.base_key);
-        bump(&mut self.target_count, mh.target_key);
+        if let Some(counts) = self.counts.get_mut() {
+            let mh = &hyps.mhs[m as usize];
+            bump(&mut counts.base, mh.base_key);
+            bump(&mut counts.target, mh.target_key);
+        }
         self.score += hyps.score[m as usize];
         for &e in &hyps.extra[m as usize] {
             insert_sorted(&mut self.extra, e);
@@ -237,7 +273,10 @@ impl Gmap {
     fn clashes(&self, hyps: &Hypotheses, y: MhId) -> bool {
         let mh = &hyps.mhs[y as usize];
         let own = u32::from(self.contains(y));
-        count(&self.base_count, mh.base_key) > own || count(&self.target_count, mh.target_key) > own
+        let counts = self
+            .counts
+            .get_or_init(|| KeyCounts::of(hyps, &self.members));
+        count(&counts.base, mh.base_key) > own || count(&counts.target, mh.target_key) > own
     }
 
     /// True when `y` is one of the mapping's nogoods.
@@ -247,7 +286,8 @@ impl Gmap {
 
     /// SME v4's `mutually-consistent?` of a hypothesis and a mapping.
     fn consistent_with_mh(&self, hyps: &Hypotheses, y: MhId) -> bool {
-        hyps.descendants[y as usize]
+        hyps.descendants
+            .get(y)
             .iter()
             .all(|&z| !self.nogood(hyps, z))
             && !hyps.extra[y as usize].iter().any(|&z| self.contains(z))
@@ -358,11 +398,14 @@ impl Gmap {
             || !other.commutatives.is_empty()
             || is_subset(&self.kernels, &other.kernels)
         {
-            self.normalize(hyps);
+            self.normalize();
             self.absorb(hyps, other);
             dense.sync(hyps, self);
             return;
         }
+        // The key counts are made again when next asked for.
+        self.counts = OnceCell::new();
+        self.members.reserve(other.members.len());
         for &m in &other.members {
             if !dense.member[m as usize] {
                 dense.add(hyps, m);
@@ -377,33 +420,38 @@ impl Gmap {
         self.take_kernels_of(other);
     }
 
-    /// Sorts the members appended by [`Gmap::grow`] and recounts the keys.
-    fn normalize(&mut self, hyps: &Hypotheses) {
+    /// Sorts the members appended by [`Gmap::grow`].
+    fn normalize(&mut self) {
         if !self.dirty {
             return;
         }
         self.members.sort_unstable();
-        let mut base: Vec<u32> = Vec::with_capacity(self.members.len());
-        let mut target: Vec<u32> = Vec::with_capacity(self.members.len());
-        for &m in &self.members {
-            base.push(hyps.mhs[m as usize].base_key);
-            target.push(hyps.mhs[m as usize].target_key);
-        }
-        self.base_count = counted(base);
-        self.target_count = counted(target);
         self.dirty = false;
     }
 
-    /// Adds `other`'s kernels and roots to this mapping's.
+    /// Adds `other`'s kernels to this mapping's.
     fn take_kernels_of(&mut self, other: &Gmap) {
-        self.kernels.extend_from_slice(&other.kernels);
-        self.kernels.sort_unstable();
-        self.kernels.dedup();
-        for &r in &other.roots {
-            if !self.roots.contains(&r) {
-                self.roots.push(r);
+        if let [k] = other.kernels[..] {
+            insert_sorted(&mut self.kernels, k);
+            return;
+        }
+        let mut merged = Vec::with_capacity(self.kernels.len() + other.kernels.len());
+        let (mut a, mut b) = (
+            self.kernels.iter().peekable(),
+            other.kernels.iter().peekable(),
+        );
+        while let (Some(&&x), Some(&&y)) = (a.peek(), b.peek()) {
+            merged.push(x.min(y));
+            if x <= y {
+                a.next();
+            }
+            if y <= x {
+                b.next();
             }
         }
+        merged.extend(a);
+        merged.extend(b);
+        self.kernels = merged;
     }
 
     fn has_kernel(&self, k: u32) -> bool {
@@ -423,7 +471,7 @@ impl Gmap {
                 _ => continue,
             };
             for &sub in &subs {
-                for &d in &hyps.descendants[sub as usize] {
+                for &d in hyps.descendants.get(sub) {
                     self.add(hyps, d);
                 }
             }
@@ -544,7 +592,7 @@ pub(crate) fn kernels(hyps: &Hypotheses, trace: &mut Trace, namer: &Namer) -> Ve
         trace.note(|| {
             format!(
                 "kernel {i}: {} (score {:.6}, {} hypotheses{})",
-                namer.mh(k.roots[0]),
+                namer.mh(k.root),
                 k.score,
                 k.members.len(),
                 if k.commutatives
@@ -573,44 +621,55 @@ pub(crate) fn greedy_merge(
     let mut dense = Dense::new(hyps);
     let candidates = group_candidates(hyps, kernels, base, &mut dense, trace, namer);
     trace.note(|| format!("final merge over {} candidate(s)", candidates.len()));
+    // SME v4 merges each new candidate in before those scoring no more than
+    // it: best first, ties newest first.
+    let mut ordered: Vec<&Gmap> = candidates.iter().rev().map(|c| &**c).collect();
+    ordered.sort_by(|a, b| b.score.total_cmp(&a.score));
     greedy_cream(
         hyps,
         kernels,
-        candidates.iter().collect(),
+        ordered,
         (params.greedy_cutoff, params.max_mappings),
         &mut dense,
         trace,
         namer,
     )
+    .into_iter()
+    .map(Cow::into_owned)
+    .collect()
 }
 
-/// The first stage: each group's greedy merge, best first.
-fn group_candidates(
+/// The first stage: each group's greedy merge, in the order found (a
+/// group of one gives its kernel as it is).
+fn group_candidates<'k>(
     hyps: &Hypotheses,
-    kernels: &[Gmap],
+    kernels: &'k [Gmap],
     base: &Case,
     dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
-) -> Vec<Gmap> {
+) -> Vec<Cow<'k, Gmap>> {
     let groups = groups_by_base_root(kernels, hyps, base);
     trace.note(|| format!("{} group(s) by base root", groups.len()));
-    let mut candidates: Vec<Gmap> = Vec::new();
+    let mut candidates: Vec<Cow<'k, Gmap>> = Vec::new();
+    // Kernel sets already among the candidates: single kernels by index,
+    // larger sets by value.
+    let mut seen_single = vec![false; kernels.len()];
     let mut seen: FxHashSet<Vec<u32>> = FxHashSet::default();
     for (root_expr, list) in groups {
         let size = list.len();
         trace.note(|| format!("group {}: {size} kernel(s)", base.term(root_expr)));
         let group = careful_sort(list.iter().map(|&k| &kernels[k as usize]).collect());
         for solution in greedy_cream(hyps, kernels, group, (0.0, size), dense, trace, namer) {
-            if seen.insert(solution.kernels.clone()) {
+            let new = match solution.kernels[..] {
+                [k] => !std::mem::replace(&mut seen_single[k as usize], true),
+                _ => seen.insert(solution.kernels.clone()),
+            };
+            if new {
                 candidates.push(solution);
             }
         }
     }
-    // SME v4 merges each new candidate in before those scoring no more than
-    // it: best first, ties newest first.
-    candidates.reverse();
-    candidates.sort_by(|a, b| b.score.total_cmp(&a.score));
     candidates
 }
 
@@ -632,18 +691,20 @@ fn groups_by_base_root(
     hyps: &Hypotheses,
     base: &Case,
 ) -> Vec<(ItemId, Vec<u32>)> {
-    let mut roots_memo: FxHashMap<ItemId, Vec<ItemId>> = FxHashMap::default();
+    let mut roots_memo: Vec<Option<Vec<ItemId>>> = vec![None; base.items.len()];
     let mut table: Vec<(ItemId, Vec<u32>)> = Vec::new();
-    let mut table_at: FxHashMap<ItemId, usize> = FxHashMap::default();
+    let mut table_at: Vec<u32> = vec![NONE; base.items.len()];
     // SME v4 pushes kernels as it makes them, so it walks them newest first.
     for (k, kernel) in kernels.iter().enumerate().rev() {
-        let item = hyps.mhs[kernel.roots[0] as usize].base;
-        for root_expr in base_roots(base, item, &mut roots_memo) {
-            let at = *table_at.entry(root_expr).or_insert_with(|| {
+        let item = hyps.mhs[kernel.root as usize].base;
+        find_base_roots(base, item, &mut roots_memo);
+        for &root_expr in roots_memo[item as usize].iter().flatten() {
+            let at = &mut table_at[root_expr as usize];
+            if *at == NONE {
+                *at = table.len() as u32;
                 table.push((root_expr, Vec::new()));
-                table.len() - 1
-            });
-            let list = &mut table[at].1;
+            }
+            let list = &mut table[*at as usize].1;
             let score = kernel.score;
             let pos = list
                 .iter()
@@ -657,10 +718,11 @@ fn groups_by_base_root(
     table
 }
 
-/// The top-level expressions of the base containing `item` (itself if it is one).
-fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId>>) -> Vec<ItemId> {
-    if let Some(found) = memo.get(&item) {
-        return found.clone();
+/// Records in `memo` the top-level expressions of the base containing
+/// `item` (itself if it is one), in the order SME v4 finds them.
+fn find_base_roots(base: &Case, item: ItemId, memo: &mut [Option<Vec<ItemId>>]) {
+    if memo[item as usize].is_some() {
+        return;
     }
     let parents = &base.parents[item as usize];
     let roots = if parents.is_empty() {
@@ -668,7 +730,8 @@ fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId
     } else {
         let mut roots = Vec::new();
         for &p in parents {
-            for r in base_roots(base, p, memo) {
+            find_base_roots(base, p, memo);
+            for &r in memo[p as usize].iter().flatten() {
                 if !roots.contains(&r) {
                     roots.push(r);
                 }
@@ -676,34 +739,34 @@ fn base_roots(base: &Case, item: ItemId, memo: &mut FxHashMap<ItemId, Vec<ItemId
         }
         roots
     };
-    memo.insert(item, roots.clone());
-    roots
+    memo[item as usize] = Some(roots);
 }
 
 /// SME v4's `greedy-cream`: repeatedly gather the best remaining candidate
 /// with every consistent one, give it the kernels earlier solutions used,
 /// and keep it while it scores at least `cutoff` of the best.
-fn greedy_cream(
+fn greedy_cream<'k>(
     hyps: &Hypotheses,
     kernels: &[Gmap],
-    candidates: Vec<&Gmap>,
+    candidates: Vec<&'k Gmap>,
     (cutoff, mut max): (f64, usize),
     dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
-) -> Vec<Gmap> {
+) -> Vec<Cow<'k, Gmap>> {
     if candidates.len() <= 1 {
-        return candidates.into_iter().cloned().collect();
+        return candidates.into_iter().map(Cow::Borrowed).collect();
     }
     let mut remaining = careful_sort(candidates);
-    let mut solutions: Vec<Gmap> = Vec::new();
-    let mut used: Vec<u32> = Vec::new();
-    let mut in_used: FxHashSet<u32> = FxHashSet::default();
+    let mut solutions: Vec<Cow<'k, Gmap>> = Vec::new();
+    let mut used: Vec<u32> = Vec::with_capacity(remaining.len());
+    let mut in_used = std::mem::take(&mut dense.kernel_used);
+    in_used.resize(kernels.len(), false);
     let mut best = -1.0f64;
     while let Some(mut solution) = gather(hyps, &mut remaining, dense, trace, namer) {
         let earlier = used.len();
         for &k in &solution.kernels {
-            if in_used.insert(k) {
+            if !std::mem::replace(&mut in_used[k as usize], true) {
                 used.push(k);
             }
         }
@@ -713,14 +776,14 @@ fn greedy_cream(
                 continue;
             }
             if !kernel.commutatives.is_empty() {
-                solution.normalize(hyps);
+                normalize(&mut solution);
             }
             if kernel.consistent_with_solution(hyps, &solution, dense) {
-                solution.grow(hyps, kernel, dense);
+                grow(&mut solution, hyps, kernel, dense);
             }
         }
         dense.clear(hyps);
-        solution.normalize(hyps);
+        normalize(&mut solution);
         if solution.score >= cutoff * best {
             best = best.max(solution.score);
             trace.note(|| format!("  solution: {}", namer.gmap(&solution)));
@@ -739,26 +802,46 @@ fn greedy_cream(
             break;
         }
     }
+    for &k in &used {
+        in_used[k as usize] = false;
+    }
+    dense.kernel_used = in_used;
     // Best first, ties in the order they were found.
     solutions.sort_by(|a, b| b.score.total_cmp(&a.score));
     solutions.retain(|s| s.score >= cutoff * best);
     solutions
 }
 
+/// [`Gmap::grow`], copying a borrowed solution only when it changes.
+fn grow(solution: &mut Cow<Gmap>, hyps: &Hypotheses, other: &Gmap, dense: &mut Dense) {
+    if !is_subset(&other.kernels, &solution.kernels) {
+        solution.to_mut().grow(hyps, other, dense);
+    }
+}
+
+/// [`Gmap::normalize`], which a borrowed solution never needs: it is a
+/// kernel or a finished solution, both sorted.
+fn normalize(solution: &mut Cow<Gmap>) {
+    if solution.dirty {
+        solution.to_mut().normalize();
+    }
+}
+
 /// SME v4's `basic-greedy-gatherer`: the first candidate merged with every
 /// later one consistent with it; the rest stay for the next round.
-fn gather(
+fn gather<'k>(
     hyps: &Hypotheses,
-    remaining: &mut Vec<&Gmap>,
+    remaining: &mut Vec<&'k Gmap>,
     dense: &mut Dense,
     trace: &mut Trace,
     namer: &Namer,
-) -> Option<Gmap> {
+) -> Option<Cow<'k, Gmap>> {
     if remaining.is_empty() {
         return None;
     }
     let mut rest = std::mem::take(remaining).into_iter();
-    let mut solution = rest.next()?.clone();
+    // The seed is copied only if something joins it.
+    let mut solution = Cow::Borrowed(rest.next()?);
     dense.sync(hyps, &solution);
     trace.note(|| {
         format!(
@@ -767,14 +850,14 @@ fn gather(
             namer.entities(&solution)
         )
     });
-    let mut left = Vec::new();
+    let mut left = Vec::with_capacity(rest.len());
     let had_more = rest.len() > 0;
     for candidate in rest {
         if !candidate.commutatives.is_empty() {
-            solution.normalize(hyps);
+            normalize(&mut solution);
         }
         if candidate.consistent_with_solution(hyps, &solution, dense) {
-            solution.grow(hyps, candidate, dense);
+            grow(&mut solution, hyps, candidate, dense);
             trace.note(|| format!("    + {}", namer.gmap(candidate)));
         } else {
             trace.note(|| {
@@ -806,12 +889,12 @@ pub(crate) fn rescore(hyps: &Hypotheses, g: &Gmap, params: &SmeParams) -> f64 {
             continue;
         }
         for &child in &hyps.possible[m as usize] {
-            for &pd in &hyps.descendants[child as usize] {
+            for &pd in hyps.descendants.get(child) {
                 if g.contains(pd) || queued.contains(&pd) {
                     continue;
                 }
                 if g.consistent_with_mh(hyps, pd) && added.consistent_with_mh(hyps, pd) {
-                    for &d in &hyps.descendants[pd as usize] {
+                    for &d in hyps.descendants.get(pd) {
                         added.add(hyps, d);
                     }
                     queued.insert(pd);

@@ -29,13 +29,15 @@
 
 mod hypotheses;
 mod inference;
+mod lists;
 mod merge;
 mod params;
 
 use candor_kb::Term;
 
-use crate::case::{Case, ItemId, ItemKind};
+use crate::case::{Case, ItemId, ItemKind, Terms};
 use hypotheses::{Hypotheses, MhKind};
+use inference::Carrier;
 use merge::{Namer, Trace};
 
 pub use inference::SKOLEM;
@@ -191,10 +193,17 @@ fn run(base: &Case, target: &Case, params: &SmeParams, trace: &mut Trace) -> Mat
     let base_self_score = self_score(base, params);
     let target_self_score = self_score(target, params);
     let denominator = base_self_score + target_self_score;
+    let (mut base_terms, mut target_terms) = (Terms::new(base), Terms::new(target));
     let mappings = rescored
         .into_iter()
         .map(|(g, score)| {
-            let mut mapping = describe(base, target, &hyps, &g.members, score, params);
+            let mut mapping = describe(
+                (&mut base_terms, &mut target_terms),
+                &hyps,
+                &g.members,
+                score,
+                params,
+            );
             mapping.normalized = if denominator > 0.0 {
                 (2.0 * score / denominator).min(1.0)
             } else {
@@ -233,13 +242,13 @@ pub fn self_score(case: &Case, params: &SmeParams) -> f64 {
 }
 
 fn describe(
-    base: &Case,
-    target: &Case,
+    (base_terms, target_terms): (&mut Terms, &mut Terms),
     hyps: &Hypotheses,
     members: &[u32],
     score: f64,
     params: &SmeParams,
 ) -> Mapping {
+    let (base, target) = (base_terms.case, target_terms.case);
     let mut forward = vec![NONE; base.items.len()];
     let mut backward = vec![NONE; target.items.len()];
     let mut in_mapping = vec![false; hyps.mhs.len()];
@@ -260,10 +269,7 @@ fn describe(
         match mh.kind {
             MhKind::Entity => entity_pairs.push((mh.base, mh.target)),
             _ => {
-                if !hyps.parents[m as usize]
-                    .iter()
-                    .any(|&p| in_mapping[p as usize])
-                {
+                if !hyps.parents.get(m).iter().any(|&p| in_mapping[p as usize]) {
                     roots.push((mh.base, mh.target));
                 }
             }
@@ -271,37 +277,30 @@ fn describe(
     }
     entity_pairs.sort_unstable();
     roots.sort_unstable();
-    let terms = |pairs: &[(ItemId, ItemId)]| -> Vec<(Term, Term)> {
+    let mut terms = |pairs: &[(ItemId, ItemId)]| -> Vec<(Term, Term)> {
         pairs
             .iter()
-            .map(|&(b, t)| (base.term(b), target.term(t)))
+            .map(|&(b, t)| (base_terms.term(b), target_terms.term(t)))
             .collect()
     };
+    let entity_pairs = terms(&entity_pairs);
+    let root_pairs = terms(&roots);
+    let supported = params.entity_supported_inferences;
+    let mut forward_carrier = Carrier::new(base, target_terms, &forward, supported);
+    let candidate_inferences = forward_carrier.candidate_inferences();
+    let fact_inferences = forward_carrier.fact_inferences();
+    let reverse_inferences =
+        Carrier::new(target, base_terms, &backward, supported).candidate_inferences();
     Mapping {
         score,
         normalized: 0.0,
         hypothesis_count: members.len(),
         root_count: roots.len(),
-        entity_pairs: terms(&entity_pairs),
-        root_pairs: terms(&roots),
-        candidate_inferences: inference::candidate_inferences(
-            base,
-            target,
-            &forward,
-            params.entity_supported_inferences,
-        ),
-        fact_inferences: inference::fact_inferences(
-            base,
-            target,
-            &forward,
-            params.entity_supported_inferences,
-        ),
-        reverse_inferences: inference::candidate_inferences(
-            target,
-            base,
-            &backward,
-            params.entity_supported_inferences,
-        ),
+        entity_pairs,
+        root_pairs,
+        candidate_inferences,
+        fact_inferences,
+        reverse_inferences,
         correspondences,
     }
 }
