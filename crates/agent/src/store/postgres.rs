@@ -387,19 +387,27 @@ impl UserBackend for PostgresBackend {
 
     fn log(&mut self, line: &LogLine<'_>) -> Result<(), AgentError> {
         let mut conn = self.conn()?;
-        conn.execute(
-            "INSERT INTO log (person, session, at, t, kind, body) VALUES ($1, $2, $3, $4, $5, $6)",
-            &[
-                &line.person,
-                &line.session,
-                &line.at,
-                &line.t,
-                &line.kind.name(),
-                &line.body,
-            ],
-        )
-        .map(drop)
-        .map_err(|e| self.fail(e))
+        let write = |conn: &mut Pooled| -> Result<(), postgres::Error> {
+            let mut tx = conn.transaction()?;
+            // A log line acknowledges nothing to the person, so its commit
+            // need not wait for the disk (a crash may lose the last fraction
+            // of a second of log, never a preference): waiting for a flush
+            // per line made the log the service's bottleneck on PostgreSQL.
+            tx.batch_execute("SET LOCAL synchronous_commit TO OFF")?;
+            tx.execute(
+                "INSERT INTO log (person, session, at, t, kind, body) VALUES ($1, $2, $3, $4, $5, $6)",
+                &[
+                    &line.person,
+                    &line.session,
+                    &line.at,
+                    &line.t,
+                    &line.kind.name(),
+                    &line.body,
+                ],
+            )?;
+            tx.commit()
+        };
+        write(&mut conn).map_err(|e| self.fail(e))
     }
 
     fn log_lines(
