@@ -11,32 +11,22 @@ use std::sync::Arc;
 use candor_assist::HintEngine;
 use candor_dialogue::Lexicon;
 use candor_explain::Explainer;
-use candor_kb::{Context, Pred, Symbol, Term};
+use candor_kb::{Context, KnowledgeDir, Pred, Symbol, Term};
 use candor_prefs::PrefsKnowledge;
 use rustc_hash::FxHashMap;
 
 use crate::error::AgentError;
 use crate::speech::Phrases;
 
-/// Files of the domain folder that are not about the task itself: the words
-/// (read into the word context), and the models other components load for
-/// themselves (need, assistance, safety, explanation rules, preference
-/// reasoning, the case checks). Planning and explaining over the task's facts alone keeps
-/// them fast.
-const NOT_TASK_KNOWLEDGE: [&str; 8] = [
-    "lexicon.krf",
-    "agent-speech.krf",
-    "explanation-rules.krf",
-    "need.krf",
-    "assistance.krf",
-    "safety.krf",
-    "preferences.krf",
-    "case-checks.krf",
-];
+/// The manifest roles of the task's knowledge: what planning and explaining
+/// reason over. The other roles' files (the words, the need, assistance and
+/// safety models, the explanation and preference rules, the case checks)
+/// are read by their own components, which keeps planning fast.
+const TASK_ROLE: &str = "task";
 
-/// The words the agent speaks and reads: the lexicon, its own sentences,
-/// and the Preference Reasoner's names for activities.
-const WORD_FILES: [&str; 3] = ["lexicon.krf", "agent-speech.krf", "preferences.krf"];
+/// The manifest role of the sentences the agent speaks (with the lexicon,
+/// and the Preference Reasoner's names for activities).
+const SPEECH_ROLE: &str = "speech";
 
 /// Everything a session needs that is the same for every person.
 pub struct Mind {
@@ -63,40 +53,21 @@ impl std::fmt::Debug for Mind {
     }
 }
 
-/// Loads the task's `.krf` files of `dir`, in name order, into one context.
+/// Loads the task's knowledge of the folder `dir`: the files its manifest
+/// gives the task role, in the manifest's order.
 pub(crate) fn load_domain(dir: &Path) -> Result<Context, AgentError> {
-    let io = |source| AgentError::Io {
-        path: dir.display().to_string(),
-        source,
-    };
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(io)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "krf"))
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_none_or(|n| !NOT_TASK_KNOWLEDGE.contains(&n))
-        })
-        .collect();
-    files.sort();
-    let mut kb = Context::new();
-    for file in files {
-        kb.load_file(&file)?;
-    }
-    Ok(kb)
+    Ok(KnowledgeDir::open(dir)?.context(&[TASK_ROLE])?)
 }
 
 impl Mind {
     /// Loads the mind from the domain folder `knowledge_dir`.
     pub fn load(knowledge_dir: impl AsRef<Path>) -> Result<Arc<Mind>, AgentError> {
         let dir = knowledge_dir.as_ref();
-        let domain = Arc::new(load_domain(dir)?);
-        let lexicon = Lexicon::load_knowledge_dir(dir)?;
+        let folder = KnowledgeDir::open(dir)?;
+        let domain = Arc::new(folder.context(&[TASK_ROLE])?);
+        let lexicon = Lexicon::from_knowledge(&folder)?;
         let mut words = Context::child(&domain);
-        for file in WORD_FILES {
-            words.load_file(dir.join(file))?;
-        }
+        folder.load_into(&mut words, &[SPEECH_ROLE])?;
         let phrases = Phrases::from_kb(&words)?;
         let explainer = Explainer::new(
             Arc::new(candor_commonsense::bundled_index()?),
@@ -123,9 +94,9 @@ impl Mind {
             words: Arc::new(words),
             lexicon,
             phrases,
-            engine: HintEngine::load(dir)?,
+            engine: HintEngine::from_knowledge(&folder)?,
             explainer,
-            prefs: PrefsKnowledge::load_dir(dir)?,
+            prefs: PrefsKnowledge::load(&folder)?,
         }))
     }
 

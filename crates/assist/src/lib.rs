@@ -44,12 +44,21 @@ use std::path::Path;
 use std::time::Duration;
 
 use candor_htn::{Domain, Options};
+use candor_kb::KnowledgeDir;
 
 pub use advice::{Advice, Refusal};
 pub use assistance::{AssistState, Assistance, AssistanceModel};
 pub use error::AssistError;
 pub use need::{Cues, Gaze, Need, NeedModel};
-pub use safety::{apply, pill_count, set_pill_count, SafetyGuard, Violation};
+pub use safety::{
+    apply, pill_count, set_pill_count, SafetyGuard, Violation, PRESCRIPTION_ROLE, SAFETY_ROLE,
+};
+
+/// The role, in a knowledge folder's `manifest.krf`, of the need model's file.
+pub const NEED_ROLE: &str = "need";
+
+/// The role, in a knowledge folder's `manifest.krf`, of the assistance model's file.
+pub const ASSISTANCE_ROLE: &str = "assistance";
 
 /// The three models and the domain model together, as the agent uses them.
 pub struct HintEngine {
@@ -79,14 +88,21 @@ impl std::fmt::Debug for HintEngine {
 pub const PLAN_TIME_LIMIT: Duration = Duration::from_secs(5);
 
 impl HintEngine {
-    /// Loads `need.krf`, `assistance.krf`, `safety.krf` and the HTN from a
-    /// domain's knowledge folder (with its vocabulary and medication rules).
+    /// Loads the engine from a knowledge folder, through its manifest (see
+    /// [`from_knowledge`](Self::from_knowledge)).
     pub fn load(dir: impl AsRef<Path>) -> Result<HintEngine, AssistError> {
-        let dir = dir.as_ref();
+        HintEngine::from_knowledge(&KnowledgeDir::open(dir)?)
+    }
+
+    /// Loads the engine from the files the manifest gives each model: the
+    /// need model ([`NEED_ROLE`]), the assistance model
+    /// ([`ASSISTANCE_ROLE`]), the safety guard ([`SAFETY_ROLE`] with
+    /// [`PRESCRIPTION_ROLE`]) and the HTN (`candor_htn::pill::HTN_ROLE`).
+    pub fn from_knowledge(dir: &KnowledgeDir) -> Result<HintEngine, AssistError> {
         Ok(HintEngine {
-            need: NeedModel::load(dir.join("need.krf"))?,
-            assistance: AssistanceModel::load(dir.join("assistance.krf"))?,
-            safety: SafetyGuard::load(dir)?,
+            need: NeedModel::load(dir.file(NEED_ROLE)?)?,
+            assistance: AssistanceModel::load(dir.file(ASSISTANCE_ROLE)?)?,
+            safety: SafetyGuard::from_knowledge(dir)?,
             htn: candor_htn::pill::load_task_network(dir)?,
             plan_options: Options {
                 max_time: Some(PLAN_TIME_LIMIT),

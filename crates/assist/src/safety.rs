@@ -6,7 +6,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 use candor_kb::{
-    read_knowledge, read_term, Context, Item, KbError, Pred, Source, Statement, Symbol, Term,
+    read_knowledge, read_term, Context, Item, KbError, KnowledgeDir, Pred, Source, Statement,
+    Symbol, Term,
 };
 
 use crate::error::AssistError;
@@ -33,24 +34,36 @@ pub struct SafetyGuard {
     domain: Vec<Item>,
 }
 
+/// The role, in a knowledge folder's `manifest.krf`, of the constraint rules.
+pub const SAFETY_ROLE: &str = "safety";
+
+/// The role of the facts and rules a grid is checked with when it lacks
+/// them (the vocabulary and the medication rules, in the pill-sorting folder).
+pub const PRESCRIPTION_ROLE: &str = "prescription";
+
 impl SafetyGuard {
-    /// Loads `safety.krf`, with `vocabulary.krf` and `medication-rules.krf`,
-    /// from a domain folder.
+    /// Loads the guard from a knowledge folder, through its manifest.
     pub fn load(dir: impl AsRef<Path>) -> Result<SafetyGuard, AssistError> {
-        let dir = dir.as_ref();
-        let read = |name: &str| -> Result<Vec<Item>, AssistError> {
-            let path = dir.join(name);
-            let text = std::fs::read_to_string(&path).map_err(|source| candor_kb::KbError::Io {
-                path: path.display().to_string(),
-                source,
-            })?;
-            Ok(read_knowledge(&text, &path.display().to_string())?)
+        SafetyGuard::from_knowledge(&KnowledgeDir::open(dir)?)
+    }
+
+    /// Loads the files of [`SAFETY_ROLE`] as the constraints, and those of
+    /// [`PRESCRIPTION_ROLE`] for grids that lack them.
+    pub fn from_knowledge(dir: &KnowledgeDir) -> Result<SafetyGuard, AssistError> {
+        let read = |role: &str| -> Result<Vec<Item>, AssistError> {
+            let mut items = Vec::new();
+            for path in dir.files(role)? {
+                let text = std::fs::read_to_string(&path).map_err(|source| KbError::Io {
+                    path: path.display().to_string(),
+                    source,
+                })?;
+                items.extend(read_knowledge(&text, &path.display().to_string())?);
+            }
+            Ok(items)
         };
-        let mut domain = read("vocabulary.krf")?;
-        domain.extend(read("medication-rules.krf")?);
         Ok(SafetyGuard {
-            rules: read("safety.krf")?,
-            domain,
+            rules: read(SAFETY_ROLE)?,
+            domain: read(PRESCRIPTION_ROLE)?,
         })
     }
 

@@ -253,13 +253,9 @@ fn a_hint_that_is_no_action_is_an_error() {
 fn a_model_missing_its_timings_is_a_clear_error() {
     let dir = std::env::temp_dir().join(format!("candor-assist-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for file in [
-        "need.krf",
-        "safety.krf",
-        "vocabulary.krf",
-        "medication-rules.krf",
-    ] {
-        std::fs::copy(domain().join(file), dir.join(file)).unwrap();
+    for entry in std::fs::read_dir(domain()).unwrap() {
+        let path = entry.unwrap().path();
+        std::fs::copy(&path, dir.join(path.file_name().unwrap())).unwrap();
     }
     std::fs::write(
         dir.join("assistance.krf"),

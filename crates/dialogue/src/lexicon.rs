@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 use std::path::Path;
 
-use candor_kb::{Context, Pred, Symbol, Term};
+use candor_kb::{Context, KnowledgeDir, Pred, Symbol, Term, MANIFEST_FILE};
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::error::DialogueError;
@@ -13,8 +13,19 @@ use crate::grammar::Rule;
 use crate::spelling::SpellingIndex;
 use crate::template::Template;
 
-/// The files of the pill-sorting knowledge folder the lexicon is read from.
-pub const KNOWLEDGE_FILES: [&str; 2] = ["vocabulary.krf", "lexicon.krf"];
+/// The role, in a knowledge folder's `manifest.krf`, of the files the
+/// lexicon is read from (the vocabulary, with the days, slots and clock
+/// hours, and the lexicon proper, in the pill-sorting folder).
+pub const LEXICON_ROLE: &str = "lexicon";
+
+/// Whether two paths name the same file (a manifest's path and one given
+/// by the caller may be spelt differently).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
 
 /// The largest day or slot index a lexicon may give: a grid is days by
 /// slots, and a typo such as `(dayIndex Monday 10000)` should be an error,
@@ -129,17 +140,21 @@ pub struct Lexicon {
 }
 
 impl Lexicon {
-    /// Loads the lexicon from the pill-sorting knowledge folder: its
-    /// [`KNOWLEDGE_FILES`], the vocabulary (days, slots, clock hours) and
-    /// the lexicon proper.
+    /// Loads the lexicon from a knowledge folder: the files its manifest
+    /// gives [`LEXICON_ROLE`].
     pub fn load_knowledge_dir(dir: impl AsRef<Path>) -> Result<Lexicon, DialogueError> {
-        let dir = dir.as_ref();
-        Lexicon::load_files(&KNOWLEDGE_FILES.map(|f| dir.join(f)))
+        Lexicon::from_knowledge(&KnowledgeDir::open(dir)?)
+    }
+
+    /// Loads the lexicon from an open knowledge folder's [`LEXICON_ROLE`] files.
+    pub fn from_knowledge(dir: &KnowledgeDir) -> Result<Lexicon, DialogueError> {
+        Lexicon::load_files(&dir.files(LEXICON_ROLE)?)
     }
 
     /// Loads the lexicon from one `.krf` file. When the file does not give
-    /// the grid's days (`dayIndex`), the `vocabulary.krf` beside it is read
-    /// too, as in the pill-sorting knowledge folder.
+    /// the grid's days (`dayIndex`) and its folder has a manifest, the other
+    /// files of the folder's [`LEXICON_ROLE`] are read too (the vocabulary,
+    /// in the pill-sorting folder).
     pub fn load_file(path: impl AsRef<Path>) -> Result<Lexicon, DialogueError> {
         let path = path.as_ref();
         let mut kb = Context::new();
@@ -152,10 +167,14 @@ impl Lexicon {
         let has_days = kb
             .for_each_fact(day_index, &[], &mut |_, _| ControlFlow::Break(()))
             .is_break();
-        let vocabulary = path.with_file_name(KNOWLEDGE_FILES[0]);
-        if !has_days && vocabulary != path && vocabulary.exists() {
-            kb.load_file(&vocabulary)?;
-            origin = format!("{} + {origin}", vocabulary.display());
+        let folder = path.parent().filter(|d| d.join(MANIFEST_FILE).is_file());
+        if let (false, Some(folder)) = (has_days, folder) {
+            for other in KnowledgeDir::open(folder)?.files(LEXICON_ROLE)? {
+                if !same_file(&other, path) {
+                    kb.load_file(&other)?;
+                    origin = format!("{} + {origin}", other.display());
+                }
+            }
         }
         Lexicon::from_context(&kb, &origin)
     }

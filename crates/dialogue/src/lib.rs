@@ -104,7 +104,7 @@ pub use confirm::confirm;
 pub use context::{DialogueContext, Focus, Placement};
 pub use error::DialogueError;
 pub use explain::{explain, Explanation};
-pub use lexicon::{Lexicon, Meaning, KNOWLEDGE_FILES};
+pub use lexicon::{Lexicon, Meaning, LEXICON_ROLE};
 pub use reading::{ClockTime, MAX_TOKENS};
 pub use realize::{say, Utterance};
 pub use template::Template;

@@ -2,21 +2,27 @@
 //! or a kind of fact added to the lexicon, or days added to the vocabulary,
 //! are spoken with no code change.
 
-use candor_dialogue::{confirm, explain, say, Lexicon, KNOWLEDGE_FILES};
+use candor_dialogue::{confirm, explain, say, Lexicon, LEXICON_ROLE};
 use candor_kb::read_term;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../knowledge/pill-sorting");
 
 /// The bundled lexicon with `extra` facts after it.
 fn lexicon_with(extra: &str) -> Result<Lexicon, candor_dialogue::DialogueError> {
-    let bundled: Vec<String> = KNOWLEDGE_FILES
+    let files = candor_kb::KnowledgeDir::open(DIR)
+        .unwrap()
+        .files(LEXICON_ROLE)
+        .unwrap();
+    let bundled: Vec<(String, String)> = files
         .iter()
-        .map(|f| std::fs::read_to_string(format!("{DIR}/{f}")).unwrap())
+        .map(|f| {
+            let text = std::fs::read_to_string(f).unwrap();
+            (text, f.display().to_string())
+        })
         .collect();
     let mut texts: Vec<(&str, &str)> = bundled
         .iter()
-        .zip(KNOWLEDGE_FILES)
-        .map(|(text, name)| (text.as_str(), name))
+        .map(|(text, name)| (text.as_str(), name.as_str()))
         .collect();
     texts.push((extra, "extra.krf"));
     Lexicon::from_krf(&texts)

@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use candor_kb::{Context, Pred, Source, Symbol, Term};
+use candor_kb::{Context, KnowledgeDir, Pred, Source, Symbol, Term};
 use rustc_hash::FxHashSet;
 
 use crate::compile::Compiler;
@@ -21,8 +21,11 @@ use crate::shop::read_shop;
 use crate::state::State;
 use crate::tables::{mentions, static_left_recursive};
 
-/// The HTN file inside a pill-sorting knowledge folder.
-pub const DOMAIN_FILE: &str = "sorting.shop";
+/// The role, in a knowledge folder's `manifest.krf`, of the SHOP domain file.
+pub const HTN_ROLE: &str = "htn";
+
+/// The role of the files whose facts and rules planning reasons over.
+pub const TASK_ROLE: &str = "task";
 
 /// A plan for one case under one value of the deciding preference.
 #[derive(Clone, Debug)]
@@ -100,13 +103,13 @@ impl PillPlans {
 pub struct PillDomain {
     /// The HTN, without the knowledge base's rules.
     pub domain: Domain,
-    /// The knowledge folder's `.krf` files, loaded.
+    /// The knowledge folder's task files, loaded.
     pub knowledge: Context,
 }
 
-/// Reads the HTN, `sorting.shop`, of a pill-sorting knowledge folder.
-pub fn load_task_network(dir: &Path) -> Result<Domain> {
-    let shop = dir.join(DOMAIN_FILE);
+/// Reads the HTN of a knowledge folder: the one file of [`HTN_ROLE`].
+pub fn load_task_network(dir: &KnowledgeDir) -> Result<Domain> {
+    let shop = dir.file(HTN_ROLE)?;
     let text = std::fs::read_to_string(&shop).map_err(|source| HtnError::Io {
         path: shop.display().to_string(),
         source,
@@ -125,23 +128,14 @@ pub fn load_task_network(dir: &Path) -> Result<Domain> {
     Ok(file.domains.remove(0))
 }
 
-/// Reads `sorting.shop` and every `.krf` file of a pill-sorting knowledge folder.
+/// Reads the HTN and the task's facts and rules (the files of
+/// [`TASK_ROLE`]) of a knowledge folder, through its manifest.
 pub fn load_pill_domain(dir: &Path) -> Result<PillDomain> {
-    let domain = load_task_network(dir)?;
-    let mut knowledge = Context::new();
-    let mut krf: Vec<_> = std::fs::read_dir(dir)
-        .map_err(|source| HtnError::Io {
-            path: dir.display().to_string(),
-            source,
-        })?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "krf"))
-        .collect();
-    krf.sort();
-    for path in krf {
-        knowledge.load_file(&path)?;
-    }
-    Ok(PillDomain { domain, knowledge })
+    let dir = KnowledgeDir::open(dir)?;
+    Ok(PillDomain {
+        domain: load_task_network(&dir)?,
+        knowledge: dir.context(&[TASK_ROLE])?,
+    })
 }
 
 /// The predicates planning in `domain` can ask about: those its operators and
