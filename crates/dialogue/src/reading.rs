@@ -305,7 +305,7 @@ fn read_numeral(lexicon: &Lexicon, word: &str) -> Option<Unit> {
         Some(pm) => twelve_hour(hour, minute, pm),
         None if has_minutes => {
             if hour_text.starts_with('0') || hour >= 13 || hour == 0 {
-                (hour <= 23).then_some(ClockTime { hour, minute })
+                twenty_four_hour(hour, minute)
             } else {
                 bare_hour(lexicon, hour, minute)
             }
@@ -325,24 +325,38 @@ fn read_numeral(lexicon: &Lexicon, word: &str) -> Option<Unit> {
     })
 }
 
+/// An hour and minute said with am or pm, by the kb's clock rules (the
+/// same as `clockHour` reads "6:30pm" with), so that the robot never hears a
+/// time the knowledge cannot read: "13pm" and "0am" are no times.
 fn twelve_hour(hour: i64, minute: i64, pm: bool) -> Option<ClockTime> {
-    let hour = match (hour, pm) {
-        (12, false) => 0,
-        (1..=11, true) => hour + 12,
-        (0..=23, _) => hour,
-        _ => return None,
-    };
-    Some(ClockTime { hour, minute })
+    clock_time(hour, minute, Some(pm))
+}
+
+/// An hour and minute on the 24-hour clock, by the kb's clock rules; "24:00",
+/// which `clockHour` reads as the end of the day, is no time a person says
+/// an activity starts at.
+fn twenty_four_hour(hour: i64, minute: i64) -> Option<ClockTime> {
+    clock_time(hour, minute, None).filter(|t| t.hour <= 23)
+}
+
+fn clock_time(hour: i64, minute: i64, pm: Option<bool>) -> Option<ClockTime> {
+    let (hour, minute) = candor_kb::builtin::clock_parts(
+        u32::try_from(hour).ok()?,
+        u32::try_from(minute).ok()?,
+        pm,
+    )?;
+    Some(ClockTime {
+        hour: i64::from(hour),
+        minute: i64::from(minute),
+    })
 }
 
 /// An hour said without am or pm: small hours are afternoon and evening hours.
 fn bare_hour(lexicon: &Lexicon, hour: i64, minute: i64) -> Option<ClockTime> {
     if (1..=lexicon.bare_hour_pm_up_to.min(11)).contains(&hour) {
         twelve_hour(hour, minute, true)
-    } else if (0..=23).contains(&hour) {
-        Some(ClockTime { hour, minute })
     } else {
-        None
+        twenty_four_hour(hour, minute)
     }
 }
 

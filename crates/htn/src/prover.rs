@@ -5,6 +5,7 @@
 
 use std::ops::ControlFlow;
 
+use candor_kb::builtin::{self, Arithmetic};
 use candor_kb::{Builtin, Comparison, Operation, Pred, Symbol, Term};
 
 use crate::domain::{Axiom, Cond, Domain, Expr, Fun};
@@ -593,29 +594,15 @@ impl<'a> Prover<'a> {
                     Flow::Continue(())
                 }
             }
-            Builtin::Compare(how) => match (
-                g(self, 0).and_then(|t| num(&t)),
-                g(self, 1).and_then(|t| num(&t)),
-            ) {
-                (Some(a), Some(b)) if compare(a, b, how) => k(self),
+            Builtin::Compare(how) => match (g(self, 0), g(self, 1)) {
+                (Some(a), Some(b)) if builtin::compare(&a, &b, how) == Some(true) => k(self),
                 _ => Flow::Continue(()),
             },
             Builtin::Arithmetic(op) => {
-                let vals = [0, 1, 2].map(|i| g(self, i).and_then(|t| num(&t)));
-                let solved = match (op, vals) {
-                    (_, [Some(a), Some(b), _]) => Some((2, apply(op, a, b))),
-                    (Operation::Difference, [Some(a), None, Some(c)]) => Some((1, a.sub(c))),
-                    (Operation::Difference, [None, Some(b), Some(c)]) => Some((0, c.add(b))),
-                    (Operation::Sum, [Some(a), None, Some(c)]) => Some((1, c.sub(a))),
-                    (Operation::Sum, [None, Some(b), Some(c)]) => Some((0, c.sub(b))),
-                    (Operation::Product, [Some(a), None, Some(c)]) => Some((1, c.div(a))),
-                    (Operation::Product, [None, Some(b), Some(c)]) => Some((0, c.div(b))),
-                    (Operation::Quotient, [Some(a), None, Some(c)]) => Some((1, a.div(c))),
-                    (Operation::Quotient, [None, Some(b), Some(c)]) => Some((0, c.mul(b))),
-                    _ => None,
-                };
-                match solved {
-                    Some((i, Some(v))) => self.bind_then(&args[i], base, &v.term(), k),
+                let vals = [0, 1, 2].map(|i| g(self, i));
+                match builtin::arithmetic(op, [0, 1, 2].map(|i| vals[i].as_ref())) {
+                    Arithmetic::Bind(i, v) => self.bind_then(&args[i], base, &v, k),
+                    Arithmetic::Check(true) => k(self),
                     _ => Flow::Continue(()),
                 }
             }
@@ -630,13 +617,19 @@ impl<'a> Prover<'a> {
             },
             Builtin::Isa => self.isa(args, base, k),
             Builtin::Count => Flow::Continue(()),
-            Builtin::ClockHour => match g(self, 0) {
-                Some(Term::Str(text)) => match clock_hour(&text) {
-                    Some(h) => self.bind_then(&args[1], base, &h.term(), k),
+            // As in the kb: a string or a symbol (`noon`) read as a clock
+            // time; anything else is no clock time, and the call fails.
+            Builtin::ClockHour => {
+                let hour = match g(self, 0) {
+                    Some(Term::Str(text)) => builtin::clock_hour(&text),
+                    Some(Term::Sym(name)) => builtin::clock_hour(name.as_str()),
+                    _ => None,
+                };
+                match hour {
+                    Some(h) => self.bind_then(&args[1], base, &h, k),
                     None => Flow::Continue(()),
-                },
-                _ => Flow::Continue(()),
-            },
+                }
+            }
         }
     }
 
@@ -658,16 +651,16 @@ impl<'a> Prover<'a> {
         ) {
             if !self.domain.axioms.contains_key(&isa) && !self.domain.axioms.contains_key(&genls) {
                 let state = self.state;
-                let mut classes = vec![class];
-                let mut i = 0;
-                while i < classes.len() {
+                let classes: Vec<Term> = builtin::genls_closure(class, |c, add| {
                     for f in state.candidates(genls, None) {
-                        if f.args()[1] == classes[i] && !classes.contains(&f.args()[0]) {
-                            classes.push(f.args()[0].clone());
+                        if &f.args()[1] == c {
+                            add(f.args()[0].clone(), ());
                         }
                     }
-                    i += 1;
-                }
+                })
+                .into_iter()
+                .map(|(c, _)| c)
+                .collect();
                 let mut members: Vec<(&Term, &Term)> = Vec::new();
                 for f in state.candidates(isa, None) {
                     if classes.contains(&f.args()[1])
@@ -713,19 +706,13 @@ impl<'a> Prover<'a> {
                 self.env.undo(m);
                 continue;
             };
-            let mut classes = vec![class];
-            let mut i = 0;
-            while i < classes.len() {
-                let c = classes[i].clone();
-                for f in self.state.candidates(genls, Some(&c)) {
-                    let sup = f.args()[1].clone();
-                    if !classes.contains(&sup) {
-                        classes.push(sup);
-                    }
+            let state = self.state;
+            let classes = builtin::genls_closure(class, |c, add| {
+                for f in state.candidates(genls, Some(c)) {
+                    add(f.args()[1].clone(), ());
                 }
-                i += 1;
-            }
-            for c in classes {
+            });
+            for (c, _) in classes {
                 if seen.contains(&(x.clone(), c.clone())) {
                     continue;
                 }
@@ -755,48 +742,46 @@ impl<'a> Prover<'a> {
                     .iter()
                     .map(|a| self.eval(a, base))
                     .collect::<Option<_>>()?;
-                let nums = || vals.iter().map(num).collect::<Option<Vec<Num>>>();
                 let truth = |b: bool| if b { Term::sym("t") } else { Term::list([]) };
+                let zero = Term::Int(0);
                 Some(match f {
-                    Fun::Add => nums()?
-                        .into_iter()
-                        .try_fold(Num::I(0), |a, b| a.add(b))?
-                        .term(),
-                    Fun::Mul => nums()?
-                        .into_iter()
-                        .try_fold(Num::I(1), |a, b| a.mul(b))?
-                        .term(),
-                    Fun::Sub => {
-                        let ns = nums()?;
-                        match ns.split_first()? {
-                            (first, []) => Num::I(0).sub(*first)?.term(),
-                            (first, rest) => rest.iter().try_fold(*first, |a, b| a.sub(*b))?.term(),
-                        }
-                    }
+                    Fun::Add => vals
+                        .iter()
+                        .try_fold(zero, |a, b| calculate(Operation::Sum, &a, b))?,
+                    Fun::Mul => vals
+                        .iter()
+                        .try_fold(Term::Int(1), |a, b| calculate(Operation::Product, &a, b))?,
+                    Fun::Sub => match vals.split_first()? {
+                        (first, []) => calculate(Operation::Difference, &zero, first)?,
+                        (first, rest) => rest.iter().try_fold(first.clone(), |a, b| {
+                            calculate(Operation::Difference, &a, b)
+                        })?,
+                    },
                     Fun::Div => {
-                        let ns = nums()?;
-                        let (first, rest) = ns.split_first()?;
-                        rest.iter().try_fold(*first, |a, b| a.div(*b))?.term()
+                        let (first, rest) = vals.split_first()?;
+                        first.as_number()?;
+                        rest.iter()
+                            .try_fold(first.clone(), |a, b| calculate(Operation::Quotient, &a, b))?
                     }
                     Fun::Max | Fun::Min => {
-                        let ns = nums()?;
-                        let mut best = *ns.first()?;
-                        for n in &ns[1..] {
-                            let bigger = compare(*n, best, Comparison::Greater);
+                        let (first, rest) = vals.split_first()?;
+                        first.as_number()?;
+                        let mut best = first;
+                        for n in rest {
+                            let bigger = builtin::compare(n, best, Comparison::Greater)?;
                             if bigger == (*f == Fun::Max) {
-                                best = *n;
+                                best = n;
                             }
                         }
-                        best.term()
+                        best.clone()
                     }
                     Fun::Abs => {
-                        let n = *nums()?.first()?;
-                        if compare(n, Num::I(0), Comparison::Less) {
-                            Num::I(0).sub(n)?
+                        let n = vals.first()?;
+                        if builtin::compare(n, &zero, Comparison::Less)? {
+                            calculate(Operation::Difference, &zero, n)?
                         } else {
-                            n
+                            n.clone()
                         }
-                        .term()
                     }
                     Fun::Lt | Fun::Le | Fun::Gt | Fun::Ge => {
                         let how = match f {
@@ -805,8 +790,12 @@ impl<'a> Prover<'a> {
                             Fun::Gt => Comparison::Greater,
                             _ => Comparison::GreaterOrEqual,
                         };
-                        let ns = nums()?;
-                        truth(ns.windows(2).all(|w| compare(w[0], w[1], how)))
+                        vals.iter().try_for_each(|v| v.as_number().map(drop))?;
+                        let mut holds = true;
+                        for w in vals.windows(2) {
+                            holds &= builtin::compare(&w[0], &w[1], how)?;
+                        }
+                        truth(holds)
                     }
                     Fun::Equal => truth(vals.windows(2).all(|w| same_value(&w[0], &w[1]))),
                     Fun::Not => truth(is_nil(vals.first()?)),
@@ -826,137 +815,26 @@ fn is_nil(t: &Term) -> bool {
     }
 }
 
+/// Equal as terms, or as numbers (2 and 2.0).
 fn same_value(a: &Term, b: &Term) -> bool {
-    match (num(a), num(b)) {
-        (Some(x), Some(y)) => {
-            compare(x, y, Comparison::LessOrEqual) && compare(y, x, Comparison::LessOrEqual)
-        }
-        _ => a == b,
+    match builtin::compare(a, b, Comparison::LessOrEqual) {
+        Some(le) => le && builtin::compare(b, a, Comparison::LessOrEqual) == Some(true),
+        None => a == b,
     }
 }
 
 fn compare_terms(a: Option<&Term>, b: Option<&Term>) -> std::cmp::Ordering {
-    match (a.and_then(num), b.and_then(num)) {
-        (Some(x), Some(y)) => x.float().total_cmp(&y.float()),
+    match (a.and_then(Term::as_number), b.and_then(Term::as_number)) {
+        (Some(x), Some(y)) => x.total_cmp(&y),
         _ => a.cmp(&b),
     }
 }
 
-/// A number during evaluation, whole while it can be.
-#[derive(Clone, Copy, Debug)]
-enum Num {
-    I(i64),
-    F(f64),
-}
-
-fn num(t: &Term) -> Option<Num> {
-    match t {
-        Term::Int(i) => Some(Num::I(*i)),
-        Term::Dec(d) => Some(Num::F(d.get())),
+/// `a op b` by the kb's arithmetic; `None` when either is not a number or
+/// there is no result (division by zero, overflow).
+fn calculate(op: Operation, a: &Term, b: &Term) -> Option<Term> {
+    match builtin::arithmetic(op, [Some(a), Some(b), None]) {
+        Arithmetic::Bind(_, value) => Some(value),
         _ => None,
     }
-}
-
-fn compare(a: Num, b: Num, how: Comparison) -> bool {
-    let o = match (a, b) {
-        (Num::I(x), Num::I(y)) => x.cmp(&y),
-        _ => match a.float().partial_cmp(&b.float()) {
-            Some(o) => o,
-            None => return false,
-        },
-    };
-    match how {
-        Comparison::Less => o.is_lt(),
-        Comparison::LessOrEqual => o.is_le(),
-        Comparison::Greater => o.is_gt(),
-        Comparison::GreaterOrEqual => o.is_ge(),
-    }
-}
-
-fn apply(op: Operation, a: Num, b: Num) -> Option<Num> {
-    match op {
-        Operation::Difference => a.sub(b),
-        Operation::Sum => a.add(b),
-        Operation::Product => a.mul(b),
-        Operation::Quotient => a.div(b),
-    }
-}
-
-impl Num {
-    fn float(self) -> f64 {
-        match self {
-            Num::I(i) => i as f64,
-            Num::F(f) => f,
-        }
-    }
-    fn term(self) -> Term {
-        match self {
-            Num::I(i) => Term::Int(i),
-            Num::F(f) => candor_kb::Decimal::new(f)
-                .map(Term::Dec)
-                .unwrap_or(Term::Int(0)),
-        }
-    }
-    fn add(self, o: Num) -> Option<Num> {
-        match (self, o) {
-            (Num::I(a), Num::I(b)) => a.checked_add(b).map(Num::I),
-            _ => Some(Num::F(self.float() + o.float())),
-        }
-    }
-    fn sub(self, o: Num) -> Option<Num> {
-        match (self, o) {
-            (Num::I(a), Num::I(b)) => a.checked_sub(b).map(Num::I),
-            _ => Some(Num::F(self.float() - o.float())),
-        }
-    }
-    fn mul(self, o: Num) -> Option<Num> {
-        match (self, o) {
-            (Num::I(a), Num::I(b)) => a.checked_mul(b).map(Num::I),
-            _ => Some(Num::F(self.float() * o.float())),
-        }
-    }
-    fn div(self, o: Num) -> Option<Num> {
-        if o.float() == 0.0 {
-            return None;
-        }
-        match (self, o) {
-            (Num::I(a), Num::I(b)) if a % b == 0 => Some(Num::I(a / b)),
-            _ => Some(Num::F(self.float() / o.float())),
-        }
-    }
-}
-
-/// The hour of the day a clock time names: `"1pm"` is 13, `"8:30 pm"` 20.5.
-fn clock_hour(text: &str) -> Option<Num> {
-    let lower = text.trim().to_ascii_lowercase();
-    match lower.as_str() {
-        "noon" | "midday" => return Some(Num::I(12)),
-        "midnight" => return Some(Num::I(0)),
-        _ => {}
-    }
-    let (clock, pm) = if let Some(r) = lower.strip_suffix("am") {
-        (r.trim_end().trim_end_matches('.'), Some(false))
-    } else if let Some(r) = lower.strip_suffix("pm") {
-        (r.trim_end().trim_end_matches('.'), Some(true))
-    } else {
-        (lower.as_str(), None)
-    };
-    let (h, m) = match clock.split_once(':') {
-        Some((h, m)) => (h.parse::<u32>().ok()?, m.parse::<u32>().ok()?),
-        None => (clock.parse::<u32>().ok()?, 0),
-    };
-    if m >= 60 {
-        return None;
-    }
-    let h = match pm {
-        Some(pm) if (1..=12).contains(&h) => (h % 12) + if pm { 12 } else { 0 },
-        Some(_) => return None,
-        None if h <= 24 => h,
-        None => return None,
-    };
-    Some(if m == 0 {
-        Num::I(i64::from(h))
-    } else {
-        Num::F(f64::from(h) + f64::from(m) / 60.0)
-    })
 }

@@ -405,24 +405,38 @@ pub(crate) fn clock_number(text: &str) -> Option<Number> {
         Some((h, m)) => (h.parse::<u32>().ok()?, m.parse::<u32>().ok()?),
         None => (clock.parse::<u32>().ok()?, 0),
     };
-    if minutes >= 60 {
-        return None;
-    }
-    let hours = match meridiem {
-        Some(pm) => {
-            if !(1..=12).contains(&hours) {
-                return None;
-            }
-            (hours % 12) + if pm { 12 } else { 0 }
-        }
-        None if hours <= 24 => hours,
-        None => return None,
-    };
+    let (hours, minutes) = clock_parts(hours, minutes, meridiem)?;
     Some(if minutes == 0 {
         Number::Int(i64::from(hours))
     } else {
         Number::Dec(f64::from(hours) + f64::from(minutes) / 60.0)
     })
+}
+
+/// The time on the 24-hour clock (hours 0 to 24, minutes) of an hour and
+/// minute said with am (`Some(false)`), pm (`Some(true)`) or neither: the
+/// rules [`clock_hour`] reads text by, for readers that find the parts
+/// themselves (the dialogue reads "6", "30" and "p.m." as words). `None`
+/// when they name no time: "13pm", "0am", minute 75.
+///
+/// ```
+/// use candor_kb::builtin::clock_parts;
+/// assert_eq!(clock_parts(6, 30, Some(true)), Some((18, 30)));
+/// assert_eq!(clock_parts(12, 0, Some(false)), Some((0, 0)));
+/// assert_eq!(clock_parts(13, 0, Some(true)), None);
+/// assert_eq!(clock_parts(13, 0, None), Some((13, 0)));
+/// ```
+pub fn clock_parts(hours: u32, minutes: u32, pm: Option<bool>) -> Option<(u32, u32)> {
+    if minutes >= 60 {
+        return None;
+    }
+    let hours = match pm {
+        Some(pm) if (1..=12).contains(&hours) => (hours % 12) + if pm { 12 } else { 0 },
+        Some(_) => return None,
+        None if hours <= 24 => hours,
+        None => return None,
+    };
+    Some((hours, minutes))
 }
 
 #[cfg(test)]
