@@ -96,10 +96,6 @@ pub enum HtnError {
     /// The knowledge base names no root task to plan.
     #[error("the knowledge base names no (htnRootTask …)")]
     NoRootTask,
-    /// The pill binding's failures as text (no root task, or no plan),
-    /// until its rewrite returns `NoRootTask` and `NoPlan` instead.
-    #[error("invalid plan: {0}")]
-    BadPlan(String),
     /// Arithmetic or a function that cannot be evaluated at planning time.
     #[error("cannot evaluate {expr}: {why}")]
     Eval {

@@ -329,7 +329,7 @@ fn root_task(ctx: &Context) -> Result<Term> {
         found = Some(t.args()[0].clone());
         std::ops::ControlFlow::Break(())
     });
-    found.ok_or_else(|| HtnError::BadPlan("the knowledge base names no (htnRootTask …)".into()))
+    found.ok_or(HtnError::NoRootTask)
 }
 
 fn case_name(ctx: &Context) -> String {
@@ -367,25 +367,11 @@ pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<P
     let input = planning_input(domain, ctx);
     let problem = problem_of(ctx)?;
     let outcome = plan(&input.domain, &problem, input.state, options);
-    match outcome.plans.into_iter().next() {
-        Some(p) => Ok(p),
-        None => Err(HtnError::BadPlan(outcome_message(
-            &outcome.deepest_failure,
-            outcome.limit_hit,
-        ))),
-    }
-}
-
-fn outcome_message(failure: &Option<String>, limit: bool) -> String {
-    let head = if limit {
-        "no plan within the limits"
-    } else {
-        "no plan"
-    };
-    match failure {
-        Some(f) => format!("{head}; deepest failure: {f}"),
-        None => head.into(),
-    }
+    outcome
+        .plans
+        .into_iter()
+        .next()
+        .ok_or(HtnError::NoPlan(outcome.stop))
 }
 
 /// The person's deciding-preference facts: `(prefers user (F … v))` for

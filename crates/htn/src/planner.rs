@@ -83,12 +83,6 @@ pub struct Outcome {
     pub proof_steps: u64,
     /// Why the search stopped.
     pub stop: StopReason,
-    /// Whether a limit stopped the search: `stop.is_limit()`, kept for the
-    /// pill binding until it matches on `stop`.
-    pub limit_hit: bool,
-    /// `stop.deepest_failure()`, kept for the pill binding until it
-    /// matches on `stop`.
-    pub deepest_failure: Option<String>,
 }
 
 impl Outcome {
@@ -97,8 +91,6 @@ impl Outcome {
             plans,
             nodes,
             proof_steps,
-            limit_hit: stop.is_limit(),
-            deepest_failure: stop.deepest_failure().map(str::to_string),
             stop,
         }
     }

@@ -177,7 +177,7 @@ fn an_unreachable_place_ends_with_no_plan() {
     let (d, p) = read(ROADS, &problem);
     let out = run(&d, &p);
     assert!(out.plans.is_empty());
-    assert!(!out.limit_hit, "the recursion must end by itself");
+    assert!(!out.stop.is_limit(), "the recursion must end by itself");
 }
 
 #[test]

@@ -194,3 +194,29 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
         assert_eq!(ours, kb, "{goal}");
     }
 }
+
+/// The binding's failures are errors a caller can match: no root task, and
+/// no plan with why the search stopped.
+#[test]
+fn no_root_task_and_no_plan_are_typed_errors() {
+    use candor_htn::{HtnError, Limit, StopReason};
+    let (pill, mut ctx) = case("");
+    let options = Options {
+        max_nodes: 1,
+        ..Options::default()
+    };
+    match plan_pills(&pill.domain, &ctx, &options) {
+        Err(HtnError::NoPlan(StopReason::Limit {
+            limit: Limit::Nodes(1),
+            ..
+        })) => {}
+        other => panic!("expected no plan within the node limit, got {other:?}"),
+    }
+    ctx.retract(&candor_kb::read_term("(htnRootTask (sortAllMedications))", "t").unwrap());
+    let err = plan_pills(&pill.domain, &ctx, &Options::default()).unwrap_err();
+    assert!(matches!(err, HtnError::NoRootTask), "{err}");
+    assert_eq!(
+        err.to_string(),
+        "the knowledge base names no (htnRootTask …)"
+    );
+}

@@ -94,7 +94,7 @@ fn loops_are_cut_and_hopeless_tasks_end() {
     assert_eq!(first(&d, &ps[1]), ["(!walk home)"]);
     let out = run(&d, &ps[2], &Options::default());
     assert!(out.plans.is_empty());
-    assert!(!out.limit_hit);
+    assert!(!out.stop.is_limit());
     assert_eq!(
         out.failure_message().unwrap().split(';').next(),
         Some("no plan")
