@@ -17,7 +17,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use candor_kb::builtin::clock_hour;
-use candor_kb::{read_terms, Context, KbError, KnowledgeDir, Location, Spanned, Symbol, Term};
+use candor_kb::{
+    read_terms, Context, KbError, KnowledgeDir, Limits, Location, QueryOptions, Spanned, Symbol,
+    Term,
+};
 
 use crate::error::AgentError;
 use crate::mind::{load_domain, Mind};
@@ -120,22 +123,38 @@ impl fmt::Display for CaseReport {
 /// parse error, already with its file:line:col); every mistake in a case
 /// that reads is a problem in the report.
 pub fn check_case(mind: &Mind, path: &Path) -> Result<CaseReport, AgentError> {
-    check_case_over(&mind.domain, mind.knowledge_dir(), path)
+    check_case_over(&mind.domain, mind.knowledge_dir(), path, &Limits::default())
 }
 
 /// [`check_case`] without a loaded [`Mind`]: reads the task's knowledge of
 /// `knowledge_dir` itself, which is much faster than loading a whole mind
 /// (for `candor check` and `candor plan`).
 pub fn check_case_in(knowledge_dir: &Path, path: &Path) -> Result<CaseReport, AgentError> {
+    check_case_within(knowledge_dir, path, &Limits::default())
+}
+
+/// [`check_case_in`] with the checks' queries under `limits` (`candor plan`
+/// gives its own, so that a case rule that grows for ever is stopped by the
+/// limits the person asked for, naming the rule).
+pub fn check_case_within(
+    knowledge_dir: &Path,
+    path: &Path,
+    limits: &Limits,
+) -> Result<CaseReport, AgentError> {
     let domain = Arc::new(load_domain(knowledge_dir)?);
-    check_case_over(&domain, knowledge_dir, path)
+    check_case_over(&domain, knowledge_dir, path, limits)
 }
 
 fn check_case_over(
     domain: &Arc<Context>,
     knowledge_dir: &Path,
     path: &Path,
+    limits: &Limits,
 ) -> Result<CaseReport, AgentError> {
+    let within = QueryOptions {
+        limits: limits.clone(),
+        ..QueryOptions::default()
+    };
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| AgentError::Io {
         path: origin.clone(),
@@ -167,7 +186,7 @@ fn check_case_over(
             case_terms: &case_terms,
             origin: &origin,
         };
-        for answer in kb.query(&goal("caseClockTime", false))? {
+        for answer in kb.query_with(&goal("caseClockTime", false), &within)? {
             let (Some(subject), Some(value)) = (answer.binding("subject"), answer.binding("value"))
             else {
                 continue;
@@ -196,7 +215,7 @@ fn check_case_over(
     };
 
     let mut known = known_predicates(&folder)?;
-    for answer in kb.query(&Term::app("casePredicate", [Term::var("p")]))? {
+    for answer in kb.query_with(&Term::app("casePredicate", [Term::var("p")]), &within)? {
         if let Some(p) = answer.binding("p").and_then(Term::as_sym) {
             known.insert(p);
         }
@@ -212,7 +231,7 @@ fn check_case_over(
         )?;
     }
     let mut seen = BTreeSet::new();
-    for answer in kb.query(&goal("caseProblem", true))? {
+    for answer in kb.query_with(&goal("caseProblem", true), &within)? {
         let (Some(kind), Some(subject), Some(value)) = (
             answer.binding("kind").and_then(Term::as_sym),
             answer.binding("subject"),

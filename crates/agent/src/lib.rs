@@ -44,7 +44,9 @@ pub mod session;
 pub mod speech;
 pub mod store;
 
-pub use case_check::{check_case, check_case_in, CaseProblem, CaseReport, Severity};
+pub use case_check::{
+    check_case, check_case_in, check_case_within, CaseProblem, CaseReport, Severity,
+};
 pub use error::AgentError;
 pub use mind::Mind;
 pub use protocol::{Action, Event, EventKind};

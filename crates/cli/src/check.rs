@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use candor_agent::{check_case_in, CaseReport};
+use candor_agent::{check_case_in, check_case_within, CaseReport};
 use clap::Args;
 
 use crate::knowledge::bundled_dir;
@@ -41,6 +41,16 @@ pub fn stop_on_errors(case: &Path, report: &CaseReport) -> CmdResult {
 /// Checks `case` against the pill-sorting folder `knowledge_dir`.
 pub fn check_pill_case(knowledge_dir: &Path, case: &Path) -> CmdResult {
     let report = check_case_in(knowledge_dir, case)?;
+    stop_on_errors(case, &report)
+}
+
+/// [`check_pill_case`] with the checks' queries under `limits`.
+pub fn check_pill_case_within(
+    knowledge_dir: &Path,
+    case: &Path,
+    limits: &candor_kb::Limits,
+) -> CmdResult {
+    let report = check_case_within(knowledge_dir, case, limits)?;
     stop_on_errors(case, &report)
 }
 

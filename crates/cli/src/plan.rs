@@ -145,8 +145,14 @@ fn print_plan(args: &PlanArgs, name: &str, p: &Plan) {
 fn run_pills(args: &PlanArgs, options: &Options) -> Result<(), Box<dyn std::error::Error>> {
     // A knowledge folder with a manifest has the case checks: a wrong case
     // would plan a wrong week, so it stops here with every problem printed.
+    // The checks and the planning share the limits the person gave.
+    let started = Instant::now();
     if args.domain.join(candor_kb::MANIFEST_FILE).is_file() {
-        crate::check::check_pill_case(&args.domain, &args.problem)?;
+        crate::check::check_pill_case_within(
+            &args.domain,
+            &args.problem,
+            &options.knowledge_limits(),
+        )?;
     }
     // A knowledge folder plans the case and one alternative per stated
     // preference; the options that ask for other plans or for the SHOP/HDDL
@@ -164,11 +170,11 @@ fn run_pills(args: &PlanArgs, options: &Options) -> Result<(), Box<dyn std::erro
             .into());
         }
     }
-    let started = Instant::now();
     let pill = load_pill_domain(&args.domain)?;
     let mut ctx = Context::child(&Arc::new(pill.knowledge));
     ctx.load_file(&args.problem)?;
-    let plans = plan_with_alternatives(&pill.domain, &Arc::new(ctx), options)?;
+    let options = options.after(started.elapsed());
+    let plans = plan_with_alternatives(&pill.domain, &Arc::new(ctx), &options)?;
     if args.stats {
         eprintln!(
             "{}: {} plan(s) (the case's and {} alternative(s)), {:.3} s",

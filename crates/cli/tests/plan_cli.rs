@@ -48,3 +48,29 @@ fn a_counter_recursing_for_ever_stops_at_the_node_limit_with_a_message() {
         "{err}"
     );
 }
+
+#[test]
+fn a_case_rule_growing_for_ever_stops_at_the_given_limit_naming_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path().join("growing.krf");
+    let paper = std::fs::read_to_string(common::repo().join(CASE)).unwrap();
+    let rule = "(<- (maxPerDay ?m ?n) (maxPerDay ?m ?k) (sum ?k 1 ?n))";
+    std::fs::write(&case, format!("{paper}\n{rule}\n")).unwrap();
+    let line = paper.lines().count() + 2;
+    let (ok, out, err) = candor(
+        &[
+            "plan",
+            FOLDER,
+            case.to_str().unwrap(),
+            "--proof-step-limit",
+            "200000",
+        ],
+        "",
+    );
+    assert!(!ok, "{out}");
+    assert!(
+        err.contains("stopped: 200000 steps")
+            && err.contains(&format!("maxPerDay at {}:{line}", case.display())),
+        "{err}"
+    );
+}

@@ -45,7 +45,11 @@ fn main() {
         drop(std::hint::black_box(state_of(&ctx, &relevant)))
     });
     time("domain and state, recursive rules settled", &mut || {
-        drop(std::hint::black_box(planning_input(&pill.domain, &ctx)))
+        drop(std::hint::black_box(planning_input(
+            &pill.domain,
+            &ctx,
+            &candor_kb::Limits::default(),
+        )))
     });
     time("whole plan", &mut || {
         drop(std::hint::black_box(

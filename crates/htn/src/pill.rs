@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use candor_kb::{Context, KnowledgeDir, Pred, Source, Symbol, Term};
+use candor_kb::{Context, KbError, KnowledgeDir, Limits, Pred, Source, Symbol, Term};
 use rustc_hash::FxHashSet;
 
 use crate::compile::Compiler;
@@ -255,13 +255,16 @@ pub struct PlanningInput {
 /// knowledge base, whose prover tables recursion, and its answers join the
 /// state as derived facts: the planner's own prover does not table recursion
 /// and would re-derive them, as deep as its depth limit, at every question.
-pub fn planning_input(domain: &Domain, ctx: &Context) -> PlanningInput {
+/// Those queries run under `limits`: a rule whose answers grow without end
+/// (`(<- (maxPerDay ?m ?n) (maxPerDay ?m ?k) (sum ?k 1 ?n))`) stops them
+/// with the kb's `LimitReached`, naming that rule.
+pub fn planning_input(domain: &Domain, ctx: &Context, limits: &Limits) -> Result<PlanningInput> {
     let relevant = relevant_preds(domain, ctx);
     let mut domain = with_rules(domain, ctx, &relevant);
     let mut facts = facts_of(ctx, &relevant);
     let mut known: FxHashSet<Term> = facts.iter().map(|(t, _)| t.clone()).collect();
     for pred in static_left_recursive(&domain) {
-        let Some(derived) = all_answers(ctx, pred) else {
+        let Some(derived) = all_answers(ctx, pred, limits)? else {
             continue;
         };
         domain.axioms.remove(&pred);
@@ -271,29 +274,33 @@ pub fn planning_input(domain: &Domain, ctx: &Context) -> PlanningInput {
             }
         }
     }
-    PlanningInput {
+    Ok(PlanningInput {
         domain,
         state: State::new(facts),
-    }
+    })
 }
 
-/// Every ground instance of `pred` the context proves; `None` when the
-/// question cannot be asked with every argument open, or gives an answer
-/// that is not ground.
-fn all_answers(ctx: &Context, pred: Pred) -> Option<Vec<Term>> {
+/// Every ground instance of `pred` the context proves within `limits`;
+/// `None` when the question cannot be asked with every argument open, or
+/// gives an answer that is not ground (the planner's prover asks it then);
+/// a limit reached is an error.
+fn all_answers(ctx: &Context, pred: Pred, limits: &Limits) -> Result<Option<Vec<Term>>> {
     let vars: Vec<Term> = (0..pred.arity)
         .map(|i| Term::var(&format!("a{i}")))
         .collect();
     let goal = Term::list(std::iter::once(Term::Sym(pred.name)).chain(vars.iter().cloned()));
-    let query = candor_kb::Query::new(&goal).ok()?;
+    let Ok(query) = candor_kb::Query::new(&goal) else {
+        return Ok(None);
+    };
     let options = candor_kb::QueryOptions {
         proofs: false,
         distinct: true,
+        limits: limits.clone(),
         ..candor_kb::QueryOptions::default()
     };
     let mut out = Vec::new();
     let mut ground = true;
-    ctx.solve(&query, &[], &options, &mut |answer| {
+    let solved = ctx.solve(&query, &[], &options, &mut |answer| {
         let args: Option<Vec<Term>> = (0..pred.arity)
             .map(|i| {
                 answer
@@ -314,9 +321,12 @@ fn all_answers(ctx: &Context, pred: Pred) -> Option<Vec<Term>> {
                 std::ops::ControlFlow::Break(())
             }
         }
-    })
-    .ok()?;
-    ground.then_some(out)
+    });
+    match solved {
+        Ok(_) => Ok(ground.then_some(out)),
+        Err(e @ KbError::LimitReached { .. }) => Err(e.into()),
+        Err(_) => Ok(None),
+    }
 }
 
 fn root_task(ctx: &Context) -> Result<Term> {
@@ -362,11 +372,15 @@ pub fn problem_of(ctx: &Context) -> Result<Problem> {
 }
 
 /// Plans the pill domain over a context holding the domain knowledge, the
-/// case and the grid.
+/// case and the grid. The knowledge base's queries for the planning input
+/// run under `options.knowledge_limits()`, and their time counts against
+/// the search's.
 pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<Plan> {
-    let input = planning_input(domain, ctx);
+    let started = std::time::Instant::now();
+    let input = planning_input(domain, ctx, &options.knowledge_limits())?;
     let problem = problem_of(ctx)?;
-    let outcome = plan(&input.domain, &problem, input.state, options);
+    let options = options.after(started.elapsed());
+    let outcome = plan(&input.domain, &problem, input.state, &options);
     outcome
         .plans
         .into_iter()
@@ -437,12 +451,14 @@ pub fn plan_case(domain: &Domain, ctx: &Context, options: &Options) -> Result<Pi
 }
 
 /// The plan for the case in `ctx`, and for each other value of the deciding
-/// preference the plan in a child context where that preference is replaced.
+/// preference the plan in a child context where that preference is replaced,
+/// all within the one time limit of `options`.
 pub fn plan_with_alternatives(
     domain: &Domain,
     ctx: &Arc<Context>,
     options: &Options,
 ) -> Result<PillPlans> {
+    let started = std::time::Instant::now();
     let case = case_name(ctx);
     let prefs = deciding_preferences(ctx);
     let main = plan_case(domain, ctx, options)?;
@@ -470,7 +486,8 @@ pub fn plan_with_alternatives(
                 case: case.clone(),
                 preference: Some((*label, value)),
                 deciding: Some(replaced),
-                plan: plan_pills(domain, &child, options)?,
+                // Every plan shares the one time limit.
+                plan: plan_pills(domain, &child, &options.after(started.elapsed()))?,
             });
         }
     }

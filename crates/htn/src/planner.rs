@@ -61,6 +61,28 @@ impl Default for Options {
 }
 
 impl Options {
+    /// The limits of the knowledge base's own queries made for a plan (the
+    /// pill binding's rules the kb answers before the search): the search's
+    /// time, proof steps and memory, and the kb's defaults for the rest.
+    pub fn knowledge_limits(&self) -> candor_kb::Limits {
+        let kb = candor_kb::Limits::default();
+        candor_kb::Limits {
+            time: self.max_time.unwrap_or(kb.time),
+            steps: self.max_proof_steps.min(kb.steps),
+            memory: self.max_memory.unwrap_or(kb.memory),
+            ..kb
+        }
+    }
+
+    /// These options with `spent` taken off the time limit, for the search
+    /// that follows work done under the same limit.
+    pub fn after(&self, spent: Duration) -> Options {
+        Options {
+            max_time: self.max_time.map(|t| t.saturating_sub(spent)),
+            ..self.clone()
+        }
+    }
+
     /// A budget for one search under these limits, starting now.
     pub fn budget(&self) -> Budget {
         Budget::new(

@@ -122,7 +122,7 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
          (isa Sinemet Medication) (takenBeforeActivity Sinemet)
          (prefers user (medicationBeforeActivityBy Sinemet 0))",
     );
-    let input = planning_input(&pill.domain, &ctx);
+    let input = planning_input(&pill.domain, &ctx, &candor_kb::Limits::default()).unwrap();
     let (domain, state) = (&input.domain, &input.state);
     // One answer table for every question, as in a search.
     let tables = candor_htn::tables::Tables::for_domain(domain);
@@ -219,4 +219,24 @@ fn no_root_task_and_no_plan_are_typed_errors() {
         err.to_string(),
         "the knowledge base names no (htnRootTask …)"
     );
+}
+
+/// A case rule whose answers grow for ever, asked by the knowledge base
+/// before the search, stops at the caller's limit with the kb's error
+/// naming the rule, instead of running on under the planner's own prover.
+#[test]
+fn a_growing_case_rule_stops_at_the_callers_limit_naming_the_rule() {
+    let (pill, ctx) = case("(<- (maxPerDay ?m ?n) (maxPerDay ?m ?k) (sum ?k 1 ?n))");
+    let options = Options {
+        max_proof_steps: 100_000,
+        ..Options::default()
+    };
+    match plan_pills(&pill.domain, &ctx, &options) {
+        Err(candor_htn::HtnError::Kb(candor_kb::KbError::LimitReached {
+            limit: candor_kb::Limit::Steps(100_000),
+            growing: Some(rule),
+            ..
+        })) => assert!(rule.starts_with("maxPerDay at <test>"), "{rule}"),
+        other => panic!("expected the step limit naming maxPerDay, got {other:?}"),
+    }
 }
