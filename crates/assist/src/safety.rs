@@ -6,8 +6,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use candor_kb::{
-    read_knowledge, read_term, Context, Item, KbError, KnowledgeDir, Pred, Source, Statement,
-    Symbol, Term,
+    read_knowledge, Context, Item, KbError, KnowledgeDir, Pred, Source, Statement, Symbol, Term,
 };
 
 use crate::error::AssistError;
@@ -32,6 +31,13 @@ pub struct SafetyGuard {
     rules: Vec<Item>,
     /// The vocabulary and medication rules, for grids that lack them.
     domain: Vec<Item>,
+    /// A predicate the domain's rules define: a grid with rules for it has
+    /// the domain's rules already.
+    domain_rule: Option<Pred>,
+    /// `(P KIND MED A B)`: something wrong with the whole organizer.
+    problem: Symbol,
+    /// `(P KIND MED DAY SLOT)`: a broken prescription constraint.
+    violation: Symbol,
 }
 
 /// The role, in a knowledge folder's `manifest.krf`, of the constraint rules.
@@ -61,25 +67,42 @@ impl SafetyGuard {
             }
             Ok(items)
         };
+        let domain = read(PRESCRIPTION_ROLE)?;
+        let mut known = Context::new();
+        for item in &domain {
+            if let Statement::Fact(fact) = &item.statement {
+                if fact.functor().map(|f| f.as_str()) == Some(GRID_PREDICATE) {
+                    known.assert(fact.clone(), Source::labelled(item.source.as_str()))?;
+                }
+            }
+        }
+        let names = grid_predicates(&known);
         Ok(SafetyGuard {
             rules: read(SAFETY_ROLE)?,
-            domain: read(PRESCRIPTION_ROLE)?,
+            domain_rule: domain.iter().find_map(|item| match &item.statement {
+                Statement::Rule(rule) => Some(rule.pred()),
+                Statement::Fact(_) => None,
+            }),
+            domain,
+            problem: grid_predicate(&names, "organizerCheck")?,
+            violation: grid_predicate(&names, "brokenConstraint")?,
         })
     }
 
     /// The prescription constraints the organizer `grid` breaks now.
     pub fn violations(&self, grid: &Arc<Context>) -> Result<Vec<Violation>, AssistError> {
         let view = self.view(grid)?;
-        Self::violations_in(&view)
+        self.violations_in(&view)
     }
 
     /// Fails with the violations that following `hint` would add to `grid`.
     pub fn check(&self, grid: &Arc<Context>, hint: &Term) -> Result<(), AssistError> {
         let before = Arc::new(self.view(grid)?);
-        let known = Self::violations_in(&before)?;
+        let known = self.violations_in(&before)?;
         let mut after = Context::child(&before);
         apply(&mut after, hint)?;
-        let added: Vec<Violation> = Self::violations_in(&after)?
+        let added: Vec<Violation> = self
+            .violations_in(&after)?
             .into_iter()
             .filter(|v| !known.contains(v))
             .collect();
@@ -96,16 +119,11 @@ impl SafetyGuard {
     /// The grid with the constraint rules, and the domain rules if it lacks them.
     fn view(&self, grid: &Arc<Context>) -> Result<Context, AssistError> {
         let mut view = Context::child(grid);
-        let before_activity = Pred {
-            name: Symbol::new("beforeActivity"),
-            arity: 4,
-        };
-        let items = self.rules.iter().chain(
-            (!grid.has_rules_for(before_activity))
-                .then_some(&self.domain)
-                .into_iter()
-                .flatten(),
-        );
+        let lacks_domain = self.domain_rule.is_some_and(|p| !grid.has_rules_for(p));
+        let items = self
+            .rules
+            .iter()
+            .chain(lacks_domain.then_some(&self.domain).into_iter().flatten());
         for item in items {
             match &item.statement {
                 Statement::Fact(fact) => {
@@ -124,16 +142,17 @@ impl SafetyGuard {
     /// there is none.
     pub fn problems(&self, grid: &Arc<Context>) -> Result<Vec<Term>, AssistError> {
         let view = self.view(grid)?;
-        let goal = read_term("(organizerProblem ?kind ?med ?a ?b)", "<safety>")?;
+        let vars = ["kind", "med", "a", "b"];
+        let goal = Term::app(self.problem.as_str(), vars.map(Term::var));
         let mut found: Vec<Term> = view
             .query(&goal)?
             .into_iter()
             .filter_map(|a| {
-                let parts = ["kind", "med", "a", "b"].map(|v| a.binding(v).cloned());
+                let parts = vars.map(|v| a.binding(v).cloned());
                 let [Some(k), Some(m), Some(x), Some(y)] = parts else {
                     return None;
                 };
-                Some(Term::app("organizerProblem", [k, m, x, y]))
+                Some(Term::app(self.problem.as_str(), [k, m, x, y]))
             })
             .collect();
         found.sort_by_key(|t| t.to_string());
@@ -141,18 +160,19 @@ impl SafetyGuard {
         Ok(found)
     }
 
-    fn violations_in(view: &Context) -> Result<Vec<Violation>, AssistError> {
-        let goal = read_term("(violation ?kind ?med ?day ?slot)", "<safety>")?;
+    fn violations_in(&self, view: &Context) -> Result<Vec<Violation>, AssistError> {
+        let vars = ["kind", "med", "day", "slot"];
+        let goal = Term::app(self.violation.as_str(), vars.map(Term::var));
         let mut found: Vec<Violation> = view
             .query(&goal)?
             .into_iter()
             .filter_map(|a| {
-                let parts = ["kind", "med", "day", "slot"].map(|v| a.binding(v).cloned());
+                let parts = vars.map(|v| a.binding(v).cloned());
                 let [Some(k), Some(m), Some(d), Some(s)] = parts else {
                     return None;
                 };
                 Some(Violation {
-                    fact: Term::app("violation", [k, m, d, s]),
+                    fact: Term::app(self.violation.as_str(), [k, m, d, s]),
                 })
             })
             .collect();
@@ -161,9 +181,77 @@ impl SafetyGuard {
     }
 }
 
+/// The knowledge's names for the organizer's predicates: `(gridPredicate
+/// ROLE PREDICATE)` facts (in the pill-sorting folder, `vocabulary.krf`), so
+/// that the code knows the roles and the knowledge the names.
+pub const GRID_PREDICATE: &str = "gridPredicate";
+
+/// The organizer's predicates, by the role the Hint Engine knows them by.
+struct GridNames {
+    /// `(P MED DAY SLOT)`: the compartment holds at least one pill of MED.
+    present: Symbol,
+    /// `(P MED DAY SLOT N)`: how many, written whenever there are two or more.
+    counted: Symbol,
+    /// `(P MED DAY SLOT N)`: how many it holds, derived from the two above.
+    held: Symbol,
+    /// `(P DAY INDEX)`: a day's index in plan steps.
+    day_index: Symbol,
+    /// `(P SLOT INDEX)`: a slot's index in plan steps.
+    slot_index: Symbol,
+    /// `(P STEP EFFECT)`: whether a plan step adds or removes a pill.
+    step_effect: Symbol,
+}
+
+impl GridNames {
+    /// Reads the names from the `gridPredicate` facts visible in `kb`.
+    fn of(kb: &Context) -> Result<GridNames, AssistError> {
+        let names = grid_predicates(kb);
+        let name = |role| grid_predicate(&names, role);
+        Ok(GridNames {
+            present: name("present")?,
+            counted: name("counted")?,
+            held: name("held")?,
+            day_index: name("dayNumber")?,
+            slot_index: name("slotNumber")?,
+            step_effect: name("stepEffect")?,
+        })
+    }
+}
+
+/// Every `(gridPredicate ROLE PREDICATE)` visible in `kb`, as (role, predicate).
+fn grid_predicates(kb: &Context) -> Vec<(Symbol, Symbol)> {
+    let mut names = Vec::new();
+    let _ = kb.for_each_fact(
+        Pred {
+            name: Symbol::new(GRID_PREDICATE),
+            arity: 2,
+        },
+        &[],
+        &mut |_, fact| {
+            if let [Term::Sym(role), Term::Sym(pred)] = fact.args() {
+                names.push((*role, *pred));
+            }
+            std::ops::ControlFlow::Continue(())
+        },
+    );
+    names
+}
+
+/// The predicate the knowledge gives `role`.
+fn grid_predicate(names: &[(Symbol, Symbol)], role: &str) -> Result<Symbol, AssistError> {
+    names
+        .iter()
+        .find(|(r, _)| r.as_str() == role)
+        .map(|(_, p)| *p)
+        .ok_or_else(|| AssistError::Model {
+            file: "the organizer's knowledge".into(),
+            what: format!("no ({GRID_PREDICATE} {role} PREDICATE) fact"),
+        })
+}
+
 /// Applies a plan step such as `(addPill MED DAY SLOT)` or `(removePill MED
 /// DAY SLOT)`, with grid indexes, to the organizer in `kb`. What a step does
-/// is the knowledge's `(gridAction STEP add|remove)`.
+/// is the knowledge's step effect (`gridAction`: add or remove).
 pub fn apply(kb: &mut Context, hint: &Term) -> Result<(), AssistError> {
     let not_action = || AssistError::NotAnAction { hint: hint.clone() };
     let (Some(kind), [Term::Sym(med), Term::Int(day), Term::Int(slot)]) =
@@ -171,40 +259,66 @@ pub fn apply(kb: &mut Context, hint: &Term) -> Result<(), AssistError> {
     else {
         return Err(not_action());
     };
+    let names = GridNames::of(kb)?;
     let answer = |goal: Term, var: &str| -> Result<Option<Term>, AssistError> {
         Ok(kb
             .first_answer(&goal)?
             .and_then(|a| a.binding(var).cloned()))
     };
     let effect = answer(
-        Term::app("gridAction", [Term::Sym(kind), Term::var("effect")]),
+        Term::app(
+            names.step_effect.as_str(),
+            [Term::Sym(kind), Term::var("effect")],
+        ),
         "effect",
     )?
     .ok_or_else(not_action)?;
-    let name_of = |pred: &str, index: i64| {
+    let name_of = |pred: Symbol, index: i64| {
         answer(
-            Term::app(pred, [Term::var("name"), Term::Int(index)]),
+            Term::app(pred.as_str(), [Term::var("name"), Term::Int(index)]),
             "name",
         )
     };
-    let (Some(Term::Sym(day)), Some(Term::Sym(slot))) =
-        (name_of("dayIndex", *day)?, name_of("slotIndex", *slot)?)
-    else {
+    let (Some(Term::Sym(day)), Some(Term::Sym(slot))) = (
+        name_of(names.day_index, *day)?,
+        name_of(names.slot_index, *slot)?,
+    ) else {
         return Err(not_action());
     };
-    let held = pill_count(kb, *med, day, slot)?;
+    let held = count_in(kb, &names, *med, day, slot)?;
     let count = match effect.as_sym().map(|e| e.as_str()) {
         Some("add") => held + 1,
         Some("remove") if held > 0 => held - 1,
         _ => return Err(not_action()),
     };
-    set_pill_count(kb, *med, day, slot, count, Source::labelled("Observed"))
+    write_count(
+        kb,
+        &names,
+        [*med, day, slot],
+        count,
+        Source::labelled("Observed"),
+    )
 }
 
 /// How many pills of `med` the compartment `day` `slot` holds in `kb`.
-pub fn pill_count(kb: &Context, med: Symbol, day: Symbol, slot: Symbol) -> Result<u32, KbError> {
+pub fn pill_count(
+    kb: &Context,
+    med: Symbol,
+    day: Symbol,
+    slot: Symbol,
+) -> Result<u32, AssistError> {
+    count_in(kb, &GridNames::of(kb)?, med, day, slot)
+}
+
+fn count_in(
+    kb: &Context,
+    names: &GridNames,
+    med: Symbol,
+    day: Symbol,
+    slot: Symbol,
+) -> Result<u32, AssistError> {
     let goal = Term::app(
-        "pillsIn",
+        names.held.as_str(),
         [
             Term::Sym(med),
             Term::Sym(day),
@@ -224,8 +338,8 @@ pub fn pill_count(kb: &Context, med: Symbol, day: Symbol, slot: Symbol) -> Resul
 }
 
 /// Makes `kb` hold `count` pills of `med` in the compartment `day` `slot`:
-/// `(pillAt MED DAY SLOT)` for one or more, with `(pillCount MED DAY SLOT N)`
-/// for two or more.
+/// the knowledge's "present" fact (`pillAt`) for one or more, with its
+/// "counted" fact (`pillCount … N`) for two or more.
 pub fn set_pill_count(
     kb: &mut Context,
     med: Symbol,
@@ -234,13 +348,24 @@ pub fn set_pill_count(
     count: u32,
     source: Source,
 ) -> Result<(), AssistError> {
-    let cell = [Term::Sym(med), Term::Sym(day), Term::Sym(slot)];
-    let present = Term::app("pillAt", cell.clone());
+    let names = GridNames::of(kb)?;
+    write_count(kb, &names, [med, day, slot], count, source)
+}
+
+fn write_count(
+    kb: &mut Context,
+    names: &GridNames,
+    cell: [Symbol; 3],
+    count: u32,
+    source: Source,
+) -> Result<(), AssistError> {
+    let cell = cell.map(Term::Sym);
+    let present = Term::app(names.present.as_str(), cell.clone());
     kb.retract(&present);
     let mut counted = Vec::new();
     let _ = kb.for_each_fact(
         Pred {
-            name: Symbol::new("pillCount"),
+            name: names.counted,
             arity: 4,
         },
         &[(0, &cell[0]), (1, &cell[1]), (2, &cell[2])],
@@ -258,7 +383,7 @@ pub fn set_pill_count(
     if count >= 2 {
         let mut args = cell.to_vec();
         args.push(Term::Int(i64::from(count)));
-        kb.assert(Term::app("pillCount", args), source)?;
+        kb.assert(Term::app(names.counted.as_str(), args), source)?;
     }
     Ok(())
 }

@@ -297,3 +297,44 @@ fn a_medication_taken_at_two_times_may_go_at_either() {
         "{err}"
     );
 }
+
+/// The organizer's predicates are the knowledge's `gridPredicate` facts:
+/// renamed there, the Hint Engine reads and writes the new names.
+#[test]
+fn the_organizers_predicates_are_named_by_the_knowledge() {
+    let mut kb = Context::new();
+    kb.load_str(
+        "(gridPredicate present holds) (gridPredicate counted holdsMany)
+         (gridPredicate held heldIn) (gridPredicate dayNumber dayNo)
+         (gridPredicate slotNumber slotNo) (gridPredicate stepEffect does)
+         (<- (heldIn ?m ?d ?s ?n) (holdsMany ?m ?d ?s ?n))
+         (<- (heldIn ?m ?d ?s 1) (holds ?m ?d ?s))
+         (dayNo Monday 1) (slotNo noon 1) (does put add)",
+        "<renamed>",
+    )
+    .unwrap();
+    let step = t("(put Aspirin 1 1)");
+    candor_assist::apply(&mut kb, &step).unwrap();
+    candor_assist::apply(&mut kb, &step).unwrap();
+    for fact in [
+        "(holds Aspirin Monday noon)",
+        "(holdsMany Aspirin Monday noon 2)",
+    ] {
+        assert!(kb.first_answer(&t(fact)).unwrap().is_some(), "{fact}");
+    }
+    let (aspirin, monday, noon) = (
+        candor_kb::Symbol::new("Aspirin"),
+        candor_kb::Symbol::new("Monday"),
+        candor_kb::Symbol::new("noon"),
+    );
+    assert_eq!(
+        candor_assist::pill_count(&kb, aspirin, monday, noon).unwrap(),
+        2
+    );
+    let err = candor_assist::pill_count(&Context::new(), aspirin, monday, noon).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("no (gridPredicate present PREDICATE) fact"),
+        "{err}"
+    );
+}

@@ -619,34 +619,26 @@ const BELOW_THE_AGENT: &[&str] = &[
 const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
     // 1 in crates/analogy
     ("analogy", &["sageAssimilationThreshold"]),
-    // 24 in crates/assist
+    // 16 in crates/assist
     (
         "assist",
         &[
             "assistanceLevel",
-            "beforeActivity",
-            "dayIndex",
             "errors",
             "errorsAfterHint",
             "escalateAfterSeconds",
             "fadeAfterStepsRightAlone",
             "focusActionType",
             "gazeAt",
-            "gridAction",
+            "gridPredicate",
             "helpRequests",
             "hesitationSeconds",
             "needCue",
             "needLevel",
-            "organizerProblem",
-            "pillAt",
-            "pillCount",
-            "pillsIn",
             "progressRate",
             "provides",
             "secondsSinceProgress",
-            "slotIndex",
             "taskProgress",
-            "violation",
         ],
     ),
     // 2 in crates/commonsense
