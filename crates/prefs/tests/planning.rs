@@ -23,7 +23,7 @@ fn the_first_hint_of_a_new_week_follows_the_corrected_preference() {
     let pill = load_pill_domain(Path::new(DOMAIN)).unwrap();
     let knowledge = Arc::new(pill.knowledge.clone());
     let mut reasoner = Reasoner::new(
-        PrefsKnowledge::from_context(knowledge.clone()).unwrap(),
+        PrefsKnowledge::load_dir(DOMAIN).unwrap(),
         MemoryStore::new(),
     );
     reasoner.learn(&levodopa_correction("ann")).unwrap();
@@ -53,7 +53,7 @@ fn the_planner_sorts_in_the_order_the_first_placements_show() {
     let pill = load_pill_domain(Path::new(DOMAIN)).unwrap();
     let knowledge = Arc::new(pill.knowledge.clone());
     let mut reasoner = Reasoner::new(
-        PrefsKnowledge::from_context(knowledge.clone()).unwrap(),
+        PrefsKnowledge::load_dir(DOMAIN).unwrap(),
         MemoryStore::new(),
     );
     let placed = |med: &str, day: &str| Placement {
