@@ -76,7 +76,7 @@ impl SafetyGuard {
                 }
             }
         }
-        let names = grid_predicates(&known);
+        let names = known.symbol_pairs(GRID_PREDICATE);
         Ok(SafetyGuard {
             rules: read(SAFETY_ROLE)?,
             domain_rule: domain.iter().find_map(|item| match &item.statement {
@@ -205,7 +205,7 @@ struct GridNames {
 impl GridNames {
     /// Reads the names from the `gridPredicate` facts visible in `kb`.
     fn of(kb: &Context) -> Result<GridNames, AssistError> {
-        let names = grid_predicates(kb);
+        let names = kb.symbol_pairs(GRID_PREDICATE);
         let name = |role| grid_predicate(&names, role);
         Ok(GridNames {
             present: name("present")?,
@@ -216,25 +216,6 @@ impl GridNames {
             step_effect: name("stepEffect")?,
         })
     }
-}
-
-/// Every `(gridPredicate ROLE PREDICATE)` visible in `kb`, as (role, predicate).
-fn grid_predicates(kb: &Context) -> Vec<(Symbol, Symbol)> {
-    let mut names = Vec::new();
-    let _ = kb.for_each_fact(
-        Pred {
-            name: Symbol::new(GRID_PREDICATE),
-            arity: 2,
-        },
-        &[],
-        &mut |_, fact| {
-            if let [Term::Sym(role), Term::Sym(pred)] = fact.args() {
-                names.push((*role, *pred));
-            }
-            std::ops::ControlFlow::Continue(())
-        },
-    );
-    names
 }
 
 /// The predicate the knowledge gives `role`.

@@ -717,17 +717,8 @@ const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
             "weightedSource",
         ],
     ),
-    // 5 in crates/htn
-    (
-        "htn",
-        &[
-            "decidingPreference",
-            "defdomain",
-            "htnRootTask",
-            "preferenceValue",
-            "prefers",
-        ],
-    ),
+    // 2 in crates/htn
+    ("htn", &["defdomain", "planningPredicate"]),
     // 2 in crates/kb
     ("kb", &["knowledgeFile", "word"]),
     // 21 in crates/prefs

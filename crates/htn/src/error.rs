@@ -94,8 +94,19 @@ pub enum HtnError {
     #[error("{0}")]
     NoPlan(crate::limits::StopReason),
     /// The knowledge base names no root task to plan.
-    #[error("the knowledge base names no (htnRootTask …)")]
-    NoRootTask,
+    #[error("the knowledge base names no root task: no ({predicate} TASK) fact")]
+    NoRootTask {
+        /// The predicate that names it (`planningPredicate rootTask`).
+        predicate: String,
+    },
+    /// The knowledge lacks a name the pill binding reads.
+    #[error(
+        "the knowledge names no (planningPredicate {role} PREDICATE), which the pill binding reads"
+    )]
+    MissingBinding {
+        /// The role.
+        role: String,
+    },
     /// Arithmetic or a function that cannot be evaluated at planning time.
     #[error("cannot evaluate {expr}: {why}")]
     Eval {

@@ -329,9 +329,47 @@ fn all_answers(ctx: &Context, pred: Pred, limits: &Limits) -> Result<Option<Vec<
     }
 }
 
-fn root_task(ctx: &Context) -> Result<Term> {
+/// The knowledge's names for what the binding reads: `(planningPredicate
+/// ROLE PREDICATE)` facts (in the pill-sorting folder, `vocabulary.krf`), so
+/// that the code knows the roles and the knowledge the names.
+pub const PLANNING_PREDICATE: &str = "planningPredicate";
+
+/// The predicates the binding reads, by role.
+struct BindingNames {
+    /// `(P TASK)`: the task a case is planned for.
+    root_task: Symbol,
+    /// `(P F LABEL)`: preferences `(F … VALUE)` that decide a plan, named LABEL in it.
+    deciding: Symbol,
+    /// `(P F VALUE)`: a value a deciding preference may take.
+    choice: Symbol,
+    /// `(P PERSON PREFERENCE)`: a preference the person holds.
+    preferred: Symbol,
+}
+
+impl BindingNames {
+    fn of(ctx: &Context) -> Result<BindingNames> {
+        let names = ctx.symbol_pairs(PLANNING_PREDICATE);
+        let name = |role: &str| {
+            names
+                .iter()
+                .find(|(r, _)| r.as_str() == role)
+                .map(|(_, p)| *p)
+                .ok_or_else(|| HtnError::MissingBinding {
+                    role: role.to_string(),
+                })
+        };
+        Ok(BindingNames {
+            root_task: name("rootTask")?,
+            deciding: name("deciding")?,
+            choice: name("choice")?,
+            preferred: name("preferred")?,
+        })
+    }
+}
+
+fn root_task(ctx: &Context, names: &BindingNames) -> Result<Term> {
     let pred = Pred {
-        name: Symbol::new("htnRootTask"),
+        name: names.root_task,
         arity: 1,
     };
     let mut found = None;
@@ -339,7 +377,9 @@ fn root_task(ctx: &Context) -> Result<Term> {
         found = Some(t.args()[0].clone());
         std::ops::ControlFlow::Break(())
     });
-    found.ok_or(HtnError::NoRootTask)
+    found.ok_or(HtnError::NoRootTask {
+        predicate: names.root_task.as_str().to_string(),
+    })
 }
 
 fn case_name(ctx: &Context) -> String {
@@ -357,7 +397,7 @@ fn case_name(ctx: &Context) -> String {
 
 /// The problem for a context: its root task, from its facts.
 pub fn problem_of(ctx: &Context) -> Result<Problem> {
-    let task = root_task(ctx)?;
+    let task = root_task(ctx, &BindingNames::of(ctx)?)?;
     Ok(Problem {
         name: case_name(ctx),
         domain: "pill-sorting".into(),
@@ -390,13 +430,13 @@ pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<P
 
 /// The person's deciding-preference facts: `(prefers user (F … v))` for
 /// every `(decidingPreference F label)`, with the label.
-fn deciding_preferences(ctx: &Context) -> Vec<(Term, Symbol, Symbol)> {
+fn deciding_preferences(ctx: &Context, names: &BindingNames) -> Vec<(Term, Symbol, Symbol)> {
     let deciding = Pred {
-        name: Symbol::new("decidingPreference"),
+        name: names.deciding,
         arity: 2,
     };
     let prefers = Pred {
-        name: Symbol::new("prefers"),
+        name: names.preferred,
         arity: 2,
     };
     let mut kinds = Vec::new();
@@ -418,9 +458,9 @@ fn deciding_preferences(ctx: &Context) -> Vec<(Term, Symbol, Symbol)> {
     out
 }
 
-fn values_of(ctx: &Context, kind: Symbol) -> Vec<Term> {
+fn values_of(ctx: &Context, names: &BindingNames, kind: Symbol) -> Vec<Term> {
     let pred = Pred {
-        name: Symbol::new("preferenceValue"),
+        name: names.choice,
         arity: 2,
     };
     let mut out = Vec::new();
@@ -439,7 +479,8 @@ fn value_of(fact: &Term) -> Option<Term> {
 /// The plan for the case in `ctx` under the person's preferences, named
 /// with the deciding preference it was made under.
 pub fn plan_case(domain: &Domain, ctx: &Context, options: &Options) -> Result<PillPlan> {
-    let deciding = deciding_preferences(ctx).into_iter().next();
+    let names = BindingNames::of(ctx)?;
+    let deciding = deciding_preferences(ctx, &names).into_iter().next();
     Ok(PillPlan {
         case: case_name(ctx),
         preference: deciding
@@ -460,12 +501,13 @@ pub fn plan_with_alternatives(
 ) -> Result<PillPlans> {
     let started = std::time::Instant::now();
     let case = case_name(ctx);
-    let prefs = deciding_preferences(ctx);
+    let names = BindingNames::of(ctx)?;
+    let prefs = deciding_preferences(ctx, &names);
     let main = plan_case(domain, ctx, options)?;
     let mut alternatives = Vec::new();
     if let Some((fact, kind, label)) = prefs.first() {
         let current = value_of(fact);
-        for value in values_of(ctx, *kind) {
+        for value in values_of(ctx, &names, *kind) {
             if Some(&value) == current.as_ref() {
                 continue;
             }
@@ -477,7 +519,7 @@ pub fn plan_with_alternatives(
                 *last = value.clone();
             }
             let replaced = Term::list([
-                Term::sym("prefers"),
+                Term::Sym(names.preferred),
                 fact.args()[0].clone(),
                 Term::list(items),
             ]);

@@ -214,10 +214,10 @@ fn no_root_task_and_no_plan_are_typed_errors() {
     }
     ctx.retract(&candor_kb::read_term("(htnRootTask (sortAllMedications))", "t").unwrap());
     let err = plan_pills(&pill.domain, &ctx, &Options::default()).unwrap_err();
-    assert!(matches!(err, HtnError::NoRootTask), "{err}");
+    assert!(matches!(err, HtnError::NoRootTask { .. }), "{err}");
     assert_eq!(
         err.to_string(),
-        "the knowledge base names no (htnRootTask …)"
+        "the knowledge base names no root task: no (htnRootTask TASK) fact"
     );
 }
 
@@ -239,4 +239,56 @@ fn a_growing_case_rule_stops_at_the_callers_limit_naming_the_rule() {
         })) => assert!(rule.starts_with("maxPerDay at <test>"), "{rule}"),
         other => panic!("expected the step limit naming maxPerDay, got {other:?}"),
     }
+}
+
+/// What the binding reads is named by the knowledge's `planningPredicate`
+/// facts: renamed there, the case is planned from the new names, and a
+/// missing one is an error naming its role.
+#[test]
+fn the_bindings_predicates_are_named_by_the_knowledge() {
+    let (pill, mut ctx) = case("");
+    let renamed = [
+        ("rootTask", "htnRootTask", "startWith"),
+        ("deciding", "decidingPreference", "decides"),
+        ("choice", "preferenceValue", "mayBe"),
+        ("preferred", "prefers", "wants"),
+    ];
+    let mut rewritten = String::new();
+    for (role, old, new) in renamed {
+        let binding = format!("(planningPredicate {role} {old})");
+        assert!(
+            ctx.retract(&candor_kb::read_term(&binding, "t").unwrap()),
+            "{binding}"
+        );
+        rewritten += &format!("(planningPredicate {role} {new})\n");
+    }
+    rewritten += "(startWith (sortAllMedications))
+        (decides medicationBeforeActivityBy beforeActivity)
+        (mayBe medicationBeforeActivityBy 0) (mayBe medicationBeforeActivityBy 1)
+        (wants user (medicationBeforeActivityBy Levodopa 1))";
+    ctx.load_str(&rewritten, "<renamed>").unwrap();
+    let plans = plan_with_alternatives(&pill.domain, &Arc::new(ctx), &Options::default()).unwrap();
+    let lines = plans.lines();
+    assert_eq!(lines.len(), 2, "{lines:?}");
+    assert!(
+        lines[0].starts_with("(planFor state8 ((preference beforeActivity 1))"),
+        "{lines:?}"
+    );
+    assert!(
+        plans.alternatives[0]
+            .deciding
+            .as_ref()
+            .is_some_and(|d| d.to_string().starts_with("(wants user")),
+        "{:?}",
+        plans.alternatives[0].deciding
+    );
+    let (pill, mut ctx) = case("");
+    ctx.retract(&candor_kb::read_term("(planningPredicate choice preferenceValue)", "t").unwrap());
+    let err =
+        plan_with_alternatives(&pill.domain, &Arc::new(ctx), &Options::default()).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("(planningPredicate choice PREDICATE)"),
+        "{err}"
+    );
 }

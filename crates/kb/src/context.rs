@@ -444,6 +444,24 @@ impl Context {
             || self.parent.as_ref().is_some_and(|p| p.has_rules_for(pred))
     }
 
+    /// The visible `(name A B)` facts whose two arguments are symbols, as
+    /// (A, B) pairs in store order: how knowledge gives code a table of names,
+    /// such as `(gridPredicate present pillAt)`.
+    pub fn symbol_pairs(&self, name: &str) -> Vec<(Symbol, Symbol)> {
+        let mut pairs = Vec::new();
+        let pred = Pred {
+            name: Symbol::new(name),
+            arity: 2,
+        };
+        let _ = self.for_each_fact(pred, &[], &mut |_, fact| {
+            if let [Term::Sym(a), Term::Sym(b)] = fact.args() {
+                pairs.push((*a, *b));
+            }
+            ControlFlow::Continue(())
+        });
+        pairs
+    }
+
     /// Calls `visit` with each visible fact of `pred` whose arguments at the
     /// given positions equal the given terms.
     pub fn for_each_fact(
