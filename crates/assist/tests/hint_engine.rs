@@ -253,13 +253,9 @@ fn a_hint_that_is_no_action_is_an_error() {
 fn a_model_missing_its_timings_is_a_clear_error() {
     let dir = std::env::temp_dir().join(format!("candor-assist-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for file in [
-        "need.krf",
-        "safety.krf",
-        "vocabulary.krf",
-        "medication-rules.krf",
-    ] {
-        std::fs::copy(domain().join(file), dir.join(file)).unwrap();
+    for entry in std::fs::read_dir(domain()).unwrap() {
+        let path = entry.unwrap().path();
+        std::fs::copy(&path, dir.join(path.file_name().unwrap())).unwrap();
     }
     std::fs::write(
         dir.join("assistance.krf"),
@@ -298,6 +294,47 @@ fn a_medication_taken_at_two_times_may_go_at_either() {
         .to_string();
     assert!(
         err.contains("wrongTimeOfDay Metformin Monday noon"),
+        "{err}"
+    );
+}
+
+/// The organizer's predicates are the knowledge's `gridPredicate` facts:
+/// renamed there, the Hint Engine reads and writes the new names.
+#[test]
+fn the_organizers_predicates_are_named_by_the_knowledge() {
+    let mut kb = Context::new();
+    kb.load_str(
+        "(gridPredicate present holds) (gridPredicate counted holdsMany)
+         (gridPredicate held heldIn) (gridPredicate dayNumber dayNo)
+         (gridPredicate slotNumber slotNo) (gridPredicate stepEffect does)
+         (<- (heldIn ?m ?d ?s ?n) (holdsMany ?m ?d ?s ?n))
+         (<- (heldIn ?m ?d ?s 1) (holds ?m ?d ?s))
+         (dayNo Monday 1) (slotNo noon 1) (does put add)",
+        "<renamed>",
+    )
+    .unwrap();
+    let step = t("(put Aspirin 1 1)");
+    candor_assist::apply(&mut kb, &step).unwrap();
+    candor_assist::apply(&mut kb, &step).unwrap();
+    for fact in [
+        "(holds Aspirin Monday noon)",
+        "(holdsMany Aspirin Monday noon 2)",
+    ] {
+        assert!(kb.first_answer(&t(fact)).unwrap().is_some(), "{fact}");
+    }
+    let (aspirin, monday, noon) = (
+        candor_kb::Symbol::new("Aspirin"),
+        candor_kb::Symbol::new("Monday"),
+        candor_kb::Symbol::new("noon"),
+    );
+    assert_eq!(
+        candor_assist::pill_count(&kb, aspirin, monday, noon).unwrap(),
+        2
+    );
+    let err = candor_assist::pill_count(&Context::new(), aspirin, monday, noon).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("no (gridPredicate present PREDICATE) fact"),
         "{err}"
     );
 }

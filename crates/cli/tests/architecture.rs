@@ -619,34 +619,26 @@ const BELOW_THE_AGENT: &[&str] = &[
 const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
     // 1 in crates/analogy
     ("analogy", &["sageAssimilationThreshold"]),
-    // 24 in crates/assist
+    // 16 in crates/assist
     (
         "assist",
         &[
             "assistanceLevel",
-            "beforeActivity",
-            "dayIndex",
             "errors",
             "errorsAfterHint",
             "escalateAfterSeconds",
             "fadeAfterStepsRightAlone",
             "focusActionType",
             "gazeAt",
-            "gridAction",
+            "gridPredicate",
             "helpRequests",
             "hesitationSeconds",
             "needCue",
             "needLevel",
-            "organizerProblem",
-            "pillAt",
-            "pillCount",
-            "pillsIn",
             "progressRate",
             "provides",
             "secondsSinceProgress",
-            "slotIndex",
             "taskProgress",
-            "violation",
         ],
     ),
     // 2 in crates/commonsense
@@ -725,17 +717,8 @@ const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
             "weightedSource",
         ],
     ),
-    // 5 in crates/htn
-    (
-        "htn",
-        &[
-            "decidingPreference",
-            "defdomain",
-            "htnRootTask",
-            "preferenceValue",
-            "prefers",
-        ],
-    ),
+    // 2 in crates/htn
+    ("htn", &["defdomain", "planningPredicate"]),
     // 2 in crates/kb
     ("kb", &["knowledgeFile", "word"]),
     // 21 in crates/prefs

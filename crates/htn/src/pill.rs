@@ -7,7 +7,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use candor_kb::{Context, Pred, Source, Symbol, Term};
+use candor_kb::{Context, KbError, KnowledgeDir, Limits, Pred, Source, Symbol, Term};
 use rustc_hash::FxHashSet;
 
 use crate::compile::Compiler;
@@ -21,8 +21,11 @@ use crate::shop::read_shop;
 use crate::state::State;
 use crate::tables::{mentions, static_left_recursive};
 
-/// The HTN file inside a pill-sorting knowledge folder.
-pub const DOMAIN_FILE: &str = "sorting.shop";
+/// The role, in a knowledge folder's `manifest.krf`, of the SHOP domain file.
+pub const HTN_ROLE: &str = "htn";
+
+/// The role of the files whose facts and rules planning reasons over.
+pub const TASK_ROLE: &str = "task";
 
 /// A plan for one case under one value of the deciding preference.
 #[derive(Clone, Debug)]
@@ -100,13 +103,13 @@ impl PillPlans {
 pub struct PillDomain {
     /// The HTN, without the knowledge base's rules.
     pub domain: Domain,
-    /// The knowledge folder's `.krf` files, loaded.
+    /// The knowledge folder's task files, loaded.
     pub knowledge: Context,
 }
 
-/// Reads the HTN, `sorting.shop`, of a pill-sorting knowledge folder.
-pub fn load_task_network(dir: &Path) -> Result<Domain> {
-    let shop = dir.join(DOMAIN_FILE);
+/// Reads the HTN of a knowledge folder: the one file of [`HTN_ROLE`].
+pub fn load_task_network(dir: &KnowledgeDir) -> Result<Domain> {
+    let shop = dir.file(HTN_ROLE)?;
     let text = std::fs::read_to_string(&shop).map_err(|source| HtnError::Io {
         path: shop.display().to_string(),
         source,
@@ -125,23 +128,14 @@ pub fn load_task_network(dir: &Path) -> Result<Domain> {
     Ok(file.domains.remove(0))
 }
 
-/// Reads `sorting.shop` and every `.krf` file of a pill-sorting knowledge folder.
+/// Reads the HTN and the task's facts and rules (the files of
+/// [`TASK_ROLE`]) of a knowledge folder, through its manifest.
 pub fn load_pill_domain(dir: &Path) -> Result<PillDomain> {
-    let domain = load_task_network(dir)?;
-    let mut knowledge = Context::new();
-    let mut krf: Vec<_> = std::fs::read_dir(dir)
-        .map_err(|source| HtnError::Io {
-            path: dir.display().to_string(),
-            source,
-        })?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "krf"))
-        .collect();
-    krf.sort();
-    for path in krf {
-        knowledge.load_file(&path)?;
-    }
-    Ok(PillDomain { domain, knowledge })
+    let dir = KnowledgeDir::open(dir)?;
+    Ok(PillDomain {
+        domain: load_task_network(&dir)?,
+        knowledge: dir.context(&[TASK_ROLE])?,
+    })
 }
 
 /// The predicates planning in `domain` can ask about: those its operators and
@@ -261,13 +255,16 @@ pub struct PlanningInput {
 /// knowledge base, whose prover tables recursion, and its answers join the
 /// state as derived facts: the planner's own prover does not table recursion
 /// and would re-derive them, as deep as its depth limit, at every question.
-pub fn planning_input(domain: &Domain, ctx: &Context) -> PlanningInput {
+/// Those queries run under `limits`: a rule whose answers grow without end
+/// (`(<- (maxPerDay ?m ?n) (maxPerDay ?m ?k) (sum ?k 1 ?n))`) stops them
+/// with the kb's `LimitReached`, naming that rule.
+pub fn planning_input(domain: &Domain, ctx: &Context, limits: &Limits) -> Result<PlanningInput> {
     let relevant = relevant_preds(domain, ctx);
     let mut domain = with_rules(domain, ctx, &relevant);
     let mut facts = facts_of(ctx, &relevant);
     let mut known: FxHashSet<Term> = facts.iter().map(|(t, _)| t.clone()).collect();
     for pred in static_left_recursive(&domain) {
-        let Some(derived) = all_answers(ctx, pred) else {
+        let Some(derived) = all_answers(ctx, pred, limits)? else {
             continue;
         };
         domain.axioms.remove(&pred);
@@ -277,29 +274,33 @@ pub fn planning_input(domain: &Domain, ctx: &Context) -> PlanningInput {
             }
         }
     }
-    PlanningInput {
+    Ok(PlanningInput {
         domain,
         state: State::new(facts),
-    }
+    })
 }
 
-/// Every ground instance of `pred` the context proves; `None` when the
-/// question cannot be asked with every argument open, or gives an answer
-/// that is not ground.
-fn all_answers(ctx: &Context, pred: Pred) -> Option<Vec<Term>> {
+/// Every ground instance of `pred` the context proves within `limits`;
+/// `None` when the question cannot be asked with every argument open, or
+/// gives an answer that is not ground (the planner's prover asks it then);
+/// a limit reached is an error.
+fn all_answers(ctx: &Context, pred: Pred, limits: &Limits) -> Result<Option<Vec<Term>>> {
     let vars: Vec<Term> = (0..pred.arity)
         .map(|i| Term::var(&format!("a{i}")))
         .collect();
     let goal = Term::list(std::iter::once(Term::Sym(pred.name)).chain(vars.iter().cloned()));
-    let query = candor_kb::Query::new(&goal).ok()?;
+    let Ok(query) = candor_kb::Query::new(&goal) else {
+        return Ok(None);
+    };
     let options = candor_kb::QueryOptions {
         proofs: false,
         distinct: true,
+        limits: limits.clone(),
         ..candor_kb::QueryOptions::default()
     };
     let mut out = Vec::new();
     let mut ground = true;
-    ctx.solve(&query, &[], &options, &mut |answer| {
+    let solved = ctx.solve(&query, &[], &options, &mut |answer| {
         let args: Option<Vec<Term>> = (0..pred.arity)
             .map(|i| {
                 answer
@@ -320,14 +321,55 @@ fn all_answers(ctx: &Context, pred: Pred) -> Option<Vec<Term>> {
                 std::ops::ControlFlow::Break(())
             }
         }
-    })
-    .ok()?;
-    ground.then_some(out)
+    });
+    match solved {
+        Ok(_) => Ok(ground.then_some(out)),
+        Err(e @ KbError::LimitReached { .. }) => Err(e.into()),
+        Err(_) => Ok(None),
+    }
 }
 
-fn root_task(ctx: &Context) -> Result<Term> {
+/// The knowledge's names for what the binding reads: `(planningPredicate
+/// ROLE PREDICATE)` facts (in the pill-sorting folder, `vocabulary.krf`), so
+/// that the code knows the roles and the knowledge the names.
+pub const PLANNING_PREDICATE: &str = "planningPredicate";
+
+/// The predicates the binding reads, by role.
+struct BindingNames {
+    /// `(P TASK)`: the task a case is planned for.
+    root_task: Symbol,
+    /// `(P F LABEL)`: preferences `(F … VALUE)` that decide a plan, named LABEL in it.
+    deciding: Symbol,
+    /// `(P F VALUE)`: a value a deciding preference may take.
+    choice: Symbol,
+    /// `(P PERSON PREFERENCE)`: a preference the person holds.
+    preferred: Symbol,
+}
+
+impl BindingNames {
+    fn of(ctx: &Context) -> Result<BindingNames> {
+        let names = ctx.symbol_pairs(PLANNING_PREDICATE);
+        let name = |role: &str| {
+            names
+                .iter()
+                .find(|(r, _)| r.as_str() == role)
+                .map(|(_, p)| *p)
+                .ok_or_else(|| HtnError::MissingBinding {
+                    role: role.to_string(),
+                })
+        };
+        Ok(BindingNames {
+            root_task: name("rootTask")?,
+            deciding: name("deciding")?,
+            choice: name("choice")?,
+            preferred: name("preferred")?,
+        })
+    }
+}
+
+fn root_task(ctx: &Context, names: &BindingNames) -> Result<Term> {
     let pred = Pred {
-        name: Symbol::new("htnRootTask"),
+        name: names.root_task,
         arity: 1,
     };
     let mut found = None;
@@ -335,7 +377,9 @@ fn root_task(ctx: &Context) -> Result<Term> {
         found = Some(t.args()[0].clone());
         std::ops::ControlFlow::Break(())
     });
-    found.ok_or_else(|| HtnError::BadPlan("the knowledge base names no (htnRootTask …)".into()))
+    found.ok_or(HtnError::NoRootTask {
+        predicate: names.root_task.as_str().to_string(),
+    })
 }
 
 fn case_name(ctx: &Context) -> String {
@@ -353,7 +397,7 @@ fn case_name(ctx: &Context) -> String {
 
 /// The problem for a context: its root task, from its facts.
 pub fn problem_of(ctx: &Context) -> Result<Problem> {
-    let task = root_task(ctx)?;
+    let task = root_task(ctx, &BindingNames::of(ctx)?)?;
     Ok(Problem {
         name: case_name(ctx),
         domain: "pill-sorting".into(),
@@ -368,41 +412,31 @@ pub fn problem_of(ctx: &Context) -> Result<Problem> {
 }
 
 /// Plans the pill domain over a context holding the domain knowledge, the
-/// case and the grid.
+/// case and the grid. The knowledge base's queries for the planning input
+/// run under `options.knowledge_limits()`, and their time counts against
+/// the search's.
 pub fn plan_pills(domain: &Domain, ctx: &Context, options: &Options) -> Result<Plan> {
-    let input = planning_input(domain, ctx);
+    let started = std::time::Instant::now();
+    let input = planning_input(domain, ctx, &options.knowledge_limits())?;
     let problem = problem_of(ctx)?;
-    let outcome = plan(&input.domain, &problem, input.state, options);
-    match outcome.plans.into_iter().next() {
-        Some(p) => Ok(p),
-        None => Err(HtnError::BadPlan(outcome_message(
-            &outcome.deepest_failure,
-            outcome.limit_hit,
-        ))),
-    }
-}
-
-fn outcome_message(failure: &Option<String>, limit: bool) -> String {
-    let head = if limit {
-        "no plan within the limits"
-    } else {
-        "no plan"
-    };
-    match failure {
-        Some(f) => format!("{head}; deepest failure: {f}"),
-        None => head.into(),
-    }
+    let options = options.after(started.elapsed());
+    let outcome = plan(&input.domain, &problem, input.state, &options);
+    outcome
+        .plans
+        .into_iter()
+        .next()
+        .ok_or(HtnError::NoPlan(outcome.stop))
 }
 
 /// The person's deciding-preference facts: `(prefers user (F … v))` for
 /// every `(decidingPreference F label)`, with the label.
-fn deciding_preferences(ctx: &Context) -> Vec<(Term, Symbol, Symbol)> {
+fn deciding_preferences(ctx: &Context, names: &BindingNames) -> Vec<(Term, Symbol, Symbol)> {
     let deciding = Pred {
-        name: Symbol::new("decidingPreference"),
+        name: names.deciding,
         arity: 2,
     };
     let prefers = Pred {
-        name: Symbol::new("prefers"),
+        name: names.preferred,
         arity: 2,
     };
     let mut kinds = Vec::new();
@@ -424,9 +458,9 @@ fn deciding_preferences(ctx: &Context) -> Vec<(Term, Symbol, Symbol)> {
     out
 }
 
-fn values_of(ctx: &Context, kind: Symbol) -> Vec<Term> {
+fn values_of(ctx: &Context, names: &BindingNames, kind: Symbol) -> Vec<Term> {
     let pred = Pred {
-        name: Symbol::new("preferenceValue"),
+        name: names.choice,
         arity: 2,
     };
     let mut out = Vec::new();
@@ -445,7 +479,8 @@ fn value_of(fact: &Term) -> Option<Term> {
 /// The plan for the case in `ctx` under the person's preferences, named
 /// with the deciding preference it was made under.
 pub fn plan_case(domain: &Domain, ctx: &Context, options: &Options) -> Result<PillPlan> {
-    let deciding = deciding_preferences(ctx).into_iter().next();
+    let names = BindingNames::of(ctx)?;
+    let deciding = deciding_preferences(ctx, &names).into_iter().next();
     Ok(PillPlan {
         case: case_name(ctx),
         preference: deciding
@@ -457,19 +492,22 @@ pub fn plan_case(domain: &Domain, ctx: &Context, options: &Options) -> Result<Pi
 }
 
 /// The plan for the case in `ctx`, and for each other value of the deciding
-/// preference the plan in a child context where that preference is replaced.
+/// preference the plan in a child context where that preference is replaced,
+/// all within the one time limit of `options`.
 pub fn plan_with_alternatives(
     domain: &Domain,
     ctx: &Arc<Context>,
     options: &Options,
 ) -> Result<PillPlans> {
+    let started = std::time::Instant::now();
     let case = case_name(ctx);
-    let prefs = deciding_preferences(ctx);
+    let names = BindingNames::of(ctx)?;
+    let prefs = deciding_preferences(ctx, &names);
     let main = plan_case(domain, ctx, options)?;
     let mut alternatives = Vec::new();
     if let Some((fact, kind, label)) = prefs.first() {
         let current = value_of(fact);
-        for value in values_of(ctx, *kind) {
+        for value in values_of(ctx, &names, *kind) {
             if Some(&value) == current.as_ref() {
                 continue;
             }
@@ -481,7 +519,7 @@ pub fn plan_with_alternatives(
                 *last = value.clone();
             }
             let replaced = Term::list([
-                Term::sym("prefers"),
+                Term::Sym(names.preferred),
                 fact.args()[0].clone(),
                 Term::list(items),
             ]);
@@ -490,7 +528,8 @@ pub fn plan_with_alternatives(
                 case: case.clone(),
                 preference: Some((*label, value)),
                 deciding: Some(replaced),
-                plan: plan_pills(domain, &child, options)?,
+                // Every plan shares the one time limit.
+                plan: plan_pills(domain, &child, &options.after(started.elapsed()))?,
             });
         }
     }

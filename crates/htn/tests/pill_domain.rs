@@ -122,7 +122,7 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
          (isa Sinemet Medication) (takenBeforeActivity Sinemet)
          (prefers user (medicationBeforeActivityBy Sinemet 0))",
     );
-    let input = planning_input(&pill.domain, &ctx);
+    let input = planning_input(&pill.domain, &ctx, &candor_kb::Limits::default()).unwrap();
     let (domain, state) = (&input.domain, &input.state);
     // One answer table for every question, as in a search.
     let tables = candor_htn::tables::Tables::for_domain(domain);
@@ -193,4 +193,102 @@ fn the_planner_answers_rules_as_the_knowledge_base_does() {
         );
         assert_eq!(ours, kb, "{goal}");
     }
+}
+
+/// The binding's failures are errors a caller can match: no root task, and
+/// no plan with why the search stopped.
+#[test]
+fn no_root_task_and_no_plan_are_typed_errors() {
+    use candor_htn::{HtnError, Limit, StopReason};
+    let (pill, mut ctx) = case("");
+    let options = Options {
+        max_nodes: 1,
+        ..Options::default()
+    };
+    match plan_pills(&pill.domain, &ctx, &options) {
+        Err(HtnError::NoPlan(StopReason::Limit {
+            limit: Limit::Nodes(1),
+            ..
+        })) => {}
+        other => panic!("expected no plan within the node limit, got {other:?}"),
+    }
+    ctx.retract(&candor_kb::read_term("(htnRootTask (sortAllMedications))", "t").unwrap());
+    let err = plan_pills(&pill.domain, &ctx, &Options::default()).unwrap_err();
+    assert!(matches!(err, HtnError::NoRootTask { .. }), "{err}");
+    assert_eq!(
+        err.to_string(),
+        "the knowledge base names no root task: no (htnRootTask TASK) fact"
+    );
+}
+
+/// A case rule whose answers grow for ever, asked by the knowledge base
+/// before the search, stops at the caller's limit with the kb's error
+/// naming the rule, instead of running on under the planner's own prover.
+#[test]
+fn a_growing_case_rule_stops_at_the_callers_limit_naming_the_rule() {
+    let (pill, ctx) = case("(<- (maxPerDay ?m ?n) (maxPerDay ?m ?k) (sum ?k 1 ?n))");
+    let options = Options {
+        max_proof_steps: 100_000,
+        ..Options::default()
+    };
+    match plan_pills(&pill.domain, &ctx, &options) {
+        Err(candor_htn::HtnError::Kb(candor_kb::KbError::LimitReached {
+            limit: candor_kb::Limit::Steps(100_000),
+            growing: Some(rule),
+            ..
+        })) => assert!(rule.starts_with("maxPerDay at <test>"), "{rule}"),
+        other => panic!("expected the step limit naming maxPerDay, got {other:?}"),
+    }
+}
+
+/// What the binding reads is named by the knowledge's `planningPredicate`
+/// facts: renamed there, the case is planned from the new names, and a
+/// missing one is an error naming its role.
+#[test]
+fn the_bindings_predicates_are_named_by_the_knowledge() {
+    let (pill, mut ctx) = case("");
+    let renamed = [
+        ("rootTask", "htnRootTask", "startWith"),
+        ("deciding", "decidingPreference", "decides"),
+        ("choice", "preferenceValue", "mayBe"),
+        ("preferred", "prefers", "wants"),
+    ];
+    let mut rewritten = String::new();
+    for (role, old, new) in renamed {
+        let binding = format!("(planningPredicate {role} {old})");
+        assert!(
+            ctx.retract(&candor_kb::read_term(&binding, "t").unwrap()),
+            "{binding}"
+        );
+        rewritten += &format!("(planningPredicate {role} {new})\n");
+    }
+    rewritten += "(startWith (sortAllMedications))
+        (decides medicationBeforeActivityBy beforeActivity)
+        (mayBe medicationBeforeActivityBy 0) (mayBe medicationBeforeActivityBy 1)
+        (wants user (medicationBeforeActivityBy Levodopa 1))";
+    ctx.load_str(&rewritten, "<renamed>").unwrap();
+    let plans = plan_with_alternatives(&pill.domain, &Arc::new(ctx), &Options::default()).unwrap();
+    let lines = plans.lines();
+    assert_eq!(lines.len(), 2, "{lines:?}");
+    assert!(
+        lines[0].starts_with("(planFor state8 ((preference beforeActivity 1))"),
+        "{lines:?}"
+    );
+    assert!(
+        plans.alternatives[0]
+            .deciding
+            .as_ref()
+            .is_some_and(|d| d.to_string().starts_with("(wants user")),
+        "{:?}",
+        plans.alternatives[0].deciding
+    );
+    let (pill, mut ctx) = case("");
+    ctx.retract(&candor_kb::read_term("(planningPredicate choice preferenceValue)", "t").unwrap());
+    let err =
+        plan_with_alternatives(&pill.domain, &Arc::new(ctx), &Options::default()).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("(planningPredicate choice PREDICATE)"),
+        "{err}"
+    );
 }
