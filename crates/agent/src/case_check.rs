@@ -123,7 +123,16 @@ impl fmt::Display for CaseReport {
 /// parse error, already with its file:line:col); every mistake in a case
 /// that reads is a problem in the report.
 pub fn check_case(mind: &Mind, path: &Path) -> Result<CaseReport, AgentError> {
-    check_case_over(&mind.domain, mind.knowledge_dir(), path, &Limits::default())
+    check_case_with(mind, path, &Limits::default())
+}
+
+/// [`check_case`] with the checks' queries under `limits`.
+pub fn check_case_with(
+    mind: &Mind,
+    path: &Path,
+    limits: &Limits,
+) -> Result<CaseReport, AgentError> {
+    check_case_over(&mind.domain, mind.knowledge_dir(), path, limits)
 }
 
 /// [`check_case`] without a loaded [`Mind`]: reads the task's knowledge of

@@ -45,7 +45,8 @@ pub mod speech;
 pub mod store;
 
 pub use case_check::{
-    check_case, check_case_in, check_case_within, CaseProblem, CaseReport, Severity,
+    check_case, check_case_in, check_case_with, check_case_within, CaseProblem, CaseReport,
+    Severity,
 };
 pub use error::AgentError;
 pub use mind::Mind;

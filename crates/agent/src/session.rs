@@ -139,7 +139,10 @@ impl Session {
     /// database (if any) and puts the person's stored preferences in place
     /// of the case's.
     pub fn open(mind: &Arc<Mind>, config: &SessionConfig) -> Result<Session, AgentError> {
-        crate::case_check::check_case(mind, &config.case)?.into_result()?;
+        // Under the plan's limits: a case whose rule grows for ever stops
+        // the session's opening as soon as it would stop the first plan.
+        let limits = mind.engine.knowledge_limits();
+        crate::case_check::check_case_with(mind, &config.case, &limits)?.into_result()?;
         let mut case = Context::child(&mind.domain);
         case.load_file(&config.case)?;
         let case = Arc::new(case);

@@ -111,6 +111,13 @@ impl HintEngine {
         })
     }
 
+    /// The limits of the knowledge base's queries a session makes around
+    /// its plans (checking the case, say): the plan's time, so that a case
+    /// whose rule grows stops as soon as its plan would.
+    pub fn knowledge_limits(&self) -> candor_kb::Limits {
+        self.plan_options.knowledge_limits()
+    }
+
     /// How much help the cues call for.
     pub fn assess_need(&self, cues: &Cues) -> Result<Need, AssistError> {
         self.need.assess(cues)

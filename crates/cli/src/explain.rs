@@ -1,21 +1,20 @@
 //! `candor explain`: the Explanation Synthesizer from the command line.
 
 use std::error::Error;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
-use candor_commonsense::{import_bundled, Index, IndexBuilder};
+use candor_commonsense::{bundled_index, Index};
 use candor_dialogue::Lexicon;
 use candor_explain::{
     Explained, Explainer, ExplanationRules, HelpJustification, Outcome, PlanContext,
 };
-use candor_kb::{read_term, Symbol, Term};
+use candor_kb::{read_term, KnowledgeDir, Symbol, Term};
 
-use crate::knowledge::{bundled_dir, krf_files};
+use crate::knowledge::bundled_dir;
 
-/// Files of the domain folder that are not case knowledge: the lexicon and
-/// the explanation rules are read by their own components.
-const NOT_DOMAIN: [&str; 2] = ["lexicon.krf", "explanation-rules.krf"];
+/// The manifest role of the facts and rules explanations reason over.
+const TASK_ROLE: &str = "task";
 
 /// Options for `candor explain`.
 #[derive(clap::Args, Debug)]
@@ -76,13 +75,21 @@ pub fn run(args: ExplainArgs) -> Result<(), Box<dyn Error>> {
         .domain
         .clone()
         .unwrap_or_else(|| bundled_dir(None).join("pill-sorting"));
-    let mut kb = candor_kb::Context::new();
-    for file in krf_files(&domain)? {
-        let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        if !NOT_DOMAIN.contains(&name) {
-            kb.load_file(&file)?;
+    // A knowledge folder gives its task files by its manifest, as the
+    // agent's "Why?" reads them, so both reason over the same facts.
+    let folder = if domain.is_dir() {
+        Some(KnowledgeDir::open(&domain)?)
+    } else {
+        None
+    };
+    let mut kb = match &folder {
+        Some(folder) => folder.context(&[TASK_ROLE])?,
+        None => {
+            let mut kb = candor_kb::Context::new();
+            kb.load_file(&domain)?;
+            kb
         }
-    }
+    };
     kb.load_file(&args.case)?;
     let kb = Arc::new(kb);
 
@@ -93,13 +100,15 @@ pub fn run(args: ExplainArgs) -> Result<(), Box<dyn Error>> {
         bundled_dir(None).join("pill-sorting")
     };
     let lexicon = Lexicon::load_knowledge_dir(&lexicon_dir)?;
-    let rules = match &args.rules {
-        Some(path) => ExplanationRules::load_file(path)?,
-        None => ExplanationRules::bundled()?,
+    let rules = match (&args.rules, &folder) {
+        (Some(path), _) => ExplanationRules::load_file(path)?,
+        (None, Some(folder)) => ExplanationRules::load_dir(folder)?,
+        (None, None) => ExplanationRules::bundled()?,
     };
-    // The bundled subset is built into a temporary index when none is given.
-    let scratch = tempfile::tempdir()?;
-    let index = open_index(args.index.as_deref(), scratch.path())?;
+    let index = match args.index.as_deref() {
+        Some(path) => Arc::new(Index::open(path)?),
+        None => Arc::new(bundled_index()?),
+    };
     let explainer = Explainer::with_rules(index, lexicon, rules);
     let plan = plan_context(&args)?;
 
@@ -150,17 +159,6 @@ pub fn run(args: ExplainArgs) -> Result<(), Box<dyn Error>> {
         }
     }
     Ok(())
-}
-
-fn open_index(explicit: Option<&Path>, scratch: &Path) -> Result<Arc<Index>, Box<dyn Error>> {
-    if let Some(path) = explicit {
-        return Ok(Arc::new(Index::open(path)?));
-    }
-    let path = scratch.join("bundled.idx");
-    let mut builder = IndexBuilder::new();
-    import_bundled(&mut builder)?;
-    builder.write(&path)?;
-    Ok(Arc::new(Index::open(&path)?))
 }
 
 fn plan_context(args: &ExplainArgs) -> Result<PlanContext, Box<dyn Error>> {

@@ -6,10 +6,8 @@ use std::sync::Arc;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use candor_agent::store::{default_path, UserStore};
-use candor_kb::{read_term, Context};
-use candor_prefs::{
-    FileStore, PreferenceStore, PrefsKnowledge, Provenance, Reasoner, DOMAIN_FILES,
-};
+use candor_kb::{read_term, Context, KnowledgeDir};
+use candor_prefs::{FileStore, PreferenceStore, PrefsKnowledge, Provenance, Reasoner};
 
 use crate::knowledge::bundled_dir;
 
@@ -142,11 +140,9 @@ impl<S: PreferenceStore> ReasonerOps for Reasoner<S> {
 
 fn domain(dir: Option<&Path>) -> Result<Arc<Context>, Box<dyn std::error::Error>> {
     let dir = bundled_dir(dir).join("pill-sorting");
-    let mut kb = Context::new();
-    for file in DOMAIN_FILES {
-        kb.load_file(dir.join(file))?;
-    }
-    Ok(Arc::new(kb))
+    Ok(Arc::new(
+        KnowledgeDir::open(dir)?.context(&[candor_prefs::KNOWLEDGE_ROLE])?,
+    ))
 }
 
 fn now() -> f64 {

@@ -5,7 +5,7 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use candor_agent::protocol::raw_lines;
-use candor_agent::{check_case, store, Action, Mind, Session, SessionConfig};
+use candor_agent::{check_case_with, store, Action, Mind, Session, SessionConfig};
 use clap::Args;
 
 use crate::check::stop_on_errors;
@@ -53,7 +53,8 @@ pub fn open_session(
         person: person.to_owned(),
     };
     let mind = Mind::load(&knowledge_dir)?;
-    stop_on_errors(case, &check_case(&mind, case)?)?;
+    let limits = mind.engine().knowledge_limits();
+    stop_on_errors(case, &check_case_with(&mind, case, &limits)?)?;
     let session = Session::open(&mind, &config)?;
     eprint!("{}", remembered_note(&session, person, &db));
     Ok(session)

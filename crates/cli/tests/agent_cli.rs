@@ -139,3 +139,27 @@ fn run_says_which_stored_preferences_override_the_case_file() {
         "{err}"
     );
 }
+
+#[test]
+fn run_on_a_case_whose_rule_grows_stops_at_the_plan_limit_naming_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path().join("growing.krf");
+    let paper = std::fs::read_to_string(common::repo().join("scenarios/paper/state8.krf")).unwrap();
+    std::fs::write(
+        &case,
+        format!("{paper}\n(<- (maxPerDay ?m ?n) (maxPerDay ?m ?k) (sum ?k 1 ?n))\n"),
+    )
+    .unwrap();
+    let line = paper.lines().count() + 2;
+    let db = dir.path().join("users.db");
+    let (ok, out, err) = candor(
+        &["run", case.to_str().unwrap(), "--db", db.to_str().unwrap()],
+        "",
+    );
+    assert!(!ok, "{out}");
+    assert!(
+        err.contains("stopped: 5 s (time limit)")
+            && err.contains(&format!("maxPerDay at {}:{line}", case.display())),
+        "{err}"
+    );
+}

@@ -153,11 +153,10 @@ pub fn forget_preference(
     use std::sync::Arc;
     let term =
         candor_kb::read_term(preference, "<preference>").map_err(candor_kb::KbError::from)?;
-    let mut kb = candor_kb::Context::new();
-    for file in candor_prefs::DOMAIN_FILES {
-        kb.load_file(config.knowledge_dir.join(file))?;
-    }
-    let kb = Arc::new(kb);
+    let kb = Arc::new(
+        candor_kb::KnowledgeDir::open(&config.knowledge_dir)?
+            .context(&[candor_prefs::KNOWLEDGE_ROLE])?,
+    );
     let week = Arc::new(candor_kb::Context::child(&kb));
     let knowledge = candor_prefs::PrefsKnowledge::from_context(kb)?;
     let store = candor_agent::store::UserStore::open_existing(&config.db)?;
