@@ -860,3 +860,62 @@ fn every_krf_file_in_scenarios_is_a_case() {
         "files under scenarios/ named .krf that are not case files with a (caseName ...) fact: {not_cases:?}"
     );
 }
+
+/// The crates a document's table lists, in order: the `crates/NAME` of
+/// each row whose first cell names a crate.
+fn crate_table(doc: &str) -> Vec<String> {
+    doc.lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|rest| {
+            let cell = rest.split('|').next()?;
+            let first = cell.split('`').next()?;
+            if !(first.starts_with("crates/") || first.starts_with("candor")) {
+                return None;
+            }
+            let folder = cell
+                .split('`')
+                .find_map(|part| part.strip_prefix("crates/"))?;
+            Some(folder.to_owned())
+        })
+        .collect()
+}
+
+#[test]
+fn the_crate_graph_in_both_documents_matches_the_manifests() {
+    let architecture = crate_table(&read(&repo().join("ARCHITECTURE.md")));
+    let readme = crate_table(&read(&repo().join("README.md")));
+    let folders: Vec<String> = crates().into_iter().map(|(name, _)| name).collect();
+    let mut listed = architecture.clone();
+    listed.sort();
+    assert_eq!(listed, folders, "ARCHITECTURE.md's crate table");
+    assert_eq!(
+        readme, architecture,
+        "README's crate table, in ARCHITECTURE.md's order"
+    );
+    // "A crate may depend only on crates listed before it."
+    let package = |folder: &str| {
+        let manifest = read(&repo().join("crates").join(folder).join("Cargo.toml"));
+        let name = manifest
+            .lines()
+            .find_map(|l| l.strip_prefix("name = "))
+            .unwrap()
+            .trim_matches('"')
+            .replace('-', "_");
+        (name, manifest)
+    };
+    let names: Vec<String> = architecture.iter().map(|f| package(f).0).collect();
+    let mut problems = Vec::new();
+    for (at, folder) in architecture.iter().enumerate() {
+        for (dependency, _) in dependencies(&package(folder).1) {
+            if let Some(there) = names.iter().position(|n| *n == dependency) {
+                if there >= at {
+                    problems.push(format!(
+                        "{folder} depends on {}, listed after it",
+                        names[there]
+                    ));
+                }
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{problems:?}");
+}
