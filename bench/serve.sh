@@ -6,15 +6,19 @@
 # events per second, the server's peak memory (VmHWM) and lost or
 # reordered actions. Bounded: SESSIONS sessions, TIME_LIMIT seconds each run.
 #
-# usage: bash bench/serve.sh [SESSIONS=1000] [PACE_MS=0] [TIME_LIMIT=900]
-#   PACE_MS: pause between a session's events after their actions came.
+# usage: bash bench/serve.sh [SESSIONS=1000] [PACE_MS=3000] [TIME_LIMIT=900]
+#   PACE_MS: pause between a session's events after their actions came; the
+#   default is the recorded week's own spacing (its events are 3 s apart), a
+#   person's pace, and sessions start staggered over one pace. PACE_MS=0
+#   sends every event as soon as the last one's actions came: a throughput
+#   test, whose latencies are queueing, not service.
 #   CANDOR_BENCH_POSTGRES=postgres://... uses that server; else one is
 #   started in a temporary folder (Debian's postgresql package), or the
 #   PostgreSQL run is skipped with a note when there is none.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SESSIONS=${1:-1000}
-PACE=${2:-0}
+PACE=${2:-3000}
 LIMIT=${3:-900}
 TARGET=${CARGO_TARGET_DIR:-target}
 cargo build -q --release -p candor

@@ -4,9 +4,10 @@
 //!
 //! Usage: load ADDR TOKEN EVENTS N [PACE_MS] [TIME_LIMIT_S]
 //!
-//! Sessions open first (people p0..pN-1 on case `week`), then all play at
-//! once, each sending its next event `PACE_MS` after the last one's
-//! actions came (0: at once). After each event a marker frame follows; the
+//! Sessions open first (people p0..pN-1 on case `week`), then all play,
+//! each sending its next event `PACE_MS` after the last one's actions came
+//! (0: at once); with a pace, session n starts n/N of a pace after the
+//! first, as people who do not act in step. After each event a marker frame follows; the
 //! session's error answer to it closes the event's actions, so the time to
 //! it is the event→action latency and the actions between are the event's.
 //! A solo session played first gives the expected actions: an event whose
@@ -145,10 +146,15 @@ async fn main() -> Result<(), String> {
     let started = Instant::now();
     let tasks: Vec<_> = sockets
         .into_iter()
-        .map(|mut ws| {
+        .enumerate()
+        .map(|(n, mut ws)| {
             let (barrier, events) = (barrier.clone(), events.clone());
+            // Paced people do not act in step: session n starts n/N of a
+            // pace after the first, so the events arrive spread evenly.
+            let stagger = pace.mul_f64(n as f64 / sessions as f64);
             tokio::spawn(async move {
                 barrier.wait().await;
+                tokio::time::sleep(stagger).await;
                 let played = play(&mut ws, &events, pace).await;
                 let _ = ws.close(None).await;
                 played
