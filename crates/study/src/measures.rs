@@ -62,7 +62,9 @@ pub struct ArmSummary {
     /// Share of explanations whose every triple holds.
     pub faithfulness: f64,
     /// Share of the people who corrected the robot all of whose corrected
-    /// preferences were in force from the week after their first correction.
+    /// preferences were in force from the week after their first correction
+    /// (of the preferences it had to learn: a correction with one it holds
+    /// by default is not judged).
     pub one_shot_learned: f64,
     /// People the one-shot share is taken over.
     pub one_shot_people: usize,
@@ -195,7 +197,14 @@ pub fn summarize(records: &[&WeekRecord], weeks: usize) -> ArmSummary {
                     }
                 }
             }
-            for term in &r.corrected_terms {
+            // A correction with a preference the robot holds by default
+            // (the person corrected a hint it gave for another reason) is
+            // nothing to learn, and is not judged.
+            for term in r
+                .corrected_terms
+                .iter()
+                .filter(|t| r.to_learn_terms.contains(t))
+            {
                 first_correction.entry(term.as_str()).or_insert(r.week);
                 *seen.entry(term.as_str()).or_default() += 1;
             }
@@ -245,6 +254,7 @@ mod tests {
             week,
             arm: "candor".into(),
             to_learn: 1,
+            to_learn_terms: vec!["(prefers user (sortOrder byDay))".into()],
             in_force_at_start: in_force.len(),
             in_force_terms: in_force.iter().map(|s| s.to_string()).collect(),
             corrections: corrected.len(),
@@ -264,7 +274,14 @@ mod tests {
             week(1, 3, &[p], &[]),
             week(1, 4, &[], &[p]),
         ];
-        let all: Vec<&WeekRecord> = learned_at_once.iter().chain(&needed_three).collect();
+        // A correction with what the robot holds by default is not judged.
+        let default = "(prefers user (medicationBeforeActivityBy Levodopa 1))";
+        let nothing_to_learn = [week(2, 1, &[default], &[]), week(2, 2, &[], &[])];
+        let all: Vec<&WeekRecord> = learned_at_once
+            .iter()
+            .chain(&needed_three)
+            .chain(&nothing_to_learn)
+            .collect();
         let s = summarize(&all, 4);
         assert_eq!(s.one_shot_people, 2);
         assert_eq!(s.one_shot_learned, 0.5);

@@ -4,6 +4,8 @@
 //! and on the grid; the hidden preferences reach the agent only through the
 //! person's events.
 
+use std::collections::BTreeMap;
+
 use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -513,15 +515,24 @@ pub struct Hint {
     pub slot: usize,
 }
 
+/// What each plan step a hint can name does to the organizer: adds a pill
+/// (true) or removes one, by the agent's `(gridAction STEP EFFECT)` facts.
+#[derive(Clone, Debug, Default)]
+pub struct StepEffects(BTreeMap<String, bool>);
+
+impl StepEffects {
+    /// Records that `step` adds a pill (`adds`) or removes one.
+    pub fn insert(&mut self, step: &str, adds: bool) {
+        self.0.insert(step.to_owned(), adds);
+    }
+}
+
 impl Hint {
-    /// Reads a hint's focus, `(addPill Levodopa 3 0)`.
-    pub fn from_focus(focus: &str) -> Option<Hint> {
+    /// Reads a hint's focus, `(addPill Levodopa 3 0)`; a step that does not
+    /// change the organizer is no hint to follow.
+    pub fn from_focus(focus: &str, effects: &StepEffects) -> Option<Hint> {
         let term = candor_kb::read_term(focus, "<focus>").ok()?;
-        let add = match term.functor()?.as_str() {
-            "addPill" => true,
-            "removePill" => false,
-            _ => return None,
-        };
+        let add = *effects.0.get(term.functor()?.as_str())?;
         let [m, d, s] = term.args() else { return None };
         let number = |t: &candor_kb::Term| match t {
             candor_kb::Term::Int(n) if *n >= 0 => Some(*n as usize),
@@ -698,7 +709,11 @@ mod tests {
         let p = person("byMedication", never());
         let intended = p.intended(1);
         let grid = Organizer::new();
-        let hint = |focus: &str| Hint::from_focus(focus).unwrap();
+        let mut effects = StepEffects::default();
+        effects.insert("addPill", true);
+        effects.insert("removePill", false);
+        effects.insert("removeExtraPill", false);
+        let hint = |focus: &str| Hint::from_focus(focus, &effects).unwrap();
         assert_eq!(
             p.judge(&hint("(addPill Levodopa 3 1)"), &grid, &intended),
             Judgement::Follow
@@ -721,7 +736,16 @@ mod tests {
             p.judge(&hint("(removePill Levodopa 3 1)"), &placed, &intended),
             Judgement::AgainstPreference(_)
         ));
-        assert_eq!(Hint::from_focus("(sorted Levodopa)"), None);
+        assert_eq!(
+            hint("(removeExtraPill Metformin 0 0)"),
+            Hint {
+                add: false,
+                med: "Metformin".into(),
+                day: 0,
+                slot: 0
+            }
+        );
+        assert_eq!(Hint::from_focus("(sorted Levodopa)", &effects), None);
     }
 
     #[test]

@@ -14,7 +14,7 @@ use crate::case::case_text;
 use crate::error::{io, StudyError};
 use crate::formulary::Formulary;
 use crate::organizer::Organizer;
-use crate::person::{person_rng, Person};
+use crate::person::{person_rng, Person, StepEffects};
 use crate::population::Population;
 use crate::simulate::{play_week, WeekRecord, WeekSetup};
 use crate::utterances::Grammar;
@@ -53,6 +53,9 @@ pub struct StudyKnowledge {
     pub grammar: Grammar,
     /// Assistance level names with ranks, from the agent's knowledge.
     pub levels: Vec<(String, usize)>,
+    /// What each plan step a hint names does to the organizer, from the
+    /// agent's vocabulary, so that the person reads every kind of hint.
+    pub step_effects: StepEffects,
     /// The agent.
     pub mind: Mind,
 }
@@ -73,7 +76,18 @@ impl StudyKnowledge {
             }
         }
         let grammar = Grammar::load(&study.join("utterances.krf"))?;
-        let levels = assistance_levels(&domain.join("assistance.krf"))?;
+        let mut levels = Vec::new();
+        for (name, rank) in domain_facts(&domain.join("assistance.krf"), "assistanceLevel")? {
+            if let (Term::Sym(name), Term::Int(rank)) = (name, rank) {
+                levels.push((name.as_str().to_owned(), rank.max(0) as usize));
+            }
+        }
+        let mut step_effects = StepEffects::default();
+        for (step, effect) in domain_facts(&domain.join("vocabulary.krf"), "gridAction")? {
+            if let (Term::Sym(step), Term::Sym(effect)) = (step, effect) {
+                step_effects.insert(step.as_str(), effect.as_str() == "add");
+            }
+        }
         let mind = Mind::new(&domain).map_err(|source| StudyError::Agent {
             person: 0,
             week: 0,
@@ -84,25 +98,26 @@ impl StudyKnowledge {
             population,
             grammar,
             levels,
+            step_effects,
             mind,
         })
     }
 }
 
-/// The `(assistanceLevel NAME RANK)` facts of the agent's assistance model.
-fn assistance_levels(path: &Path) -> Result<Vec<(String, usize)>, StudyError> {
+/// The arguments of the two-place `predicate` facts of an agent knowledge file.
+fn domain_facts(path: &Path, predicate: &str) -> Result<Vec<(Term, Term)>, StudyError> {
     let text = std::fs::read_to_string(path).map_err(io(path))?;
-    let mut levels = Vec::new();
+    let mut facts = Vec::new();
     for item in read_knowledge(&text, &path.display().to_string())? {
         if let Statement::Fact(term) = item.statement {
-            if term.functor().map(|f| f.as_str()) == Some("assistanceLevel") {
-                if let [Term::Sym(name), Term::Int(rank)] = term.args() {
-                    levels.push((name.as_str().to_owned(), (*rank).max(0) as usize));
+            if term.functor().map(|f| f.as_str()) == Some(predicate) {
+                if let [a, b] = term.args() {
+                    facts.push((a.clone(), b.clone()));
                 }
             }
         }
     }
-    Ok(levels)
+    Ok(facts)
 }
 
 /// The pills already in place when a week starts partly filled: the first
@@ -160,6 +175,7 @@ pub fn play_person(
             mind: &knowledge.mind,
             grammar: &knowledge.grammar,
             levels: &knowledge.levels,
+            step_effects: &knowledge.step_effects,
             seed: config.seed,
             arm: arm.name(),
             case_path: &case_path,

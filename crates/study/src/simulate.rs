@@ -14,7 +14,7 @@ use crate::agent::{Mind, Week};
 use crate::check::Prescriptions;
 use crate::error::{io, StudyError};
 use crate::organizer::{Organizer, DAYS, SLOTS};
-use crate::person::{person_rng, Hint, Judgement, Person, Preference, Slip};
+use crate::person::{person_rng, Hint, Judgement, Person, Preference, Slip, StepEffects};
 use crate::utterances::{Fill, Grammar};
 
 /// What the study measured in one person's week under one arm.
@@ -30,7 +30,9 @@ pub struct WeekRecord {
     pub to_learn: usize,
     /// Of those, in force when the week started.
     pub in_force_at_start: usize,
-    /// The preferences in force at the start, printed (of those to learn).
+    /// The preferences to learn, printed.
+    pub to_learn_terms: Vec<String>,
+    /// Of those, the ones in force at the start, printed.
     pub in_force_terms: Vec<String>,
     /// Preferences the robot used at the start, inferred by analogy.
     pub inferred: usize,
@@ -96,6 +98,8 @@ pub struct WeekSetup<'a> {
     pub grammar: &'a Grammar,
     /// Assistance level names with their ranks.
     pub levels: &'a [(String, usize)],
+    /// What each hinted plan step does to the organizer.
+    pub step_effects: &'a StepEffects,
     /// The study's seed.
     pub seed: u64,
     /// The arm's name.
@@ -171,12 +175,14 @@ pub fn play_week(
         final_correct: true,
         ..WeekRecord::default()
     };
-    for p in &learn {
-        if held.iter().any(|(t, _)| *t == p.term()) {
-            record.in_force_at_start += 1;
-            record.in_force_terms.push(p.term());
-        }
-    }
+    record.to_learn_terms = learn.iter().map(|p| p.term()).collect();
+    record.in_force_terms = record
+        .to_learn_terms
+        .iter()
+        .filter(|t| held.iter().any(|(h, _)| h == *t))
+        .cloned()
+        .collect();
+    record.in_force_at_start = record.in_force_terms.len();
     for (term, label) in &held {
         if label == "Inferred by analogy" {
             record.inferred += 1;
@@ -385,23 +391,43 @@ impl Sim<'_> {
     }
 
     /// Says a preference: understood when the robot asks back exactly it.
+    /// When the robot asks something else instead (it did not understand,
+    /// or asks what it got wrong), the person says it once more the way
+    /// they would state it, naming the medication.
     fn speak_preference(
         &mut self,
         preference: &Preference,
         correcting: bool,
     ) -> Result<(), StudyError> {
+        let (understood, asked_back, actions) = self.say_preference(preference, correcting)?;
+        self.react(actions, 1)?;
+        if !understood && asked_back && self.record.events < EVENT_CAP {
+            let (_, _, actions) = self.say_preference(preference, false)?;
+            self.react(actions, 1)?;
+        }
+        Ok(())
+    }
+
+    /// Says one wording of a preference; returns whether the robot asked
+    /// back exactly it, whether it asked something else, and its actions.
+    fn say_preference(
+        &mut self,
+        preference: &Preference,
+        correcting: bool,
+    ) -> Result<(bool, bool, Vec<Action>), StudyError> {
         let (act, fills) = self.wording(preference, correcting);
         let fills: Vec<Fill> = fills.iter().map(|(k, v)| (*k, v.clone())).collect();
         let text = self.setup.grammar.say(act, &fills, &mut self.rng)?;
         self.record.utterances += 1;
         let actions = self.send(EventKind::Said { text });
-        if actions
+        let understood = actions
             .iter()
-            .any(|a| matches!(a, Action::Confirm { term, .. } if *term == preference.term()))
-        {
+            .any(|a| matches!(a, Action::Confirm { term, .. } if *term == preference.term()));
+        if understood {
             self.record.understood += 1;
         }
-        self.react(actions, 1)
+        let asked_back = actions.iter().any(|a| matches!(a, Action::Ask { .. }));
+        Ok((understood, asked_back, actions))
     }
 
     /// The act and slot fillers that say `preference`.
@@ -475,7 +501,7 @@ impl Sim<'_> {
                     self.record.hints += 1;
                     self.record.hint_level_sum +=
                         level.as_deref().map(|l| self.level_rank(l)).unwrap_or(0);
-                    let Some(hint) = Hint::from_focus(&focus) else {
+                    let Some(hint) = Hint::from_focus(&focus, self.setup.step_effects) else {
                         continue;
                     };
                     let prescriptions = Prescriptions {
