@@ -29,6 +29,10 @@ pub const CASE_ACTIVITY: &str = "activity1";
 /// them out and compare situations alone.
 pub const EVIDENCE_PREDICATES: [&str; 4] = ["placedSlotsBefore", "correction", "said", "prefers"];
 
+/// The constraint of a medication whose place is measured from an activity:
+/// only its corrections show a distance before activity.
+const TAKEN_BEFORE_ACTIVITY: &str = "takenBeforeActivity";
+
 /// A medication of the week with its one-place constraints.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Medication {
@@ -176,7 +180,8 @@ impl Episode {
     /// `(correction (pillAt Levodopa Wednesday morning) (pillAt Levodopa Wednesday noon))`:
     /// the wanted place measured in slots (by the `slotIndex` facts) before
     /// the first activity of that day at or after it. `None` when the
-    /// medication is not in the situation or no activity follows the place.
+    /// medication is not in the situation, is not taken before activity, or
+    /// no activity follows the place.
     pub fn from_correction(
         knowledge: &PrefsKnowledge,
         situation: &Situation,
@@ -209,7 +214,13 @@ impl Episode {
         let (Some(refused), Some((med, day, wanted))) = (place(refused), place(wanted)) else {
             return Err(bad());
         };
-        let Some(medication) = situation.medication(med) else {
+        // A correction of a medication not taken before activity (a time of
+        // day) shows no distance: it is no case of this kind.
+        let Some(medication) = situation.medication(med).filter(|m| {
+            m.constraints
+                .iter()
+                .any(|c| c.as_str() == TAKEN_BEFORE_ACTIVITY)
+        }) else {
             return Ok(None);
         };
         let slot_of = |a: &Activity| {

@@ -430,6 +430,28 @@ fn a_heard_correction_becomes_an_episode_measured_from_the_activity() {
         Episode::from_correction(&knowledge, &situation, &monday, ("x", "ann", WEEK1)).unwrap(),
         None
     );
+    // A medication taken at a time of day, not before activity: its
+    // correction says nothing of a distance (the study found an
+    // Atorvastatin-at-noon correction committed as a distance preference).
+    let with_statin = week(
+        &domain,
+        r#"(isa Levodopa Medication) (takenBeforeActivity Levodopa)
+           (isa Atorvastatin Medication) (takenAt Atorvastatin evening)
+           (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")"#,
+    );
+    let statin = term(
+        "(correction (pillAt Atorvastatin Wednesday evening) (pillAt Atorvastatin Wednesday noon))",
+    );
+    assert_eq!(
+        Episode::from_correction(
+            &knowledge,
+            &Situation::from_context(&with_statin).unwrap(),
+            &statin,
+            ("x", "ann", WEEK1)
+        )
+        .unwrap(),
+        None
+    );
     assert!(Episode::from_correction(
         &knowledge,
         &situation,
