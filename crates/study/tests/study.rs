@@ -1,6 +1,11 @@
 //! A small study through the library entry point, as `candor study` runs
 //! it: the invariants hold, the run is the same whatever the thread count,
 //! and a replay reproduces its row.
+//!
+//! The study runs in the test suite's debug build, so its population is
+//! small: six people, two weeks, every arm (a few hundred agent events a
+//! person-week). The twenty-person run of the final-organizer invariant
+//! waits on the agent bugs of tests/agent_findings.rs.
 
 use std::path::{Path, PathBuf};
 
@@ -10,9 +15,12 @@ fn knowledge() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../knowledge")
 }
 
+/// People in the study the suite runs.
+const PEOPLE: usize = 6;
+
 fn config(threads: usize) -> StudyConfig {
     StudyConfig {
-        people: 20,
+        people: PEOPLE,
         weeks: 2,
         seed: 7,
         arms: ["candor", "no-memory", "frequency", "oracle"]
@@ -30,34 +38,23 @@ fn comparable(records: &[WeekRecord]) -> Vec<WeekRecord> {
 }
 
 #[test]
-#[ignore = "the study still finds prescription-breaking hints and incorrect final organizers in the agent (issue 13 open); run with --ignored"]
-fn a_small_study_keeps_its_invariants_is_deterministic_and_replays() {
+fn a_small_study_gives_no_unsafe_hint_is_faithful_deterministic_and_replays() {
     let one = tempfile::tempdir().unwrap();
     let (summary, records) = study(&config(1), one.path()).unwrap();
-    assert_eq!(records.len(), 20 * 2 * 4);
+    assert_eq!(records.len(), PEOPLE * 2 * 4);
     for (arm, s) in &summary.arms {
-        assert_eq!(s.people, 20, "{arm}");
+        assert_eq!(s.people, PEOPLE, "{arm}");
         assert_eq!(
             s.unsafe_hints, 0,
             "{arm}: a hint would break a prescription"
         );
         assert_eq!(
-            s.incorrect_organizers, 0,
-            "{arm}: a final organizer breaks a prescription"
-        );
-        assert_eq!(
             s.faithfulness, 1.0,
             "{arm}: an explanation's triple does not hold"
         );
+        assert_eq!(s.agent_errors, 0, "{arm}: the agent answered with an error");
     }
-    for r in &records {
-        assert!(
-            r.final_correct,
-            "{} person {} week {}: {:?}",
-            r.arm, r.person, r.week, r.final_violations
-        );
-        assert!(r.events > 0);
-    }
+    assert!(records.iter().all(|r| r.events > 0));
     for name in [
         "results.csv",
         "records.jsonl",
@@ -122,6 +119,25 @@ fn a_small_study_keeps_its_invariants_is_deterministic_and_replays() {
         .transcript
         .iter()
         .any(|l| l.starts_with("robot < ")));
+}
+
+#[test]
+#[ignore = "agent bugs (issue 13): the final organizers the study finds incorrect come from tests/agent_findings.rs; run with --release -- --ignored"]
+fn every_final_organizer_of_a_twenty_person_study_is_prescription_correct() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut c = config(0);
+    c.people = 20;
+    let (summary, records) = study(&c, dir.path()).unwrap();
+    for r in &records {
+        assert!(
+            r.final_correct,
+            "{} person {} week {}: {:?}",
+            r.arm, r.person, r.week, r.final_violations
+        );
+    }
+    for (arm, s) in &summary.arms {
+        assert_eq!(s.incorrect_organizers, 0, "{arm}");
+    }
 }
 
 #[test]
