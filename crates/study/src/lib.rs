@@ -8,6 +8,16 @@
 //!
 //! The agent is reached only through [`agent`], so that a change of the
 //! agent's API is a change of one module.
+//!
+//! Each person has their own user database (decided for determinism):
+//! people run in parallel, and with one shared database what analogy infers
+//! for one person would depend on which other people's cases were already
+//! written, so a seed would no longer fix the results. The population pool
+//! therefore holds one person, and the `candor` arm measures learning from
+//! a person's own past weeks, not analogy across people. Doing that
+//! deterministically would take weeks in lockstep: every person's week w in
+//! parallel over a frozen copy of the pool after week w - 1, its new cases
+//! then added in person order.
 
 pub mod agent;
 pub mod arms;
