@@ -30,7 +30,8 @@ pub const CASE_ACTIVITY: &str = "activity1";
 pub const EVIDENCE_PREDICATES: [&str; 4] = ["placedSlotsBefore", "correction", "said", "prefers"];
 
 /// The constraint of a medication whose place is measured from an activity:
-/// only its corrections show a distance before activity.
+/// only its corrections show a distance before activity, and only for it
+/// can analogy infer one.
 const TAKEN_BEFORE_ACTIVITY: &str = "takenBeforeActivity";
 
 /// A medication of the week with its one-place constraints.
@@ -40,6 +41,15 @@ pub struct Medication {
     pub name: Symbol,
     /// The predicates of its one-place facts, such as `takenBeforeActivity`.
     pub constraints: Vec<Symbol>,
+}
+
+impl Medication {
+    /// Whether its place is measured from an activity.
+    pub fn taken_before_activity(&self) -> bool {
+        self.constraints
+            .iter()
+            .any(|c| c.as_str() == TAKEN_BEFORE_ACTIVITY)
+    }
 }
 
 /// An activity on the calendar.
@@ -216,11 +226,10 @@ impl Episode {
         };
         // A correction of a medication not taken before activity (a time of
         // day) shows no distance: it is no case of this kind.
-        let Some(medication) = situation.medication(med).filter(|m| {
-            m.constraints
-                .iter()
-                .any(|c| c.as_str() == TAKEN_BEFORE_ACTIVITY)
-        }) else {
+        let Some(medication) = situation
+            .medication(med)
+            .filter(|m| m.taken_before_activity())
+        else {
             return Ok(None);
         };
         let slot_of = |a: &Activity| {

@@ -380,7 +380,14 @@ impl<S: PreferenceStore> Reasoner<S> {
             self.load_pools(owner)?;
         }
         let mut hypotheses = Vec::new();
-        for medication in &situation.medications {
+        // A distance before activity is a preference only a medication
+        // taken before activity can have (the study found analogy giving
+        // one to Atorvastatin and Metoprolol).
+        for medication in situation
+            .medications
+            .iter()
+            .filter(|m| m.taken_before_activity())
+        {
             let probe = probe_case(medication, activity, &self.vocabulary)?;
             // The best confidence of each inferred term, with where it came from.
             let mut best: Vec<(Term, f64, String, Term, String)> = Vec::new();

@@ -89,6 +89,29 @@ fn pools_and_cases_come_back_from_the_store() {
 }
 
 #[test]
+fn analogy_infers_no_distance_for_a_medication_not_taken_before_activity() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let with_statin =
+        format!("{WEEK2} (isa Atorvastatin Medication) (takenAt Atorvastatin evening)");
+    let situation = Situation::from_context(&week(&domain, &with_statin)).unwrap();
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    assert!(
+        hypotheses
+            .iter()
+            .any(|h| h.preference.to_string().contains("Ropinirole")),
+        "{hypotheses:?}"
+    );
+    assert!(
+        hypotheses
+            .iter()
+            .all(|h| !h.preference.to_string().contains("Atorvastatin")),
+        "{hypotheses:?}"
+    );
+}
+
+#[test]
 fn another_persons_case_counts_less_but_still_counts() {
     let domain = domain();
     let mut reasoner = reasoner(&domain);
