@@ -89,6 +89,29 @@ fn pools_and_cases_come_back_from_the_store() {
 }
 
 #[test]
+fn analogy_infers_no_distance_for_a_medication_not_taken_before_activity() {
+    let domain = domain();
+    let mut reasoner = reasoner(&domain);
+    reasoner.learn(&levodopa_correction("ann")).unwrap();
+    let with_statin =
+        format!("{WEEK2} (isa Atorvastatin Medication) (takenAt Atorvastatin evening)");
+    let situation = Situation::from_context(&week(&domain, &with_statin)).unwrap();
+    let hypotheses = reasoner.infer("ann", &situation, WEEK1 + WEEK).unwrap();
+    assert!(
+        hypotheses
+            .iter()
+            .any(|h| h.preference.to_string().contains("Ropinirole")),
+        "{hypotheses:?}"
+    );
+    assert!(
+        hypotheses
+            .iter()
+            .all(|h| !h.preference.to_string().contains("Atorvastatin")),
+        "{hypotheses:?}"
+    );
+}
+
+#[test]
 fn another_persons_case_counts_less_but_still_counts() {
     let domain = domain();
     let mut reasoner = reasoner(&domain);
@@ -428,6 +451,28 @@ fn a_heard_correction_becomes_an_episode_measured_from_the_activity() {
         term("(correction (pillAt Levodopa Monday morning) (pillAt Levodopa Monday noon))");
     assert_eq!(
         Episode::from_correction(&knowledge, &situation, &monday, ("x", "ann", WEEK1)).unwrap(),
+        None
+    );
+    // A medication taken at a time of day, not before activity: its
+    // correction says nothing of a distance (the study found an
+    // Atorvastatin-at-noon correction committed as a distance preference).
+    let with_statin = week(
+        &domain,
+        r#"(isa Levodopa Medication) (takenBeforeActivity Levodopa)
+           (isa Atorvastatin Medication) (takenAt Atorvastatin evening)
+           (isa appt PhysicalTherapy) (onDay appt Wednesday) (atTime appt "1pm")"#,
+    );
+    let statin = term(
+        "(correction (pillAt Atorvastatin Wednesday evening) (pillAt Atorvastatin Wednesday noon))",
+    );
+    assert_eq!(
+        Episode::from_correction(
+            &knowledge,
+            &Situation::from_context(&with_statin).unwrap(),
+            &statin,
+            ("x", "ann", WEEK1)
+        )
+        .unwrap(),
         None
     );
     assert!(Episode::from_correction(
