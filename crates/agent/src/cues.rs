@@ -53,9 +53,11 @@ impl CueTracker {
         self.hesitation += seconds.max(0.0);
     }
 
-    /// The person asked for help.
+    /// The person asked for help: they are no longer doing it alone, so the
+    /// help is not faded below what they asked for.
     pub fn asked_for_help(&mut self) {
         self.help += 1;
+        self.assist.steps_right_alone = 0;
     }
 
     /// The person looked at `target`: `robot`, the `organizer` (or `task`), or away.

@@ -1,7 +1,6 @@
 //! What the study found wrong in the agent, each as the smallest case and
 //! events that show it, played through the session as `candor run` plays
-//! them. Each test states the behaviour the agent owes; they are ignored
-//! until the agent is fixed (issue 13), and run with `--ignored`.
+//! them. Each test states the behaviour the agent owes.
 
 use std::path::{Path, PathBuf};
 
@@ -32,7 +31,6 @@ fn play(name: &str) -> Vec<(Event, Vec<Action>)> {
 }
 
 #[test]
-#[ignore = "agent bug (issue 13): the robot hints to remove the only dose that can serve an activity too early for the held distance"]
 fn a_dose_in_the_slot_of_an_activity_too_early_for_the_distance_is_not_taken_out() {
     for (event, actions) in play("too-early-activity") {
         for action in &actions {
@@ -50,7 +48,6 @@ fn a_dose_in_the_slot_of_an_activity_too_early_for_the_distance_is_not_taken_out
 }
 
 #[test]
-#[ignore = "agent bug (issue 13): a request for help gets no answer while a dose is missing, after the too-early question at opening"]
 fn a_request_for_help_is_answered_while_the_week_is_not_sorted() {
     let played = play("silent-help");
     let (event, actions) = played.last().unwrap();
