@@ -122,7 +122,7 @@ fn a_small_study_gives_no_unsafe_hint_is_faithful_deterministic_and_replays() {
 }
 
 #[test]
-#[ignore = "agent bugs (issue 13): the final organizers the study finds incorrect come from tests/agent_findings.rs; run with --release -- --ignored"]
+#[ignore = "agent gap (issue 13): the robot takes the answer to its too-early question only as a preference for every day, and simulated people do not answer open questions, so a Levodopa before a too-early activity stays unplaced (person 3 week 2); run with --release -- --ignored"]
 fn every_final_organizer_of_a_twenty_person_study_is_prescription_correct() {
     let dir = tempfile::tempdir().unwrap();
     let mut c = config(0);
