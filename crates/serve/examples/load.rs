@@ -44,6 +44,10 @@ async fn connect(addr: &str, token: &str, person: &str) -> Result<Ws, String> {
     let (ws, _) = tokio_tungstenite::connect_async(request)
         .await
         .map_err(|e| format!("{person}: {e}"))?;
+    // A robot's client sends each event at once, as the service does.
+    if let tokio_tungstenite::MaybeTlsStream::Plain(tcp) = ws.get_ref() {
+        tcp.set_nodelay(true).map_err(|e| e.to_string())?;
+    }
     Ok(ws)
 }
 

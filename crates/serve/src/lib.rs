@@ -42,6 +42,7 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
+use axum::serve::ListenerExt;
 use axum::Router;
 use candor_agent::store::UserStore;
 use tokio::net::TcpListener;
@@ -177,6 +178,15 @@ pub async fn serve(
     let until_stopped = |mut rx: watch::Receiver<bool>| async move {
         let _ = rx.wait_for(|s| *s).await;
     };
+    // Each action goes out as soon as it is written: with Nagle's algorithm
+    // a small frame after another waits for the peer's delayed ACK, 40 ms.
+    let no_delay = |tcp: &mut tokio::net::TcpStream| {
+        if let Err(error) = tcp.set_nodelay(true) {
+            tracing::warn!(%error, "could not set TCP_NODELAY");
+        }
+    };
+    let http = http.tap_io(no_delay);
+    let ros = ros.map(|ros| ros.tap_io(no_delay));
     let http_server = axum::serve(http, router(app.clone()))
         .with_graceful_shutdown(until_stopped(done_rx.clone()));
     match ros {
