@@ -6,6 +6,9 @@
 # and the time.
 #
 #   bash bench/safety.sh [WEEKS]       # default 100000, split over the cores
+#
+# Recorded 2026-12-21 at 4143f04 on the 2-core machine: 100000 weeks in 2
+# processes, 0 violations, 1210.9 s (82.6 weeks/s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 weeks=${1:-100000}

@@ -15,6 +15,12 @@
 #   CANDOR_BENCH_POSTGRES=postgres://... uses that server; else one is
 #   started in a temporary folder (Debian's postgresql package), or the
 #   PostgreSQL run is skipped with a note when there is none.
+#
+# Recorded 2026-12-21 at f035a85 on the 2-core machine (server, PostgreSQL
+# and load generator on the same two cores), 1000 sessions, PACE_MS=3000:
+#   sqlite:   325 events/s, p50 5.9 ms, p99 48.8 ms, max 277 ms, 647 MB, 0 lost, 0 reordered
+#   postgres: 314 events/s, p50 21.7 ms, p99 1373 ms, max 1968 ms, 228 MB, 0 lost, 0 reordered
+# The targets (p99 <= 20 ms, <= 500 MB) are not met.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SESSIONS=${1:-1000}
