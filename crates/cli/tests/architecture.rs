@@ -745,6 +745,10 @@ const DOMAIN_NAMES_STILL_NAMED: &[(&str, &[&str])] = &[
             "sortOrderShownBy",
             "sourceTemplate",
             "spoken",
+            // Added by the study's fix that analogy gives a distance only to
+            // a medication taken before activity (e7c4fc9): to move into
+            // preferences.krf as a fact the reasoner reads.
+            "takenBeforeActivity",
             "weeksAgoPhrase",
         ],
     ),
