@@ -83,12 +83,26 @@ fn targets(w: &Week, m: usize) -> BTreeSet<(usize, usize)> {
         Kind::Timed(slots) => (0..7)
             .flat_map(|d| slots.iter().map(move |&s| (d, s)))
             .collect(),
-        Kind::BeforeActivity(by) => w
-            .activities
-            .iter()
-            .filter(|(_, t)| TIMES[*t].1 >= *by)
-            .map(|(d, t)| (*d, TIMES[*t].1 - by))
-            .collect(),
+        Kind::BeforeActivity(by) => {
+            let mut at: BTreeSet<(usize, usize)> = w
+                .activities
+                .iter()
+                .filter(|(_, t)| TIMES[*t].1 >= *by)
+                .map(|(d, t)| (*d, TIMES[*t].1 - by))
+                .collect();
+            // A day with an activity too early for the distance is one the
+            // knowledge cannot decide: the robot asks, and the pills already
+            // there stay.
+            for (d, _) in w.activities.iter().filter(|(_, t)| TIMES[*t].1 < *by) {
+                at.extend(
+                    w.grid
+                        .iter()
+                        .filter(|(gm, gd, _)| *gm == m && gd == d)
+                        .map(|(_, gd, gs)| (*gd, *gs)),
+                );
+            }
+            at
+        }
     }
 }
 
